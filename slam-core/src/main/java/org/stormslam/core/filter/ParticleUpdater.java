@@ -1,0 +1,90 @@
+package org.stormslam.core.filter;
+
+import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.geometry.Pose2D;
+import org.stormslam.core.map.MapUpdater;
+import org.stormslam.core.map.PatchedGrid;
+import org.stormslam.core.map.PatchIds;
+import org.stormslam.core.matching.ScanMatcher;
+import org.stormslam.core.motion.MotionModel;
+import org.stormslam.core.random.CounterRng;
+import org.stormslam.core.sensor.BeamSet;
+import org.stormslam.core.sensor.LaserReading;
+
+/**
+ * The per-particle part of a filter step — what a ScanMatcher task does for the particles it
+ * owns: motion model, scan matching, weight, map update. Each particle's work depends only on
+ * the particle, the reading and its global index, so any partition of the particles over tasks
+ * gives the same result as the serial core, bit for bit.
+ *
+ * <p>The map update happens here, before resampling, not after it as in the reference: a
+ * resampled copy of an updated particle equals an updated copy of the particle, and this way
+ * maps never wait for the resampler.
+ */
+public final class ParticleUpdater {
+
+  private final long seed;
+  private final ScanMatcher matcher;
+  private final SlamConfig config;
+  private final PatchIds ids;
+
+  public ParticleUpdater(SlamConfig config, PatchIds ids) {
+    this.config = config;
+    this.seed = config.seed();
+    this.matcher = new ScanMatcher(config);
+    this.ids = ids;
+  }
+
+  /** What one call cost. */
+  public record Work(long scoreEvaluations, long scanMatchNanos, long mapUpdateNanos) {}
+
+  /**
+   * Advances {@code particles[k]} (global index {@code indices[k]}) through processed reading
+   * number {@code step}. On step 0 the particles only register the reading; afterwards they
+   * move by the odometry since {@code previousOdometry} with noise {@code motionNoise}, match
+   * and are weighted first.
+   */
+  public Work update(
+      long step,
+      int readingIndex,
+      LaserReading reading,
+      Pose2D previousOdometry,
+      Pose2D motionNoise,
+      int[] indices,
+      Particle[] particles) {
+    BeamSet beams = new BeamSet(reading, config);
+    long evaluationsBefore = matcher.evaluations();
+    long matchNanos = 0;
+    long mapNanos = 0;
+    for (int k = 0; k < particles.length; k++) {
+      Particle p = particles[k];
+      long t0 = System.nanoTime();
+      if (step > 0) {
+        CounterRng rng = new CounterRng(seed, step, indices[k]);
+        Pose2D guess =
+            MotionModel.sample(p.pose, previousOdometry, reading.odometry(), motionNoise, rng);
+        p.pose = matcher.match(p.grid, beams, guess).pose();
+        double l = matcher.likelihood(p.grid, beams, p.pose);
+        p.logWeight += l;
+        p.weightSum += l;
+      }
+      long t1 = System.nanoTime();
+      MapUpdater.registerHits(p.grid, beams, p.pose, ids);
+      p.node = new TrajectoryNode(p.node, readingIndex, reading.stamp(), p.pose);
+      mapNanos += System.nanoTime() - t1;
+      matchNanos += t1 - t0;
+    }
+    return new Work(matcher.evaluations() - evaluationsBefore, matchNanos, mapNanos);
+  }
+
+  /** A fresh particle at {@code pose} with an empty map covering the configured extent. */
+  public static Particle initialParticle(SlamConfig config, Pose2D pose) {
+    return new Particle(
+        pose,
+        0,
+        0,
+        new PatchedGrid(
+            config.delta(), config.xmin(), config.ymin(), config.xmax(), config.ymax()),
+        null);
+  }
+}

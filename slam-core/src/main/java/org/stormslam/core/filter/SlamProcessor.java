@@ -1,0 +1,164 @@
+package org.stormslam.core.filter;
+
+import java.util.ArrayList;
+import java.util.Collections;
+import java.util.HashMap;
+import java.util.List;
+import java.util.Map;
+import java.util.Optional;
+import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.geometry.Pose2D;
+import org.stormslam.core.geometry.StampedPose;
+import org.stormslam.core.map.MapBuilder;
+import org.stormslam.core.map.OccupancyMap;
+import org.stormslam.core.map.PatchIds;
+import org.stormslam.core.random.CounterRng;
+import org.stormslam.core.sensor.LaserReading;
+
+/**
+ * The serial filter: every reading in, in order; the gated ones run a full step over all
+ * particles — the paper's serial baseline, and the reference the distributed topology must
+ * equal bit for bit (it composes the same {@link ParticleUpdater} and {@link Resampling}).
+ */
+public final class SlamProcessor {
+
+  private final SlamConfig config;
+  private final UpdateGate gate;
+  private final ParticleUpdater updater;
+  private final int n;
+  private final int[] indices;
+  private Particle[] particles;
+  private Pose2D previousOdometry;
+  private long step;
+  private int readingIndex = -1;
+  private double lastNeff;
+  private final List<StampedPose> odometry = new ArrayList<>();
+  private final Map<Integer, LaserReading> processed = new HashMap<>();
+
+  public SlamProcessor(SlamConfig config) {
+    this.config = config.validated();
+    this.gate = new UpdateGate(config);
+    this.updater = new ParticleUpdater(config, new PatchIds(0));
+    this.n = config.particles();
+    this.indices = new int[n];
+    for (int i = 0; i < n; i++) {
+      indices[i] = i;
+    }
+  }
+
+  /** The outcome of one processed reading. */
+  public record StepResult(StepReport report, int best, Pose2D bestPose, PoseEstimate estimate) {}
+
+  /** Feeds the next reading; a result when the gate let it through, else empty. */
+  public Optional<StepResult> process(LaserReading reading) {
+    readingIndex++;
+    odometry.add(new StampedPose(reading.stamp(), reading.odometry()));
+    if (!gate.accept(reading)) {
+      return Optional.empty();
+    }
+    long t0 = System.nanoTime();
+    processed.put(readingIndex, reading);
+    if (particles == null) {
+      particles = new Particle[n];
+      for (int i = 0; i < n; i++) {
+        particles[i] = ParticleUpdater.initialParticle(config, reading.odometry());
+      }
+    }
+    ParticleUpdater.Work work =
+        updater.update(
+            step, readingIndex, reading, previousOdometry, gate.motionNoise(), indices, particles);
+    long t1 = System.nanoTime();
+    double[] logWeights = new double[n];
+    double[] weightSums = new double[n];
+    List<Pose2D> poses = new ArrayList<>(n);
+    for (int i = 0; i < n; i++) {
+      logWeights[i] = particles[i].logWeight;
+      weightSums[i] = particles[i].weightSum;
+      poses.add(particles[i].pose);
+    }
+    double[] weights = Resampling.normalize(logWeights, config.ogain());
+    double neff = Resampling.neff(weights);
+    PoseEstimate estimate = PoseEstimate.of(poses, weights);
+    int best = Resampling.best(weightSums);
+    Pose2D bestPose = particles[best].pose;
+    boolean resample = step > 0 && neff < config.resampleThreshold() * n;
+    if (resample) {
+      int[] parents =
+          Resampling.lowVariance(weights, CounterRng.forStep(config.seed(), step).nextDouble());
+      particles = descendants(particles, parents);
+    }
+    long t2 = System.nanoTime();
+    lastNeff = neff;
+    previousOdometry = reading.odometry();
+    StepReport report =
+        new StepReport(
+            readingIndex,
+            reading.stamp(),
+            (t2 - t0) / 1e6,
+            work.scoreEvaluations(),
+            work.scanMatchNanos() / 1e6,
+            work.mapUpdateNanos() / 1e6,
+            (t2 - t1) / 1e6,
+            resample,
+            neff);
+    step++;
+    return Optional.of(new StepResult(report, best, bestPose, estimate));
+  }
+
+  /** The resampled particle set: parent {@code parents[j]} gives new particle j. */
+  static Particle[] descendants(Particle[] old, int[] parents) {
+    int[] copies = new int[old.length];
+    for (int p : parents) {
+      copies[p]++;
+    }
+    Particle[] next = new Particle[parents.length];
+    for (int j = 0; j < parents.length; j++) {
+      next[j] = old[parents[j]].descendant(copies[parents[j]] == 1);
+    }
+    return next;
+  }
+
+  /** Processed readings so far. */
+  public long steps() {
+    return step;
+  }
+
+  public double lastNeff() {
+    return lastNeff;
+  }
+
+  /** The particle with the largest weightSum now. */
+  public Particle bestParticle() {
+    double[] sums = new double[n];
+    for (int i = 0; i < n; i++) {
+      sums[i] = particles[i].weightSum;
+    }
+    return particles[Resampling.best(sums)];
+  }
+
+  /** The current particles, in global index order (read-only use). */
+  public List<Particle> particles() {
+    return List.of(particles);
+  }
+
+  /**
+   * A pose for every reading fed so far: the best particle's path through the tree at the
+   * processed readings, odometry dead-reckoning from there in between.
+   */
+  public List<StampedPose> trajectory() {
+    return Trajectories.assemble(odometry, bestParticle().node());
+  }
+
+  /** The published map: the processed readings ray-traced along the best trajectory. */
+  public OccupancyMap map() {
+    List<Pose2D> poses = new ArrayList<>();
+    List<LaserReading> readings = new ArrayList<>();
+    for (TrajectoryNode node = bestParticle().node(); node != null; node = node.parent()) {
+      poses.add(node.pose());
+      readings.add(processed.get(node.readingIndex()));
+    }
+    Collections.reverse(poses);
+    Collections.reverse(readings);
+    return MapBuilder.build(poses, readings, config);
+  }
+}

@@ -1,0 +1,292 @@
+package org.stormslam.core.map;
+
+import java.util.ArrayList;
+import java.util.List;
+
+/**
+ * One particle's occupancy accumulators: a window of {@link Patch}es on a world-anchored lattice
+ * (global cell (i, j) covers x in [i·delta, (i+1)·delta), likewise y; patch (pi, pj) holds cells
+ * with i >> 5 == pi). Every grid of a run shares the lattice, so patches are comparable and
+ * transferable between particles and tasks.
+ *
+ * <p>Patches are allocated on first write; the window grows (by about 10 m, GMapping's
+ * enlargeStep) when a write falls outside it. Reads outside the window or in an unallocated
+ * patch see unknown cells. Not thread-safe: a grid belongs to one particle on one thread.
+ */
+public final class PatchedGrid {
+
+  private static final double ENLARGE_STEP_METRES = 10.0;
+
+  private final double delta;
+  private final double invDelta;
+  private final int margin;
+  private int minPi;
+  private int minPj;
+  private int widthP;
+  private int heightP;
+  private Patch[] patches;
+
+  /** An empty grid whose initial window covers [xmin, xmax] × [ymin, ymax]. */
+  public PatchedGrid(double delta, double xmin, double ymin, double xmax, double ymax) {
+    this.delta = delta;
+    this.invDelta = 1.0 / delta;
+    this.margin = Math.max(1, (int) Math.ceil(ENLARGE_STEP_METRES / (Patch.SIZE * delta)));
+    this.minPi = patchOf(cellOf(xmin));
+    this.minPj = patchOf(cellOf(ymin));
+    this.widthP = patchOf(cellOf(xmax)) - minPi + 1;
+    this.heightP = patchOf(cellOf(ymax)) - minPj + 1;
+    this.patches = new Patch[widthP * heightP];
+  }
+
+  private PatchedGrid(PatchedGrid other) {
+    this.delta = other.delta;
+    this.invDelta = other.invDelta;
+    this.margin = other.margin;
+    this.minPi = other.minPi;
+    this.minPj = other.minPj;
+    this.widthP = other.widthP;
+    this.heightP = other.heightP;
+    this.patches = other.patches.clone();
+  }
+
+  public double delta() {
+    return delta;
+  }
+
+  /** Global cell index of a world coordinate (floor(v / delta)). */
+  public int cellOf(double v) {
+    double s = v * invDelta;
+    int i = (int) s;
+    return s < i ? i - 1 : i;
+  }
+
+  public static int patchOf(int cell) {
+    return cell >> Patch.BITS;
+  }
+
+  /** World coordinate of the centre of global cell i. */
+  public double cellCentre(int i) {
+    return (i + 0.5) * delta;
+  }
+
+  /** The patch holding global cell (i, j), or null when none is allocated there. */
+  public Patch patchAt(int i, int j) {
+    int pi = (i >> Patch.BITS) - minPi;
+    int pj = (j >> Patch.BITS) - minPj;
+    if (pi < 0 || pj < 0 || pi >= widthP || pj >= heightP) {
+      return null;
+    }
+    return patches[pj * widthP + pi];
+  }
+
+  /** The matcher's view of cell (i, j): {@link Patch#FREE} when unknown. */
+  public byte state(int i, int j) {
+    Patch p = patchAt(i, j);
+    return p == null ? Patch.FREE : p.state(Patch.cellIndex(i, j));
+  }
+
+  /**
+   * The patch holding global cell (i, j), ready to be written: allocated if missing, copied
+   * (with a new id from {@code ids}) if frozen, the window grown if needed.
+   */
+  public Patch patchForWrite(int i, int j, PatchIds ids) {
+    int pi = i >> Patch.BITS;
+    int pj = j >> Patch.BITS;
+    if (pi < minPi || pj < minPj || pi >= minPi + widthP || pj >= minPj + heightP) {
+      growToInclude(pi, pj);
+    }
+    int k = (pj - minPj) * widthP + (pi - minPi);
+    Patch p = patches[k];
+    if (p == null) {
+      p = new Patch(ids.next());
+      patches[k] = p;
+    } else if (p.frozen()) {
+      p = p.copy(ids.next());
+      patches[k] = p;
+    }
+    return p;
+  }
+
+  private void growToInclude(int pi, int pj) {
+    int newMinPi = Math.min(minPi, pi - margin);
+    int newMinPj = Math.min(minPj, pj - margin);
+    int newMaxPi = Math.max(minPi + widthP - 1, pi + margin);
+    int newMaxPj = Math.max(minPj + heightP - 1, pj + margin);
+    int newW = newMaxPi - newMinPi + 1;
+    int newH = newMaxPj - newMinPj + 1;
+    Patch[] grown = new Patch[newW * newH];
+    for (int y = 0; y < heightP; y++) {
+      System.arraycopy(
+          patches, y * widthP, grown, (y + minPj - newMinPj) * newW + (minPi - newMinPi), widthP);
+    }
+    minPi = newMinPi;
+    minPj = newMinPj;
+    widthP = newW;
+    heightP = newH;
+    patches = grown;
+  }
+
+  /** A beam ended at world point (x, y), inside cell (i, j) = (cellOf(x), cellOf(y)). */
+  public void addHit(int i, int j, double x, double y, PatchIds ids) {
+    patchForWrite(i, j, ids)
+        .addHit(
+            Patch.cellIndex(i, j), (float) (x - cellCentre(i)), (float) (y - cellCentre(j)));
+  }
+
+  /**
+   * A copy for a resampled particle: both grids then share every patch, frozen, and each copies
+   * a patch on its first write to it (copy-on-write: this costs pointers, not cells).
+   */
+  public PatchedGrid share() {
+    for (Patch p : patches) {
+      if (p != null) {
+        p.freeze();
+      }
+    }
+    return new PatchedGrid(this);
+  }
+
+  /**
+   * The scan matcher's correspondence query: among the cells of the (2·kernel+1)² window around
+   * cell (gi, gj) that are occupied and whose neighbour at offset (oi, oj) — the free cell — is
+   * free or unknown, the smallest squared distance from (px, py) to the cell's mean hit point;
+   * +inf when there is none. Allocation-free; most windows lie inside one patch and take the
+   * fast path.
+   */
+  public double nearestHit(
+      double px, double py, int gi, int gj, int oi, int oj, int kernel) {
+    int reach = kernel + 2; // |oi|, |oj| ≤ 2 for a free point √2 cells back along the beam
+    int li = (gi & Patch.MASK) - reach;
+    int lj = (gj & Patch.MASK) - reach;
+    if (li >= 0 && lj >= 0 && li + 2 * reach <= Patch.MASK && lj + 2 * reach <= Patch.MASK
+        && Math.abs(oi) <= 2 && Math.abs(oj) <= 2) {
+      Patch p = patchAt(gi, gj);
+      if (p == null) {
+        return Double.POSITIVE_INFINITY;
+      }
+      byte[] state = p.state;
+      float[] mean = p.mean;
+      int freeOffset = oi + (oj << Patch.BITS);
+      double best = Double.POSITIVE_INFINITY;
+      for (int dj = -kernel; dj <= kernel; dj++) {
+        int row = Patch.cellIndex(gi, gj + dj);
+        double cy = py - cellCentre(gj + dj);
+        for (int di = -kernel; di <= kernel; di++) {
+          int c = row + di;
+          if (state[c] == Patch.OCCUPIED && state[c + freeOffset] == Patch.FREE) {
+            double mx = px - cellCentre(gi + di) - mean[2 * c];
+            double my = cy - mean[2 * c + 1];
+            double d2 = mx * mx + my * my;
+            if (d2 < best) {
+              best = d2;
+            }
+          }
+        }
+      }
+      return best;
+    }
+    double best = Double.POSITIVE_INFINITY;
+    for (int j = gj - kernel; j <= gj + kernel; j++) {
+      for (int i = gi - kernel; i <= gi + kernel; i++) {
+        Patch p = patchAt(i, j);
+        if (p == null) {
+          continue;
+        }
+        int c = Patch.cellIndex(i, j);
+        if (p.state[c] == Patch.OCCUPIED && state(i + oi, j + oj) == Patch.FREE) {
+          double mx = px - cellCentre(i) - p.mean[2 * c];
+          double my = py - cellCentre(j) - p.mean[2 * c + 1];
+          double d2 = mx * mx + my * my;
+          if (d2 < best) {
+            best = d2;
+          }
+        }
+      }
+    }
+    return best;
+  }
+
+  /** A patch and its lattice coordinates, for export. */
+  public record PlacedPatch(int pi, int pj, Patch patch) {}
+
+  /**
+   * Every allocated patch, frozen (exporting shares them), in a fixed order (by pj, then pi).
+   * Together with {@link #fromPatches} this moves a particle's map to another task.
+   */
+  public List<PlacedPatch> export() {
+    List<PlacedPatch> out = new ArrayList<>();
+    for (int y = 0; y < heightP; y++) {
+      for (int x = 0; x < widthP; x++) {
+        Patch p = patches[y * widthP + x];
+        if (p != null) {
+          p.freeze();
+          out.add(new PlacedPatch(x + minPi, y + minPj, p));
+        }
+      }
+    }
+    return out;
+  }
+
+  /** Rebuilds a grid from exported patches (frozen; shared with whoever else holds them). */
+  public static PatchedGrid fromPatches(
+      double delta, double xmin, double ymin, double xmax, double ymax, List<PlacedPatch> ps) {
+    PatchedGrid g = new PatchedGrid(delta, xmin, ymin, xmax, ymax);
+    for (PlacedPatch pp : ps) {
+      if (pp.pi() < g.minPi || pp.pj() < g.minPj || pp.pi() >= g.minPi + g.widthP
+          || pp.pj() >= g.minPj + g.heightP) {
+        g.growToInclude(pp.pi(), pp.pj());
+      }
+      pp.patch().freeze();
+      g.patches[(pp.pj() - g.minPj) * g.widthP + (pp.pi() - g.minPi)] = pp.patch();
+    }
+    return g;
+  }
+
+  /**
+   * Renders the map a person sees: the bounding box of allocated patches, a cell unknown when
+   * never visited, occupied when hits/visits exceeds {@code occThresh}, else free.
+   */
+  public OccupancyMap render(double occThresh) {
+    int loX = Integer.MAX_VALUE;
+    int loY = Integer.MAX_VALUE;
+    int hiX = Integer.MIN_VALUE;
+    int hiY = Integer.MIN_VALUE;
+    for (int y = 0; y < heightP; y++) {
+      for (int x = 0; x < widthP; x++) {
+        if (patches[y * widthP + x] != null) {
+          loX = Math.min(loX, x);
+          hiX = Math.max(hiX, x);
+          loY = Math.min(loY, y);
+          hiY = Math.max(hiY, y);
+        }
+      }
+    }
+    if (loX > hiX) {
+      return new OccupancyMap(0, 0, delta, 0, 0, new byte[0]);
+    }
+    int w = (hiX - loX + 1) * Patch.SIZE;
+    int h = (hiY - loY + 1) * Patch.SIZE;
+    byte[] cells = new byte[w * h];
+    java.util.Arrays.fill(cells, OccupancyMap.UNKNOWN);
+    for (int py = loY; py <= hiY; py++) {
+      for (int px = loX; px <= hiX; px++) {
+        Patch p = patches[py * widthP + px];
+        if (p == null) {
+          continue;
+        }
+        for (int c = 0; c < Patch.CELLS; c++) {
+          int v = p.visits(c);
+          if (v > 0) {
+            int ci = (px - loX) * Patch.SIZE + (c & Patch.MASK);
+            int cj = (py - loY) * Patch.SIZE + (c >> Patch.BITS);
+            cells[cj * w + ci] =
+                (double) p.hits(c) / v > occThresh ? OccupancyMap.OCCUPIED : OccupancyMap.FREE;
+          }
+        }
+      }
+    }
+    double originX = ((loX + minPi) << Patch.BITS) * delta;
+    double originY = ((loY + minPj) << Patch.BITS) * delta;
+    return new OccupancyMap(w, h, delta, originX, originY, cells);
+  }
+}

@@ -1,0 +1,177 @@
+package org.stormslam.core.matching;
+
+import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.geometry.Pose2D;
+import org.stormslam.core.map.PatchedGrid;
+import org.stormslam.core.sensor.BeamSet;
+
+/**
+ * GMapping's scan matcher: a score of how well a reading fits a particle's map at a pose, the
+ * hill climber that maximises it (with the paper's cut-off on score evaluations, its
+ * Algorithm 2), and the log-likelihood that becomes the particle's weight.
+ *
+ * <p>Correspondence of one beam: in the (2·kernelSize+1)² window around the cell of its endpoint,
+ * the cells that are occupied and whose neighbour one step back towards the sensor (the "free
+ * cell") is free or unknown; the distance to the nearest such cell's mean hit point. The
+ * reference computes the free cell as {@code world2map(pfree − phit)}, an offset used as if it
+ * were an absolute point, so its free-cell test almost always passes; we apply the offset
+ * between the free point's cell and the endpoint's cell, as intended.
+ *
+ * <p>{@link #score} allocates nothing. An instance holds an evaluation counter and is used by
+ * one thread.
+ */
+public final class ScanMatcher {
+
+  /** GMapping's likelihood of a beam that finds no correspondence. */
+  public static final double NULL_LIKELIHOOD = -0.5;
+
+  private static final double NO_MATCH = Double.POSITIVE_INFINITY;
+
+  private final int kernel;
+  private final double invSigma;
+  private final double invLsigma;
+  private final double lstep;
+  private final double astep;
+  private final int iterations;
+  private final int cutoff;
+  private final double minimumScore;
+
+  private long evaluations;
+
+  public ScanMatcher(SlamConfig config) {
+    this.kernel = config.kernelSize();
+    this.invSigma = 1.0 / config.sigma();
+    this.invLsigma = 1.0 / config.lsigma();
+    this.lstep = config.lstep();
+    this.astep = config.astep();
+    this.iterations = config.iterations();
+    this.cutoff = config.maxScoreEvaluations();
+    this.minimumScore = config.minimumScore();
+  }
+
+  /** score() calls made by this matcher so far. */
+  public long evaluations() {
+    return evaluations;
+  }
+
+  /** Σ exp(−μ²/sigma) over the matched beams that find a correspondence. */
+  public double score(PatchedGrid grid, BeamSet beams, double x, double y, double theta) {
+    evaluations++;
+    double c = Math.cos(theta);
+    double s = Math.sin(theta);
+    double sum = 0;
+    for (int b = 0, n = beams.matchedBeams(); b < n; b++) {
+      double mu2 = correspondence(grid, beams, b, x, y, c, s);
+      if (mu2 != NO_MATCH) {
+        sum += Math.exp(-mu2 * invSigma);
+      }
+    }
+    return sum;
+  }
+
+  /**
+   * The particle's log-likelihood of the reading at the pose: Σ −μ²/lsigma over beams with a
+   * correspondence, plus NULL_LIKELIHOOD/lsigma for each beam without one.
+   */
+  public double likelihood(PatchedGrid grid, BeamSet beams, Pose2D pose) {
+    double c = Math.cos(pose.theta());
+    double s = Math.sin(pose.theta());
+    double noHit = NULL_LIKELIHOOD * invLsigma;
+    double l = 0;
+    for (int b = 0, n = beams.matchedBeams(); b < n; b++) {
+      double mu2 = correspondence(grid, beams, b, pose.x(), pose.y(), c, s);
+      l += mu2 != NO_MATCH ? -mu2 * invLsigma : noHit;
+    }
+    return l;
+  }
+
+  /** Squared distance from beam b's endpoint to its best correspondence, or NO_MATCH. */
+  private double correspondence(
+      PatchedGrid grid, BeamSet beams, int b, double x, double y, double c, double s) {
+    double hx = beams.hitX(b);
+    double hy = beams.hitY(b);
+    double px = x + c * hx - s * hy;
+    double py = y + s * hx + c * hy;
+    double fx = beams.freeX(b);
+    double fy = beams.freeY(b);
+    int gi = grid.cellOf(px);
+    int gj = grid.cellOf(py);
+    int oi = grid.cellOf(x + c * fx - s * fy) - gi;
+    int oj = grid.cellOf(y + s * fx + c * fy) - gj;
+    return grid.nearestHit(px, py, gi, gj, oi, oj, kernel);
+  }
+
+  /** The result of matching one particle: its new pose and the score there. */
+  public record Match(Pose2D pose, double score, int evaluations) {}
+
+  /**
+   * Hill climbing from {@code guess}: try ±lstep in x and y (world frame) and ±astep in theta,
+   * move to the best improving neighbour; when none improves, halve both steps, up to
+   * {@code iterations} times. With a cut-off, stop after that many score evaluations (the
+   * paper's Algorithm 2). Then apply minimumScore: below it, the guess is kept.
+   */
+  public Match match(PatchedGrid grid, BeamSet beams, Pose2D guess) {
+    long start = evaluations;
+    double cx = guess.x();
+    double cy = guess.y();
+    double ct = guess.theta();
+    double current = score(grid, beams, cx, cy, ct);
+    double best = -1;
+    double l = lstep;
+    double a = astep;
+    int refinements = 0;
+    int arrivedBy = -1; // the move that led to the current pose at this step size
+    do {
+      if (best >= current) {
+        refinements++;
+        l *= 0.5;
+        a *= 0.5;
+        arrivedBy = -1;
+      }
+      best = current;
+      double bx = cx;
+      double by = cy;
+      double bt = ct;
+      int chosen = -1;
+      for (int move = 0; move < 6 && !cutOff(start); move++) {
+        if (move == (arrivedBy ^ 1)) {
+          // Undoing the last move returns to the pose we left for a strictly better score:
+          // it cannot win, so the reference's re-evaluation of it is skipped.
+          continue;
+        }
+        double x = cx;
+        double y = cy;
+        double t = ct;
+        switch (move) {
+          case 0 -> x += l;
+          case 1 -> x -= l;
+          case 2 -> y -= l;
+          case 3 -> y += l;
+          case 4 -> t += a;
+          default -> t -= a;
+        }
+        double sc = score(grid, beams, x, y, t);
+        if (sc > current) {
+          current = sc;
+          bx = x;
+          by = y;
+          bt = t;
+          chosen = move;
+        }
+      }
+      cx = bx;
+      cy = by;
+      ct = bt;
+      arrivedBy = chosen;
+    } while ((current > best || refinements < iterations) && !cutOff(start));
+    int used = (int) (evaluations - start);
+    if (!(current > minimumScore)) {
+      return new Match(guess, current, used);
+    }
+    return new Match(new Pose2D(cx, cy, Pose2D.normalizeAngle(ct)), current, used);
+  }
+
+  private boolean cutOff(long start) {
+    return cutoff > 0 && evaluations - start >= cutoff;
+  }
+}
