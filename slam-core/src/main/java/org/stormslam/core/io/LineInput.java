@@ -41,7 +41,8 @@ public final class LineInput implements Closeable {
     try {
       line = in.readLine();
     } catch (CharacterCodingException e) {
-      throw error("not UTF-8 text");
+      lineNumber++;
+      throw error("not UTF-8 text (at or after this line)");
     }
     if (line != null) {
       lineNumber++;
