@@ -1,0 +1,10 @@
+# The paper's Simbad simulator run: 30 x 30 m map at 5 cm, 100 particles, cut-off of 140
+# score evaluations. Parameters not listed keep their ROS default (see ros-defaults.yaml).
+
+particles: 100               # the paper's largest run (it also reports 20 and 60)
+maxScoreEvaluations: 140     # the paper's cut-off on score() calls per particle and reading
+delta: 0.05                  # map resolution (m per cell)
+xmin: -15                    # 30 x 30 m map centred on the start
+ymin: -15
+xmax: 15
+ymax: 15

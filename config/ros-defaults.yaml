@@ -1,0 +1,33 @@
+# stormslam: every filter parameter at its ROS slam_gmapping default.
+# Copy this file and edit it; a key that is unknown or has no effect is an error.
+# seed and maxScoreEvaluations are stormslam's own (not in slam_gmapping).
+
+particles:           30     # number of particles
+seed:                42     # seed of the counter-based random streams
+delta:               0.05   # map resolution (m per cell)
+xmin:                -100   # initial map extent, lower x (m)
+ymin:                -100   # initial map extent, lower y (m)
+xmax:                100    # initial map extent, upper x (m)
+ymax:                100    # initial map extent, upper y (m)
+maxRange:            null   # beams longer than this are not used at all (m); null = laser rangeMax - 0.01
+maxUrange:           null   # usable range: beams are matched and traced up to this (m); null = as maxRange
+sigma:               0.05   # scan-matcher endpoint sigma (used as a variance divisor)
+kernelSize:          1      # half-width of the correspondence search window (cells)
+lstep:               0.05   # initial translational step of the hill climber (m)
+astep:               0.05   # initial angular step of the hill climber (rad)
+iterations:          5      # refinements of the hill climber (step halvings)
+maxScoreEvaluations: 0      # the paper's cut-off on score() calls per particle and reading; 0 = off
+lsigma:              0.075  # likelihood sigma (used as a variance divisor)
+ogain:               3.0    # gain to smooth the likelihood when normalising weights
+lskip:               0      # use every (lskip+1)-th beam for matching and weighting
+minimumScore:        0      # below this score the particle keeps its odometry guess
+srr:                 0.1    # odometry error in translation as a function of translation
+srt:                 0.2    # odometry error in rotation as a function of translation
+str:                 0.1    # odometry error in translation as a function of rotation
+stt:                 0.2    # odometry error in rotation as a function of rotation
+linearUpdate:        1.0    # process a reading after this much travel (m)
+angularUpdate:       0.5    # process a reading after this much rotation (rad)
+temporalUpdate:      -1     # process a reading after this many seconds; negative = off
+resampleThreshold:   0.5    # resample when Neff < resampleThreshold * particles
+occ_thresh:          0.25   # published map: occupied when hits/visits exceeds this
+map_update_interval: 5.0    # seconds of log time between published maps
