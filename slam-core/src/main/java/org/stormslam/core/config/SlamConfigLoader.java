@@ -64,7 +64,9 @@ public final class SlamConfigLoader {
 
   /**
    * {@code base} with {@code values} applied, then {@link SlamConfig#validated() validated}.
-   * Values are numbers ({@code null} for maxRange/maxUrange means "from the laser").
+   * Values are numbers ({@code null} for maxRange/maxUrange means "from the laser"); text is a
+   * type error even when it looks like a number, so callers with text (command-line flags)
+   * parse it first.
    *
    * @param sourceName where the values come from (file name, "command line"), for messages
    */
@@ -87,6 +89,9 @@ public final class SlamConfigLoader {
   }
 
   private static Parameter parameter(String key, String source) {
+    if (key == null) {
+      throw new ConfigException(source + ": null: keys must be parameter names");
+    }
     Parameter p = Parameter.byName(key);
     if (p != null) {
       return p;

@@ -88,6 +88,13 @@ class SlamConfigLoaderTest {
   }
 
   @Test
+  void applyReportsTheSourceItWasGiven() {
+    String msg = assertThrows(ConfigException.class, () -> SlamConfigLoader.apply(
+        SlamConfig.defaults(), Map.of("particles", "30"), "command line")).getMessage();
+    assertEquals("command line: particles: expected a number, got '30' (text)", msg);
+  }
+
+  @Test
   void unknownKeyNamesFileAndKeyAndSuggestsTheClosestName() {
     assertEquals(dir.resolve("my.yaml") + ": partcles: unknown parameter; did you mean "
         + "'particles'?", errorOf("partcles: 30\n"));
@@ -141,8 +148,9 @@ class SlamConfigLoaderTest {
 
   @Test
   void missingFileIsAConfigException() {
-    assertTrue(assertThrows(ConfigException.class,
-        () -> SlamConfigLoader.load(dir.resolve("none.yaml"))).getMessage().contains("cannot read"));
+    Path missing = dir.resolve("none.yaml");
+    assertTrue(assertThrows(ConfigException.class, () -> SlamConfigLoader.load(missing))
+        .getMessage().startsWith(missing + ": cannot read"));
   }
 
   @Test

@@ -178,10 +178,18 @@ class CarmenLogReaderTest {
 
   @Test
   void badValuesInAWellFormedLineAreErrorsOnThatLine() {
-    assertTrue(errorOf("FLASER 1 1 0 0 0 0 0 0 nan nohost 1\n").contains(":1: stamp is not finite"));
+    assertTrue(errorOf("FLASER 1 1 0 0 0 0 0 0 nan nohost 1\n")
+        .contains(":1: stamp is not finite"));
     assertTrue(errorOf("FLASER 1 inf 0 0 0 0 0 0 1 nohost 1\n")
         .contains(":1: cannot tell the laser's range limit"));
     assertTrue(errorOf("PARAM robot_front_laser_max -5 nohost 0\n").contains("must be positive"));
+  }
+
+  @Test
+  void intelLogsLargestRangeBecomesItsLimit() throws IOException {
+    List<LaserReading> rs = CarmenLogReader.read(TestData.sharedOrSkip("freiburg/intel.clf"));
+    assertEquals(13631, rs.size());
+    assertEquals(81.83f, (float) rs.get(0).laser().rangeMax());
   }
 
   @Test

@@ -20,7 +20,8 @@ class TrajectoryTumTest {
 
   @Test
   void lineHasEightSingleSpacedColumnsWithYawAsQuaternion() {
-    String line = TrajectoryWriter.tumLine(new StampedPose(70.2899, new Pose2D(1, -2, Math.PI / 2)));
+    String line =
+        TrajectoryWriter.tumLine(new StampedPose(70.2899, new Pose2D(1, -2, Math.PI / 2)));
     assertEquals("70.289900 1.0000000000 -2.0000000000 0 0 0 0.7071067812 0.7071067812", line);
   }
 
