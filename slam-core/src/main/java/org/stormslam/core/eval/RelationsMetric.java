@@ -34,6 +34,10 @@ public final class RelationsMetric {
 
   public static RelationsResult evaluate(
       List<StampedPose> trajectory, List<Relation> relations, double toleranceSeconds) {
+    if (!(toleranceSeconds >= 0)) {
+      throw new IllegalArgumentException(
+          "stamp tolerance must be a non-negative number of seconds: " + toleranceSeconds);
+    }
     StampIndex poses = new StampIndex(trajectory, toleranceSeconds);
     SampleStats trans = new SampleStats();
     SampleStats rot = new SampleStats();

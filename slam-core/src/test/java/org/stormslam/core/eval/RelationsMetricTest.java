@@ -111,6 +111,14 @@ class RelationsMetricTest {
   }
 
   @Test
+  void exactStampsMatchWithZeroToleranceAndNegativeToleranceIsRefused() {
+    List<Relation> one = List.of(new Relation(0, 1, new Pose2D(1, 0, 0.1)));
+    assertEquals(1, RelationsMetric.evaluate(curve(2), one, 0).used());
+    assertThrows(IllegalArgumentException.class,
+        () -> RelationsMetric.evaluate(curve(2), one, -1));
+  }
+
+  @Test
   void noUsableRelationGivesNaN() {
     RelationsResult r = RelationsMetric.evaluate(curve(2),
         List.of(new Relation(7, 8, Pose2D.ZERO)), 1e-3);
