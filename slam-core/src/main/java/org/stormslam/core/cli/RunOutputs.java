@@ -1,0 +1,71 @@
+package org.stormslam.core.cli;
+
+import java.io.IOException;
+import java.io.UncheckedIOException;
+import java.nio.file.Files;
+import java.nio.file.Path;
+import java.util.List;
+import java.util.Locale;
+import java.util.StringJoiner;
+import org.stormslam.core.config.Parameter;
+import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.filter.StepReport;
+import org.stormslam.core.geometry.StampedPose;
+import org.stormslam.core.io.CarmenLogWriter;
+import org.stormslam.core.io.MapWriter;
+import org.stormslam.core.io.TimingsWriter;
+import org.stormslam.core.io.TrajectoryWriter;
+import org.stormslam.core.map.OccupancyMap;
+import org.stormslam.core.sensor.LaserReading;
+
+/**
+ * The files a mapping run leaves in its output folder: {@code timings.csv} (streamed, a row per
+ * processed reading), then {@code map.pgm}/{@code map.yaml}/{@code map.png},
+ * {@code trajectory.tum} (a pose for every reading), {@code trajectory.clf} (the corrected
+ * CARMEN log, when the input's laser can be written as FLASER) and {@code config.yaml} (the
+ * parameters the run used).
+ */
+final class RunOutputs {
+
+  private final Path dir;
+  private final List<LaserReading> readings;
+  private final TimingsWriter timings;
+
+  RunOutputs(Path dir, List<LaserReading> readings) throws IOException {
+    this.dir = dir;
+    this.readings = readings;
+    this.timings = TimingsWriter.open(dir.resolve("timings.csv"));
+  }
+
+  void timing(StepReport report) {
+    try {
+      timings.append(report);
+    } catch (IOException e) {
+      throw new UncheckedIOException(e);
+    }
+  }
+
+  void finish(List<StampedPose> trajectory, OccupancyMap map, SlamConfig config)
+      throws IOException {
+    timings.close();
+    MapWriter.write(map, dir, "map");
+    TrajectoryWriter.writeTum(trajectory, dir.resolve("trajectory.tum"));
+    try {
+      CarmenLogWriter.writeCorrected(readings, trajectory, dir.resolve("trajectory.clf"));
+    } catch (IllegalArgumentException e) {
+      // e.g. Simbad's 640 beams: FLASER cannot express the beam angles; the TUM file remains.
+      Files.deleteIfExists(dir.resolve("trajectory.clf"));
+    }
+    StringJoiner yaml = new StringJoiner("\n", "", "\n");
+    yaml.add("# parameters of this run");
+    config.asMap().forEach((p, v) -> yaml.add(p.name() + ": " + format(p, v)));
+    Files.writeString(dir.resolve("config.yaml"), yaml.toString());
+  }
+
+  private static String format(Parameter p, double v) {
+    if (Double.isNaN(v)) {
+      return "null";
+    }
+    return p.integral() ? Long.toString((long) v) : String.format(Locale.ROOT, "%s", v);
+  }
+}
