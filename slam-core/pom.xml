@@ -50,6 +50,21 @@
   <build>
     <plugins>
       <plugin>
+        <!-- JMH benchmarks live in their own source set, compiled with the tests -->
+        <groupId>org.codehaus.mojo</groupId>
+        <artifactId>build-helper-maven-plugin</artifactId>
+        <executions>
+          <execution>
+            <id>jmh-sources</id>
+            <phase>generate-test-sources</phase>
+            <goals><goal>add-test-source</goal></goals>
+            <configuration>
+              <sources><source>src/jmh/java</source></sources>
+            </configuration>
+          </execution>
+        </executions>
+      </plugin>
+      <plugin>
         <groupId>org.apache.maven.plugins</groupId>
         <artifactId>maven-dependency-plugin</artifactId>
         <executions>
@@ -60,6 +75,15 @@
             <configuration>
               <outputFile>${project.build.directory}/classpath.txt</outputFile>
               <includeScope>runtime</includeScope>
+            </configuration>
+          </execution>
+          <execution>
+            <id>bench-classpath</id>
+            <phase>package</phase>
+            <goals><goal>build-classpath</goal></goals>
+            <configuration>
+              <outputFile>${project.build.directory}/bench-classpath.txt</outputFile>
+              <includeScope>test</includeScope>
             </configuration>
           </execution>
         </executions>

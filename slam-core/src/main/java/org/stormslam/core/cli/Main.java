@@ -9,7 +9,7 @@ import picocli.CommandLine.Command;
     mixinStandardHelpOptions = true,
     version = "stormslam 0.1.0",
     description = "GMapping-style particle-filter SLAM (serial core).",
-    subcommands = {MapCommand.class, EvalCommand.class})
+    subcommands = {MapCommand.class, EvalCommand.class, ParamsCommand.class})
 public final class Main {
 
   public static void main(String[] args) {

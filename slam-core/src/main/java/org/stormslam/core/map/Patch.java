@@ -4,7 +4,7 @@ package org.stormslam.core.map;
  * A 32×32 block of occupancy accumulators in flat primitive arrays, the unit of sharing and of
  * transfer between tasks. Per cell: {@code visits} (beams that reached it), {@code hits} (beams
  * that ended in it), the mean hit point as a float offset from the cell's centre (small
- * magnitudes, so float keeps micrometre precision), and a derived {@link #state} byte that the
+ * magnitudes, so float keeps micrometre precision), and the derived {@link #state} that the
  * scan matcher reads.
  *
  * <p>Sharing: a patch is mutable only until {@link #freeze() frozen}; a grid that wants to write
@@ -36,19 +36,31 @@ public final class Patch {
   final int[] hits;
   /** Mean hit offsets, interleaved (x, y) per cell: the matcher reads both together. */
   final float[] mean;
-  final byte[] state;
+  /**
+   * The matcher's state as two bit sets, bit c for cell c (row y = bits 32y … 32y+31):
+   * {@code occupied} for OCCUPIED, {@code solid} for OCCUPIED or AT_THRESHOLD (so "free" is a
+   * clear solid bit). 256 bytes per patch: a scan's worth of them stays in the L1 cache while
+   * the hill climber scores the same neighbourhood a hundred times.
+   */
+  final long[] occupied;
+  final long[] solid;
   private boolean frozen;
 
+  private static final int WORDS = CELLS / 64;
+
   Patch(long id) {
-    this(id, new int[CELLS], new int[CELLS], new float[2 * CELLS], new byte[CELLS]);
+    this(id, new int[CELLS], new int[CELLS], new float[2 * CELLS], new long[WORDS],
+        new long[WORDS]);
   }
 
-  private Patch(long id, int[] visits, int[] hits, float[] mean, byte[] state) {
+  private Patch(
+      long id, int[] visits, int[] hits, float[] mean, long[] occupied, long[] solid) {
     this.id = id;
     this.visits = visits;
     this.hits = hits;
     this.mean = mean;
-    this.state = state;
+    this.occupied = occupied;
+    this.solid = solid;
   }
 
   /**
@@ -66,13 +78,14 @@ public final class Patch {
       }
     }
     float[] mean = new float[2 * CELLS];
-    byte[] state = new byte[CELLS];
     for (int c = 0; c < CELLS; c++) {
       mean[2 * c] = meanX[c];
       mean[2 * c + 1] = meanY[c];
-      state[c] = stateOf(hits[c], visits[c]);
     }
-    Patch p = new Patch(id, visits, hits, mean, state);
+    Patch p = new Patch(id, visits, hits, mean, new long[WORDS], new long[WORDS]);
+    for (int c = 0; c < CELLS; c++) {
+      p.setState(c, stateOf(hits[c], visits[c]));
+    }
     p.frozen = true;
     return p;
   }
@@ -90,7 +103,8 @@ public final class Patch {
   }
 
   Patch copy(long newId) {
-    return new Patch(newId, visits.clone(), hits.clone(), mean.clone(), state.clone());
+    return new Patch(
+        newId, visits.clone(), hits.clone(), mean.clone(), occupied.clone(), solid.clone());
   }
 
   /** Cell index within the patch of global cell (i, j). */
@@ -100,8 +114,8 @@ public final class Patch {
 
   void addVisit(int c) {
     int v = ++visits[c];
-    if (state[c] != FREE) { // a visit without a hit never raises the occupancy
-      state[c] = stateOf(hits[c], v);
+    if (isSolid(c)) { // a visit without a hit never raises the occupancy
+      setState(c, stateOf(hits[c], v));
     }
   }
 
@@ -111,7 +125,7 @@ public final class Patch {
     int n = ++hits[c];
     mean[2 * c] += (dx - mean[2 * c]) / n;
     mean[2 * c + 1] += (dy - mean[2 * c + 1]) / n;
-    state[c] = stateOf(n, v);
+    setState(c, stateOf(n, v));
   }
 
   public long id() {
@@ -127,7 +141,27 @@ public final class Patch {
   }
 
   public byte state(int c) {
-    return state[c];
+    return isOccupied(c) ? OCCUPIED : isSolid(c) ? AT_THRESHOLD : FREE;
+  }
+
+  boolean isOccupied(int c) {
+    return (occupied[c >> 6] & (1L << c)) != 0;
+  }
+
+  boolean isSolid(int c) {
+    return (solid[c >> 6] & (1L << c)) != 0;
+  }
+
+  /** The occupied bits of row y (cells y·32 … y·32+31) in the low 32 bits. */
+  long occupiedRow(int y) {
+    return occupied[y >> 1] >>> ((y & 1) << 5);
+  }
+
+  private void setState(int c, byte s) {
+    long bit = 1L << c;
+    int w = c >> 6;
+    occupied[w] = s == OCCUPIED ? occupied[w] | bit : occupied[w] & ~bit;
+    solid[w] = s != FREE ? solid[w] | bit : solid[w] & ~bit;
   }
 
   public int visits(int c) {

@@ -150,41 +150,53 @@ public final class PatchedGrid {
    * The scan matcher's correspondence query: among the cells of the (2·kernel+1)² window around
    * cell (gi, gj) that are occupied and whose neighbour at offset (oi, oj) — the free cell — is
    * free or unknown, the smallest squared distance from (px, py) to the cell's mean hit point;
-   * +inf when there is none. Allocation-free; most windows lie inside one patch and take the
-   * fast path.
+   * +inf when there is none. Allocation-free. Most windows lie inside one patch, which is then
+   * looked up once (the free cell too, unless it falls across the patch's edge).
    */
   public double nearestHit(
       double px, double py, int gi, int gj, int oi, int oj, int kernel) {
-    int reach = kernel + 2; // |oi|, |oj| ≤ 2 for a free point √2 cells back along the beam
-    int li = (gi & Patch.MASK) - reach;
-    int lj = (gj & Patch.MASK) - reach;
-    if (li >= 0 && lj >= 0 && li + 2 * reach <= Patch.MASK && lj + 2 * reach <= Patch.MASK
-        && Math.abs(oi) <= 2 && Math.abs(oj) <= 2) {
-      Patch p = patchAt(gi, gj);
-      if (p == null) {
-        return Double.POSITIVE_INFINITY;
-      }
-      byte[] state = p.state;
-      float[] mean = p.mean;
-      int freeOffset = oi + (oj << Patch.BITS);
-      double best = Double.POSITIVE_INFINITY;
-      for (int dj = -kernel; dj <= kernel; dj++) {
-        int row = Patch.cellIndex(gi, gj + dj);
-        double cy = py - cellCentre(gj + dj);
-        for (int di = -kernel; di <= kernel; di++) {
-          int c = row + di;
-          if (state[c] == Patch.OCCUPIED && state[c + freeOffset] == Patch.FREE) {
-            double mx = px - cellCentre(gi + di) - mean[2 * c];
-            double my = cy - mean[2 * c + 1];
-            double d2 = mx * mx + my * my;
-            if (d2 < best) {
-              best = d2;
-            }
+    int li = gi & Patch.MASK;
+    int lj = gj & Patch.MASK;
+    if (li < kernel || lj < kernel || li + kernel > Patch.MASK || lj + kernel > Patch.MASK) {
+      return nearestHitAcrossPatches(px, py, gi, gj, oi, oj, kernel);
+    }
+    Patch p = patchAt(gi, gj);
+    if (p == null) {
+      return Double.POSITIVE_INFINITY;
+    }
+    float[] mean = p.mean;
+    int window = (1 << (2 * kernel + 1)) - 1;
+    double best = Double.POSITIVE_INFINITY;
+    for (int dj = -kernel; dj <= kernel; dj++) {
+      int y = lj + dj;
+      int bits = (int) (p.occupiedRow(y) >>> (li - kernel)) & window;
+      double cy = py - cellCentre(gj + dj);
+      while (bits != 0) {
+        int x = li - kernel + Integer.numberOfTrailingZeros(bits);
+        bits &= bits - 1;
+        int fi = x + oi;
+        int fj = y + oj;
+        boolean free =
+            (fi | fj) >= 0 && fi <= Patch.MASK && fj <= Patch.MASK
+                ? !p.isSolid(fi | (fj << Patch.BITS))
+                : state(gi + (x - li) + oi, gj + dj + oj) == Patch.FREE;
+        if (free) {
+          int c = x | (y << Patch.BITS);
+          double mx = px - cellCentre(gi + (x - li)) - mean[2 * c];
+          double my = cy - mean[2 * c + 1];
+          double d2 = mx * mx + my * my;
+          if (d2 < best) {
+            best = d2;
           }
         }
       }
-      return best;
     }
+    return best;
+  }
+
+  /** {@link #nearestHit} for a window that spans patches: a lookup per cell. */
+  private double nearestHitAcrossPatches(
+      double px, double py, int gi, int gj, int oi, int oj, int kernel) {
     double best = Double.POSITIVE_INFINITY;
     for (int j = gj - kernel; j <= gj + kernel; j++) {
       for (int i = gi - kernel; i <= gi + kernel; i++) {
@@ -193,7 +205,7 @@ public final class PatchedGrid {
           continue;
         }
         int c = Patch.cellIndex(i, j);
-        if (p.state[c] == Patch.OCCUPIED && state(i + oi, j + oj) == Patch.FREE) {
+        if (p.isOccupied(c) && state(i + oi, j + oj) == Patch.FREE) {
           double mx = px - cellCentre(i) - p.mean[2 * c];
           double my = py - cellCentre(j) - p.mean[2 * c + 1];
           double d2 = mx * mx + my * my;
