@@ -1,0 +1,342 @@
+"""The stormslam wire format, version 1 (docs/wire-format.md): encode and decode frames.
+
+Every frame is a 12-byte header (magic "SSLM", u16 version, u16 type, u32 body length) and a
+body, all little-endian. Constructing a message validates it, so nothing invalid is encoded and
+every decoded message is valid. Any problem raises WireFormatError with a kind and a reason.
+"""
+
+import enum
+import math
+import struct
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .geometry import Pose
+from .reading import LaserReading
+
+MAGIC = b"SSLM"
+VERSION = 1
+TYPE_SCAN = 1
+TYPE_POSE_REPLY = 2
+TYPE_MAP_REPLY = 3
+HEADER = struct.Struct("<4sHHI")
+HEADER_SIZE = HEADER.size  # 12
+
+MAX_BEAMS = 8192  # = slam-core LaserParams.MAX_BEAMS
+MAX_CELLS = 64 * 1024 * 1024
+MAX_SESSION_BYTES = 64
+MAX_TIMINGS = 64
+MAX_TIMING_NAME_BYTES = 64
+MAX_FRAME_BYTES = 80 * 1024 * 1024
+MAX_COUNTER = 2**63 - 1  # step and sequence: u64 on the wire, below 2^63 (a Java long)
+
+_SCAN_FIXED = struct.Struct("<Qd3d3d4dI")  # sequence, stamp, odometry, mounting, limits, n
+_POSE_FIXED = struct.Struct("<QQ3d9dH")  # step, sequence, pose, covariance, timing count
+_MAP_FIXED = struct.Struct("<QIIddd")  # step, width, height, resolution, origin x, y
+
+
+class ErrorKind(enum.Enum):
+    TRUNCATED = "truncated"
+    OVERSIZED = "oversized"
+    BAD_MAGIC = "bad_magic"
+    UNKNOWN_VERSION = "unknown_version"
+    UNKNOWN_TYPE = "unknown_type"
+    INCONSISTENT_BEAM_COUNT = "inconsistent_beam_count"
+    INCONSISTENT_CELL_COUNT = "inconsistent_cell_count"
+    BAD_UTF8 = "bad_utf8"
+    TRAILING_BYTES = "trailing_bytes"
+    INVALID_VALUE = "invalid_value"
+
+
+class WireFormatError(Exception):
+    """A frame that is not valid stormslam wire format; `kind` says why, the message explains."""
+
+    def __init__(self, kind: ErrorKind, reason: str):
+        super().__init__(f"{kind.value}: {reason}")
+        self.kind = kind
+        self.reason = reason
+
+
+def _invalid(cond: bool, reason: str) -> None:
+    if not cond:
+        raise WireFormatError(ErrorKind.INVALID_VALUE, reason)
+
+
+def _check_finite(name: str, *values: float) -> None:
+    _invalid(all(math.isfinite(v) for v in values), f"{name} is not finite: {values}")
+
+
+def _check_counter(name: str, value: int) -> None:
+    _invalid(0 <= value <= MAX_COUNTER, f"{name} {value} outside [0, 2^63-1]")
+
+
+def _check_name(what: str, text: str, limit: int) -> bytes:
+    raw = text.encode("utf-8")
+    if len(raw) > limit:
+        raise WireFormatError(ErrorKind.OVERSIZED, f"{what} has {len(raw)} bytes, limit {limit}")
+    _invalid(len(raw) > 0, f"{what} is empty")
+    return raw
+
+
+@dataclass(frozen=True, eq=False)
+class ScanFrame:
+    session: str
+    sequence: int
+    reading: LaserReading
+
+    def __post_init__(self):
+        _check_name("session", self.session, MAX_SESSION_BYTES)
+        _check_counter("sequence", self.sequence)
+        r = self.reading
+        n = len(r.ranges)
+        if n > MAX_BEAMS:
+            raise WireFormatError(ErrorKind.OVERSIZED, f"{n} beams, limit {MAX_BEAMS}")
+        _invalid(n >= 1, "scan has no beams")
+        _invalid(r.ranges.dtype == np.float32, "ranges must be float32")
+        _check_finite("stamp", r.stamp)
+        _check_finite("odometry", *r.odometry)
+        _check_finite("mounting", *r.mounting)
+        _check_finite("beam angles", r.angle_min, r.angle_increment)
+        _invalid(r.angle_increment != 0, "angle_increment is 0")
+        _invalid(r.range_min >= 0 and r.range_max > r.range_min and math.isfinite(r.range_max),
+                 f"bad range limits: range_min={r.range_min} range_max={r.range_max}")
+
+
+@dataclass(frozen=True, eq=False)
+class PoseReply:
+    session: str
+    step: int
+    sequence: int  # of the reading this pose answers
+    pose: Pose
+    covariance: tuple[float, ...]  # 3×3 row-major over (x, y, theta)
+    timings: tuple[tuple[str, float], ...]  # (name, milliseconds), in order
+
+    def __post_init__(self):
+        _check_name("session", self.session, MAX_SESSION_BYTES)
+        _check_counter("step", self.step)
+        _check_counter("sequence", self.sequence)
+        _check_finite("pose", *self.pose)
+        _invalid(len(self.covariance) == 9, "covariance needs 9 values")
+        _check_finite("covariance", *self.covariance)
+        if len(self.timings) > MAX_TIMINGS:
+            raise WireFormatError(ErrorKind.OVERSIZED,
+                                  f"{len(self.timings)} timings, limit {MAX_TIMINGS}")
+        for name, ms in self.timings:
+            _check_name("timing name", name, MAX_TIMING_NAME_BYTES)
+            _check_finite(f"timing {name}", ms)
+
+
+@dataclass(frozen=True, eq=False)
+class MapReply:
+    session: str
+    step: int
+    width: int
+    height: int
+    resolution: float
+    origin_x: float  # world position of the lower-left corner of cell (0, 0)
+    origin_y: float
+    cells: np.ndarray  # int8, cell (i, j) at [j·width + i], row 0 at the bottom
+
+    def __post_init__(self):
+        _check_name("session", self.session, MAX_SESSION_BYTES)
+        _check_counter("step", self.step)
+        _check_map_size(self.width, self.height)
+        _invalid(self.cells.dtype == np.int8 and self.cells.shape == (self.width * self.height,),
+                 "cells must be width·height int8 values")
+        _invalid(math.isfinite(self.resolution) and self.resolution > 0,
+                 f"resolution must be positive: {self.resolution}")
+        _check_finite("origin", self.origin_x, self.origin_y)
+        _invalid(bool(np.all(self.cells >= -1) and np.all(self.cells <= 100)),
+                 "cells must be -1 (unknown) or 0..100")
+
+
+def _check_map_size(width: int, height: int) -> None:
+    if width > MAX_CELLS or height > MAX_CELLS or width * height > MAX_CELLS:
+        raise WireFormatError(ErrorKind.OVERSIZED, f"map {width}x{height} exceeds {MAX_CELLS} cells")
+
+
+Message = ScanFrame | PoseReply | MapReply
+
+
+# ---------------------------------------------------------------- encoding
+
+def _name_bytes(text: str) -> bytes:
+    raw = text.encode("utf-8")
+    return bytes([len(raw)]) + raw
+
+
+def encode(msg: Message) -> bytes:
+    """The frame for one (already validated) message."""
+    if isinstance(msg, ScanFrame):
+        r = msg.reading
+        body = b"".join([
+            _name_bytes(msg.session),
+            _SCAN_FIXED.pack(msg.sequence, r.stamp, *r.odometry, *r.mounting, r.angle_min,
+                             r.angle_increment, r.range_min, r.range_max, len(r.ranges)),
+            r.ranges.astype("<f4", copy=False).tobytes(),
+        ])
+        kind = TYPE_SCAN
+    elif isinstance(msg, PoseReply):
+        parts = [_name_bytes(msg.session),
+                 _POSE_FIXED.pack(msg.step, msg.sequence, *msg.pose, *msg.covariance,
+                                  len(msg.timings))]
+        for name, ms in msg.timings:
+            parts += [_name_bytes(name), struct.pack("<d", ms)]
+        body = b"".join(parts)
+        kind = TYPE_POSE_REPLY
+    elif isinstance(msg, MapReply):
+        body = b"".join([
+            _name_bytes(msg.session),
+            _MAP_FIXED.pack(msg.step, msg.width, msg.height, msg.resolution, msg.origin_x,
+                            msg.origin_y),
+            msg.cells.tobytes(),
+        ])
+        kind = TYPE_MAP_REPLY
+    else:
+        raise TypeError(f"not a wire message: {type(msg).__name__}")
+    return HEADER.pack(MAGIC, VERSION, kind, len(body)) + body
+
+
+# ---------------------------------------------------------------- decoding
+
+class _Cursor:
+    """Reads fields from a body, refusing to run past its end."""
+
+    def __init__(self, body: memoryview):
+        self.body = body
+        self.pos = 0
+
+    @property
+    def remaining(self) -> int:
+        return len(self.body) - self.pos
+
+    def take(self, n: int, field: str) -> memoryview:
+        if n > self.remaining:
+            raise WireFormatError(ErrorKind.TRUNCATED,
+                                  f"body of {len(self.body)} bytes ends inside {field}")
+        chunk = self.body[self.pos:self.pos + n]
+        self.pos += n
+        return chunk
+
+    def unpack(self, st: struct.Struct, field: str) -> tuple:
+        return st.unpack(self.take(st.size, field))
+
+    def name(self, what: str, limit: int) -> str:
+        (n,) = self.take(1, f"{what} length")
+        if n > limit:
+            raise WireFormatError(ErrorKind.OVERSIZED, f"{what} has {n} bytes, limit {limit}")
+        raw = bytes(self.take(n, what))
+        try:
+            return raw.decode("utf-8")
+        except UnicodeDecodeError as e:
+            raise WireFormatError(ErrorKind.BAD_UTF8, f"{what} is not UTF-8: {e.reason}") from None
+
+
+def read_header(buf: bytes | memoryview) -> tuple[int, int]:
+    """Checks a frame header at the start of buf; returns (type, body length)."""
+    if len(buf) < HEADER_SIZE:
+        raise WireFormatError(ErrorKind.TRUNCATED, f"{len(buf)} bytes, a header needs {HEADER_SIZE}")
+    magic, version, kind, length = HEADER.unpack_from(buf, 0)
+    if magic != MAGIC:
+        raise WireFormatError(ErrorKind.BAD_MAGIC, f"magic {bytes(magic)!r}, expected {MAGIC!r}")
+    if version != VERSION:
+        raise WireFormatError(ErrorKind.UNKNOWN_VERSION, f"version {version}, this reader knows {VERSION}")
+    if kind not in (TYPE_SCAN, TYPE_POSE_REPLY, TYPE_MAP_REPLY):
+        raise WireFormatError(ErrorKind.UNKNOWN_TYPE, f"message type {kind}")
+    if HEADER_SIZE + length > MAX_FRAME_BYTES:
+        raise WireFormatError(ErrorKind.OVERSIZED,
+                              f"frame of {HEADER_SIZE + length} bytes, limit {MAX_FRAME_BYTES}")
+    return kind, length
+
+
+def decode(buf: bytes | memoryview) -> Message:
+    """Decodes exactly one frame (no bytes after it)."""
+    buf = memoryview(buf).cast("B")
+    kind, length = read_header(buf)
+    end = HEADER_SIZE + length
+    if len(buf) < end:
+        raise WireFormatError(ErrorKind.TRUNCATED, f"{len(buf)} bytes, the frame declares {end}")
+    if len(buf) > end:
+        raise WireFormatError(ErrorKind.TRAILING_BYTES, f"{len(buf) - end} bytes after the frame")
+    cur = _Cursor(buf[HEADER_SIZE:end])
+    session = cur.name("session", MAX_SESSION_BYTES)
+    if kind == TYPE_SCAN:
+        return _decode_scan(cur, session)
+    if kind == TYPE_POSE_REPLY:
+        return _decode_pose(cur, session)
+    return _decode_map(cur, session)
+
+
+def _decode_scan(cur: _Cursor, session: str) -> ScanFrame:
+    f = cur.unpack(_SCAN_FIXED, "scan fields")
+    n = f[12]
+    if n > MAX_BEAMS:
+        raise WireFormatError(ErrorKind.OVERSIZED, f"{n} beams, limit {MAX_BEAMS}")
+    if cur.remaining != 4 * n:
+        raise WireFormatError(ErrorKind.INCONSISTENT_BEAM_COUNT,
+                              f"beam count {n} needs {4 * n} bytes of ranges, body has {cur.remaining}")
+    ranges = np.frombuffer(cur.take(4 * n, "ranges"), dtype="<f4").astype(np.float32)
+    reading = LaserReading(stamp=f[1], odometry=tuple(f[2:5]), mounting=tuple(f[5:8]),
+                           angle_min=f[8], angle_increment=f[9], range_min=f[10],
+                           range_max=f[11], ranges=ranges)
+    return ScanFrame(session, f[0], reading)
+
+
+def _decode_pose(cur: _Cursor, session: str) -> PoseReply:
+    f = cur.unpack(_POSE_FIXED, "pose fields")
+    count = f[14]
+    if count > MAX_TIMINGS:
+        raise WireFormatError(ErrorKind.OVERSIZED, f"{count} timings, limit {MAX_TIMINGS}")
+    timings = []
+    for _ in range(count):
+        name = cur.name("timing name", MAX_TIMING_NAME_BYTES)
+        (ms,) = struct.unpack("<d", cur.take(8, f"timing {name}"))
+        timings.append((name, ms))
+    if cur.remaining:
+        raise WireFormatError(ErrorKind.TRAILING_BYTES, f"{cur.remaining} bytes after the timings")
+    return PoseReply(session, f[0], f[1], tuple(f[2:5]), tuple(f[5:14]), tuple(timings))
+
+
+def _decode_map(cur: _Cursor, session: str) -> MapReply:
+    step, width, height, resolution, ox, oy = cur.unpack(_MAP_FIXED, "map fields")
+    _check_map_size(width, height)
+    if cur.remaining != width * height:
+        raise WireFormatError(ErrorKind.INCONSISTENT_CELL_COUNT,
+                              f"map {width}x{height} needs {width * height} cell bytes, body has {cur.remaining}")
+    cells = np.frombuffer(cur.take(width * height, "cells"), dtype=np.int8).copy()
+    return MapReply(session, step, width, height, resolution, ox, oy, cells)
+
+
+# ---------------------------------------------------------------- scan files
+
+def iter_frames(data: bytes) -> Iterator[Message]:
+    """Decodes a concatenation of frames; an error names the byte offset of the bad frame."""
+    view = memoryview(data)
+    pos = 0
+    while pos < len(view):
+        try:
+            _, length = read_header(view[pos:])
+            yield decode(view[pos:pos + HEADER_SIZE + length])
+        except WireFormatError as e:
+            raise WireFormatError(e.kind, f"frame at byte {pos}: {e.reason}") from None
+        pos += HEADER_SIZE + length
+
+
+def read_scan_file(path: Path) -> list[ScanFrame]:
+    """A wire-format scan file: scan frames back to back, nothing else."""
+    frames = []
+    for msg in iter_frames(Path(path).read_bytes()):
+        if not isinstance(msg, ScanFrame):
+            raise WireFormatError(ErrorKind.UNKNOWN_TYPE,
+                                  f"{path}: a scan file holds only scan frames, found {type(msg).__name__}")
+        frames.append(msg)
+    return frames
+
+
+def write_scan_file(path: Path, frames: list[ScanFrame]) -> None:
+    with open(path, "wb") as out:
+        for frame in frames:
+            out.write(encode(frame))

@@ -1,0 +1,47 @@
+"""Shared fixtures: the repository root, the shipped data, and the real servers for replay tests.
+
+Replay tests need RabbitMQ on 127.0.0.1:5672 and ZooKeeper on 127.0.0.1:2181. Without them the
+tests are skipped, unless CI=true, where a missing server is a failure (tools/ci-services.sh
+starts both there).
+"""
+
+import os
+import socket
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+DATA = REPO / "data"
+ACES_BAG = DATA / "aces.orig.bag"
+ACES_300 = DATA / "aces_300.clf"
+BROKER_URL = "amqp://guest:guest@127.0.0.1:5672/%2F"  # test fixture: loopback, default guest
+ZK_CONNECT = "127.0.0.1:2181"
+
+
+def _reachable(port: int) -> bool:
+    try:
+        with socket.create_connection(("127.0.0.1", port), timeout=1):
+            return True
+    except OSError:
+        return False
+
+
+def _require(port: int, what: str) -> None:
+    if _reachable(port):
+        return
+    if os.environ.get("CI") == "true":
+        pytest.fail(f"{what} is not reachable on 127.0.0.1:{port} (CI=true: tools/ci-services.sh should start it)")
+    pytest.skip(f"{what} not reachable on 127.0.0.1:{port}; start it with tools/ci-services.sh")
+
+
+@pytest.fixture
+def broker_url() -> str:
+    _require(5672, "RabbitMQ")
+    return BROKER_URL
+
+
+@pytest.fixture
+def zk_connect() -> str:
+    _require(2181, "ZooKeeper")
+    return ZK_CONNECT

@@ -1,0 +1,82 @@
+"""Wire codec: round trips and refusals (the golden vectors are in test_wire_vectors.py)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from stormslam_gateway import wire
+from stormslam_gateway.reading import LaserReading
+from stormslam_gateway.wire import ErrorKind, WireFormatError
+
+
+def reading(ranges, **kw) -> LaserReading:
+    fields = dict(stamp=1.25, odometry=(1.0, -2.0, 0.5), mounting=(0.2, 0.0, math.pi),
+                  angle_min=-1.0, angle_increment=0.01, range_min=0.0, range_max=30.0)
+    fields.update(kw)
+    return LaserReading(ranges=np.asarray(ranges, dtype=np.float32), **fields)
+
+
+def test_scan_round_trip_keeps_every_bit():
+    r = reading([np.nan, np.inf, -np.inf, -0.0, 1e-45, 3.5])
+    back = wire.decode(wire.encode(wire.ScanFrame("sess", 9, r)))
+    assert isinstance(back, wire.ScanFrame)
+    assert (back.session, back.sequence) == ("sess", 9)
+    assert back.reading.same_as(r)
+
+
+def test_pose_and_map_round_trip():
+    p = wire.PoseReply("s", 3, 4, (1.0, 2.0, -0.5), tuple(float(i) for i in range(9)),
+                       (("compute", 1.5), ("io", 0.25)))
+    q = wire.decode(wire.encode(p))
+    assert (q.session, q.step, q.sequence, q.pose, q.covariance, q.timings) == \
+        (p.session, p.step, p.sequence, p.pose, p.covariance, p.timings)
+    m = wire.MapReply("s", 5, 3, 2, 0.05, -1.0, 2.0, np.array([-1, 0, 100, 0, -1, 100], dtype=np.int8))
+    n = wire.decode(wire.encode(m))
+    assert (n.width, n.height, n.resolution, n.origin_x, n.origin_y) == (3, 2, 0.05, -1.0, 2.0)
+    assert n.cells.tolist() == m.cells.tolist()
+
+
+def test_frame_layout_is_little_endian_with_header():
+    data = wire.encode(wire.ScanFrame("ab", 1, reading([1.0])))
+    assert data[:4] == b"SSLM" and data[4:6] == b"\x01\x00" and data[6:8] == b"\x01\x00"
+    assert int.from_bytes(data[8:12], "little") == len(data) - 12
+    assert data[12:15] == b"\x02ab"
+
+
+@pytest.mark.parametrize("kw,kind", [
+    (dict(stamp=math.nan), ErrorKind.INVALID_VALUE),
+    (dict(angle_increment=0.0), ErrorKind.INVALID_VALUE),
+    (dict(range_min=-1.0), ErrorKind.INVALID_VALUE),
+    (dict(range_max=math.inf), ErrorKind.INVALID_VALUE),
+])
+def test_invalid_scans_are_refused_before_encoding(kw, kind):
+    with pytest.raises(WireFormatError) as e:
+        wire.ScanFrame("s", 0, reading([1.0], **kw))
+    assert e.value.kind is kind
+
+
+def test_too_many_beams_and_long_session_are_oversized():
+    with pytest.raises(WireFormatError) as e:
+        wire.ScanFrame("s", 0, reading(np.ones(wire.MAX_BEAMS + 1)))
+    assert e.value.kind is ErrorKind.OVERSIZED
+    with pytest.raises(WireFormatError) as e:
+        wire.ScanFrame("é" * 33, 0, reading([1.0]))
+    assert e.value.kind is ErrorKind.OVERSIZED
+
+
+def test_every_truncation_of_a_frame_is_refused():
+    data = wire.encode(wire.PoseReply("s", 1, 2, (0.0, 0.0, 0.0), (0.0,) * 9, (("a", 1.0),)))
+    for cut in range(len(data)):
+        with pytest.raises(WireFormatError) as e:
+            wire.decode(data[:cut])
+        assert e.value.kind is ErrorKind.TRUNCATED
+
+
+def test_scan_file_round_trip(tmp_path):
+    frames = [wire.ScanFrame("s", i, reading([float(i), 2.0])) for i in range(3)]
+    path = tmp_path / "scans.bin"
+    wire.write_scan_file(path, frames)
+    back = wire.read_scan_file(path)
+    assert [f.sequence for f in back] == [0, 1, 2]
+    assert all(a.reading.same_as(b.reading) for a, b in zip(frames, back))

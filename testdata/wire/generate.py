@@ -1,0 +1,188 @@
+"""Writes the golden wire-format vectors (*.bin) and their manifest vectors.json.
+
+Run from the repository root with the project venv:  .venv/bin/python testdata/wire/generate.py
+The outputs are committed; the Python tests (gateway/tests/test_wire_vectors.py) and the Java
+tests (slam-core WireGoldenVectorsTest) both check them. Regenerating must not change them
+unless the format changes (then bump the version in docs/wire-format.md).
+
+Manifest entries: {"file", "description", "valid": true, "type": scan|pose_reply|map_reply|
+scan_file, "message" (or "frames" for scan_file): decoded fields} or {"file", "description",
+"valid": false, "type", "error": kind}. Doubles are JSON numbers (shortest round-trip form);
+float32 ranges are given as their IEEE-754 bit patterns ("ranges_bits") so NaN/inf and
+exact bits compare without ambiguity.
+"""
+
+import json
+import math
+import struct
+from pathlib import Path
+
+import numpy as np
+
+from stormslam_gateway import wire
+from stormslam_gateway.reading import LaserReading
+
+HERE = Path(__file__).resolve().parent
+
+
+def scan(session, sequence, stamp, odom, mount, amin, ainc, rmin, rmax, ranges):
+    r = LaserReading(stamp, odom, mount, amin, ainc, rmin, rmax, np.array(ranges, dtype=np.float32))
+    return wire.ScanFrame(session, sequence, r)
+
+
+def scan_fields(f: wire.ScanFrame) -> dict:
+    r = f.reading
+    return {"session": f.session, "sequence": f.sequence, "stamp": r.stamp,
+            "odometry": list(r.odometry), "mounting": list(r.mounting),
+            "angle_min": r.angle_min, "angle_increment": r.angle_increment,
+            "range_min": r.range_min, "range_max": r.range_max, "beam_count": r.beam_count,
+            "ranges_bits": r.ranges.view(np.uint32).tolist()}
+
+
+def pose_fields(p: wire.PoseReply) -> dict:
+    return {"session": p.session, "step": p.step, "sequence": p.sequence, "pose": list(p.pose),
+            "covariance": list(p.covariance),
+            "timings": [{"name": n, "ms": ms} for n, ms in p.timings]}
+
+
+def map_fields(m: wire.MapReply) -> dict:
+    return {"session": m.session, "step": m.step, "width": m.width, "height": m.height,
+            "resolution": m.resolution, "origin_x": m.origin_x, "origin_y": m.origin_y,
+            "cells": m.cells.tolist()}
+
+
+def header(kind: int, body: bytes, magic=wire.MAGIC, version=wire.VERSION, length=None) -> bytes:
+    return struct.pack("<4sHHI", magic, version, kind, len(body) if length is None else length) + body
+
+
+def name(raw: bytes) -> bytes:
+    return bytes([len(raw)]) + raw
+
+
+def raw_scan_body(session=b"s", seq=1, stamp=1.0, odom=(0, 0, 0), mount=(0, 0, 0), amin=-1.0,
+                  ainc=0.5, rmin=0.0, rmax=10.0, n=None, ranges=(1.0, 2.0, 3.0, 4.0, 5.0)):
+    n = len(ranges) if n is None else n
+    return (name(session) + struct.pack("<Qd3d3d4dI", seq, stamp, *odom, *mount, amin, ainc, rmin,
+                                        rmax, n)
+            + struct.pack(f"<{len(ranges)}f", *ranges))
+
+
+def raw_pose_body(session=b"s", timings=((b"compute", 1.5),), count=None, extra=b""):
+    body = name(session) + struct.pack("<QQ3d9dH", 3, 7, 1.0, 2.0, 0.5, *([0.0] * 9),
+                                       len(timings) if count is None else count)
+    for n, ms in timings:
+        body += name(n) + struct.pack("<d", ms)
+    return body + extra
+
+
+def raw_map_body(session=b"s", w=2, h=2, res=0.05, cells=(-1, 0, 100, 0)):
+    return name(session) + struct.pack("<QIIddd", 1, w, h, res, 0.0, 0.0) + struct.pack(f"<{len(cells)}b", *cells)
+
+
+def main() -> None:
+    entries = []
+
+    def valid(file, description, kind, msg):
+        data = wire.encode(msg)
+        (HERE / file).write_bytes(data)
+        fields = {"scan": scan_fields, "pose_reply": pose_fields, "map_reply": map_fields}[kind](msg)
+        entries.append({"file": file, "description": description, "valid": True, "type": kind,
+                        "message": fields})
+
+    def invalid(file, description, kind, data, error):
+        (HERE / file).write_bytes(data)
+        entries.append({"file": file, "description": description, "valid": False, "type": kind,
+                        "error": error.value})
+
+    basic = scan("aces-0001", 0, 70.2899, (-0.000602, 0.012727, -1.570796), (0.1, 0.0, 0.0),
+                 -math.pi / 2, math.pi / 180, 0.0, 50.0, [46.56, 47.31, 12.51, 14.71, 50.0])
+    valid("scan_basic.bin", "a small ACES-like scan with a laser 10 cm ahead", "scan", basic)
+    special = scan("Zürich-ü→λ", wire.MAX_COUNTER, -12.5, (1e-05, -3.25, 3.141592653589793),
+                   (0.0, 0.0, math.pi), math.pi / 2, -math.pi / 360, 0.1, 30.0,
+                   [float("nan"), float("inf"), float("-inf"), -1.0, 0.0, 1e-45,
+                    3.4028234663852886e38, 29.999])
+    valid("scan_special.bin",
+          "multi-byte UTF-8 session, largest sequence, upside-down laser (negative increment), "
+          "NaN/inf/negative/subnormal ranges kept raw", "scan", special)
+    many = scan("max-beams", 42, 1.0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), -math.pi, 2 * math.pi / 8192,
+                0.0, 80.0, (np.arange(8192, dtype=np.float32) % 800) / np.float32(10))
+    valid("scan_max_beams.bin", "8192 beams, the largest scan allowed", "scan", many)
+    pose = wire.PoseReply("aces-0001", 17, 123, (1.5, -2.25, 0.785398),
+                          (0.01, 0.001, 0.0, 0.001, 0.02, 0.0, 0.0, 0.0, 0.003),
+                          (("compute", 12.5), ("io", 0.75), ("résampling", 3.0)))
+    valid("pose_reply.bin", "a pose reply with covariance and three timings", "pose_reply", pose)
+    valid("pose_reply_no_timings.bin", "a pose reply with an empty timing trace", "pose_reply",
+          wire.PoseReply("s", 0, 0, (0.0, 0.0, 0.0), (0.0,) * 9, ()))
+    valid("map_reply.bin", "a 4x3 map with unknown, free, occupied and a probability", "map_reply",
+          wire.MapReply("aces-0001", 17, 4, 3, 0.05, -1.25, 2.5,
+                        np.array([-1, -1, 0, 0, 0, 100, 100, 50, -1, 0, 100, 0], dtype=np.int8)))
+    valid("map_reply_empty.bin", "a 0x0 map", "map_reply",
+          wire.MapReply("s", 0, 0, 0, 0.1, 0.0, 0.0, np.zeros(0, dtype=np.int8)))
+
+    frames = [basic, special, scan("aces-0001", 1, 70.4104, (0.0, 0.0, 0.0), (0.1, 0.0, 0.0),
+                                   -math.pi / 2, math.pi / 180, 0.0, 50.0, [1.0, 2.0])]
+    (HERE / "scan_file.bin").write_bytes(b"".join(wire.encode(f) for f in frames))
+    entries.append({"file": "scan_file.bin", "description": "a scan file: three scan frames",
+                    "valid": True, "type": "scan_file", "frames": [scan_fields(f) for f in frames]})
+
+    good = header(1, raw_scan_body())
+    E = wire.ErrorKind
+    invalid("bad_truncated_header.bin", "5 bytes, shorter than a header", "scan", good[:5], E.TRUNCATED)
+    invalid("bad_truncated_body.bin", "a scan frame cut 3 bytes short", "scan", good[:-3], E.TRUNCATED)
+    invalid("bad_magic.bin", "magic SSLX", "scan", header(1, raw_scan_body(), magic=b"SSLX"), E.BAD_MAGIC)
+    invalid("bad_version.bin", "version 2", "scan", header(1, raw_scan_body(), version=2), E.UNKNOWN_VERSION)
+    invalid("bad_type.bin", "message type 9", "scan", header(9, raw_scan_body()), E.UNKNOWN_TYPE)
+    invalid("bad_oversized_frame.bin", "a header declaring a body of 80 MiB (only the header is present)",
+            "scan", header(1, b"", length=wire.MAX_FRAME_BYTES), E.OVERSIZED)
+    invalid("bad_oversized_beams.bin", "beam count 8193", "scan",
+            header(1, raw_scan_body(n=8193, ranges=[1.0] * 8193)), E.OVERSIZED)
+    invalid("bad_oversized_session.bin", "a 65-byte session id", "scan",
+            header(1, raw_scan_body(session=b"x" * 65)), E.OVERSIZED)
+    invalid("bad_beam_count.bin", "beam count 6 with 5 ranges", "scan",
+            header(1, raw_scan_body(n=6)), E.INCONSISTENT_BEAM_COUNT)
+    invalid("bad_beam_count_short.bin", "beam count 4 with 5 ranges", "scan",
+            header(1, raw_scan_body(n=4)), E.INCONSISTENT_BEAM_COUNT)
+    invalid("bad_utf8.bin", "session bytes ff fe", "scan", header(1, raw_scan_body(session=b"\xff\xfe")),
+            E.BAD_UTF8)
+    invalid("bad_trailing_frame.bin", "one byte after a valid frame", "scan", good + b"\x00", E.TRAILING_BYTES)
+    invalid("bad_nan_stamp.bin", "stamp NaN", "scan", header(1, raw_scan_body(stamp=float("nan"))),
+            E.INVALID_VALUE)
+    invalid("bad_inf_odometry.bin", "odometry x +inf", "scan",
+            header(1, raw_scan_body(odom=(float("inf"), 0, 0))), E.INVALID_VALUE)
+    invalid("bad_zero_increment.bin", "angle_increment 0", "scan", header(1, raw_scan_body(ainc=0.0)),
+            E.INVALID_VALUE)
+    invalid("bad_range_limits.bin", "range_max below range_min", "scan",
+            header(1, raw_scan_body(rmin=5.0, rmax=4.0)), E.INVALID_VALUE)
+    invalid("bad_zero_beams.bin", "beam count 0", "scan", header(1, raw_scan_body(ranges=())), E.INVALID_VALUE)
+    invalid("bad_empty_session.bin", "an empty session id", "scan", header(1, raw_scan_body(session=b"")),
+            E.INVALID_VALUE)
+    invalid("bad_sequence.bin", "sequence 2^63", "scan", header(1, raw_scan_body(seq=2**63)), E.INVALID_VALUE)
+    invalid("bad_short_scan_body.bin", "a scan body that ends inside its fixed fields", "scan",
+            header(1, raw_scan_body()[:40]), E.TRUNCATED)
+    invalid("bad_pose_trailing.bin", "two bytes after the timing trace", "pose_reply",
+            header(2, raw_pose_body(extra=b"\x00\x00")), E.TRAILING_BYTES)
+    invalid("bad_pose_timing_count.bin", "timing count 2 with one timing", "pose_reply",
+            header(2, raw_pose_body(count=2)), E.TRUNCATED)
+    invalid("bad_pose_too_many_timings.bin", "timing count 65", "pose_reply",
+            header(2, raw_pose_body(count=65)), E.OVERSIZED)
+    invalid("bad_pose_nan_timing.bin", "a NaN timing", "pose_reply",
+            header(2, raw_pose_body(timings=((b"compute", float("nan")),))), E.INVALID_VALUE)
+    invalid("bad_map_cell_count.bin", "a 2x2 map with 3 cells", "map_reply",
+            header(3, raw_map_body(cells=(-1, 0, 100))), E.INCONSISTENT_CELL_COUNT)
+    invalid("bad_map_oversized.bin", "a 16384x4097 map (over 64 Mi cells)", "map_reply",
+            header(3, raw_map_body(w=16384, h=4097, cells=())), E.OVERSIZED)
+    invalid("bad_map_cell_value.bin", "a cell of 101", "map_reply",
+            header(3, raw_map_body(cells=(-1, 0, 100, 101))), E.INVALID_VALUE)
+    invalid("bad_map_resolution.bin", "resolution 0", "map_reply", header(3, raw_map_body(res=0.0)),
+            E.INVALID_VALUE)
+    invalid("bad_scan_file_truncated.bin", "a scan file whose last frame is cut short", "scan_file",
+            wire.encode(basic) + good[:-1], E.TRUNCATED)
+    invalid("bad_scan_file_pose.bin", "a scan file holding a pose reply", "scan_file",
+            wire.encode(basic) + wire.encode(pose), E.UNKNOWN_TYPE)
+
+    manifest = {"wire_version": wire.VERSION, "spec": "docs/wire-format.md", "vectors": entries}
+    (HERE / "vectors.json").write_text(json.dumps(manifest, indent=1, ensure_ascii=False) + "\n")
+
+
+if __name__ == "__main__":
+    main()
