@@ -1,0 +1,62 @@
+package org.stormslam.core.wire;
+
+import static org.junit.jupiter.api.Assertions.assertArrayEquals;
+import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertThrows;
+
+import java.util.Arrays;
+import java.util.List;
+import org.junit.jupiter.api.Test;
+import org.stormslam.core.geometry.Pose2D;
+import org.stormslam.core.map.OccupancyMap;
+import org.stormslam.core.sensor.LaserParams;
+import org.stormslam.core.sensor.LaserReading;
+
+class WireCodecTest {
+
+  private static ScanFrame scan(float... ranges) {
+    LaserParams laser = new LaserParams(ranges.length, -1.0, 0.01, 0.0, 30.0, new Pose2D(0.2, 0, Math.PI));
+    return new ScanFrame("s", 5, new LaserReading(1.25, new Pose2D(1, -2, 0.5), laser, ranges));
+  }
+
+  @Test
+  void scanRoundTripKeepsEveryBit() throws Exception {
+    float[] ranges = {Float.NaN, Float.POSITIVE_INFINITY, -0.0f, Float.MIN_VALUE, 3.5f};
+    ScanFrame back = WireCodec.decodeScan(WireCodec.encode(scan(ranges)));
+    assertEquals(5, back.sequence());
+    assertEquals(new Pose2D(0.2, 0, Math.PI), back.reading().laser().mounting());
+    for (int i = 0; i < ranges.length; i++) {
+      assertEquals(Float.floatToRawIntBits(ranges[i]), Float.floatToRawIntBits(back.reading().ranges()[i]));
+    }
+  }
+
+  @Test
+  void poseAndMapRoundTrip() throws Exception {
+    PoseReply p = new PoseReply("s", 1, 2, new Pose2D(1, 2, 3), new double[9],
+        List.of(new PoseReply.Timing("compute", 1.5)));
+    PoseReply q = (PoseReply) WireCodec.decode(WireCodec.encode(p));
+    assertEquals(p.timings(), q.timings());
+    assertArrayEquals(p.covariance(), q.covariance());
+    MapReply m = new MapReply("s", 3, new OccupancyMap(2, 1, 0.05, -1, 2, new byte[] {-1, 100}));
+    MapReply n = (MapReply) WireCodec.decode(WireCodec.encode(m));
+    assertArrayEquals(m.map().cells(), n.map().cells());
+    assertEquals(-1.0, n.map().originX());
+  }
+
+  @Test
+  void everyTruncationIsRefused() {
+    byte[] frame = WireCodec.encode(scan(1f, 2f));
+    for (int cut = 0; cut < frame.length; cut++) {
+      byte[] part = Arrays.copyOf(frame, cut);
+      WireFormatException e = assertThrows(WireFormatException.class, () -> WireCodec.decode(part));
+      assertEquals(WireFormatException.Kind.TRUNCATED, e.kind());
+    }
+  }
+
+  @Test
+  void decodeScanRefusesReplies() {
+    byte[] pose = WireCodec.encode(new PoseReply("s", 0, 0, Pose2D.ZERO, new double[9], List.of()));
+    WireFormatException e = assertThrows(WireFormatException.class, () -> WireCodec.decodeScan(pose));
+    assertEquals(WireFormatException.Kind.UNKNOWN_TYPE, e.kind());
+  }
+}
