@@ -27,12 +27,18 @@ def ominus(p: Pose, base: Pose) -> Pose:
     return (c * dx + s * dy, -s * dx + c * dy, normalize_angle(p[2] - base[2]))
 
 
-def quaternion_to_rpy(x: float, y: float, z: float, w: float) -> tuple[float, float, float]:
-    """Roll, pitch, yaw (ZYX convention, as tf) of a unit quaternion."""
-    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
-    pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
-    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-    return roll, pitch, yaw
+def yaw_of(x: float, y: float, z: float, w: float) -> float:
+    """Heading (rotation about z) of a unit quaternion."""
+    return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+
+
+def rotation_matrix(x: float, y: float, z: float, w: float) -> list[list[float]]:
+    """3×3 rotation matrix (rows) of a quaternion, normalised first."""
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    x, y, z, w = x / n, y / n, z / n, w / n
+    return [[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]]
 
 
 def yaw_to_quaternion(yaw: float) -> tuple[float, float, float, float]:
