@@ -1,0 +1,92 @@
+"""The AMQP side of replay (pika): declares the session's two queues, publishes scan frames
+with publisher confirms, and collects reply frames. Every wait is bounded."""
+
+import logging
+import urllib.parse
+
+import pika
+import pika.exceptions
+
+from .errors import GatewayError
+
+logging.getLogger("pika").setLevel(logging.CRITICAL)  # failures are reported as GatewayErrors
+
+
+def redact(url: str) -> str:
+    """The URL without user name or password, for messages and the ZooKeeper record."""
+    p = urllib.parse.urlsplit(url)
+    host = p.hostname or "localhost"
+    netloc = f"[{host}]" if ":" in host else host
+    if p.port:
+        netloc += f":{p.port}"
+    return urllib.parse.urlunsplit((p.scheme, netloc, p.path, "", ""))
+
+
+class Broker:
+    """One blocking connection: publish to the scan queue, consume the reply queue."""
+
+    def __init__(self, url: str, scan_queue: str, reply_queue: str, timeout: float = 5.0):
+        self.scan_queue, self.reply_queue = scan_queue, reply_queue
+        self.replies: list[bytes] = []
+        try:
+            params = pika.URLParameters(url)
+        except Exception as e:
+            raise GatewayError(f"bad broker URL {redact(url)}: {e}") from None
+        params.socket_timeout = timeout
+        params.stack_timeout = timeout
+        params.blocked_connection_timeout = max(30.0, timeout)
+        params.connection_attempts = 1
+        params.heartbeat = 30
+        try:
+            self.conn = pika.BlockingConnection(params)
+            self.channel = self.conn.channel()
+            self.channel.confirm_delivery()
+            for q in (scan_queue, reply_queue):
+                self.channel.queue_declare(q, durable=False, auto_delete=False)
+            self.channel.basic_consume(reply_queue, self._on_reply, auto_ack=True)
+        except pika.exceptions.ProbableAuthenticationError:
+            raise GatewayError(f"the broker at {redact(url)} refused the credentials") from None
+        except (pika.exceptions.AMQPError, OSError) as e:
+            raise GatewayError(f"cannot reach the broker at {redact(url)}: {_describe(e)}") from None
+
+    def _on_reply(self, _channel, _method, _props, body: bytes) -> None:
+        self.replies.append(body)
+
+    def publish(self, frame: bytes, sequence: int) -> None:
+        try:
+            self.channel.basic_publish(
+                "", self.scan_queue, frame, mandatory=True,
+                properties=pika.BasicProperties(content_type="application/x-stormslam-wire",
+                                                type="scan", message_id=str(sequence)))
+        except (pika.exceptions.AMQPError, OSError) as e:
+            raise GatewayError(f"publishing scan {sequence} failed: {_describe(e)}") from None
+
+    def poll(self, seconds: float) -> list[bytes]:
+        """Waits up to `seconds` for replies (returns early when some arrived); takes them."""
+        try:
+            if not self.replies:
+                self.conn.process_data_events(time_limit=max(0.0, seconds))
+            else:
+                self.conn.process_data_events(time_limit=0)
+        except (pika.exceptions.AMQPError, OSError) as e:
+            raise GatewayError(f"lost the broker connection: {_describe(e)}") from None
+        got, self.replies = self.replies, []
+        return got
+
+    def close(self, delete_queues: bool = True) -> None:
+        try:
+            if delete_queues and self.channel.is_open:
+                for q in (self.scan_queue, self.reply_queue):
+                    self.channel.queue_delete(q)
+            if self.conn.is_open:
+                self.conn.close()
+        except (pika.exceptions.AMQPError, OSError):
+            pass  # closing after a failure: nothing more to do
+
+
+def _describe(e: Exception) -> str:
+    text = str(e) or repr(e)
+    if isinstance(e, pika.exceptions.AMQPConnectionError) and e.args:
+        inner = e.args[0]
+        text = str(getattr(inner, "exception", inner)) or type(inner).__name__
+    return f"{type(e).__name__}: {text}"

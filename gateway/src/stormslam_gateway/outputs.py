@@ -1,0 +1,69 @@
+"""What replay writes: the TUM trajectory, the map (map_server PGM + YAML, and PNG), timings.csv."""
+
+import csv
+import math
+import struct
+import zlib
+from pathlib import Path
+
+import numpy as np
+
+from .geometry import Pose, yaw_to_quaternion
+from .wire import MapReply
+
+# map_server "trinary" conventions
+OCCUPIED_THRESH = 0.65
+FREE_THRESH = 0.196
+PIXEL_OCCUPIED, PIXEL_FREE, PIXEL_UNKNOWN = 0, 254, 205
+
+
+def write_tum(path: Path, stamps: list[float], poses: list[Pose]) -> None:
+    """`stamp x y z qx qy qz qw` per line (TUM / evo), z = 0."""
+    with open(path, "w") as out:
+        for t, (x, y, theta) in zip(stamps, poses, strict=True):
+            qx, qy, qz, qw = yaw_to_quaternion(theta)
+            out.write(f"{t:.9f} {x:.9f} {y:.9f} 0 {qx:.9f} {qy:.9f} {qz:.9f} {qw:.9f}\n")
+
+
+def map_image(m: MapReply) -> np.ndarray:
+    """The trinary image, first row = highest y (the map's last row)."""
+    cells = m.cells.reshape(m.height, m.width).astype(np.int16)
+    img = np.full(cells.shape, PIXEL_UNKNOWN, dtype=np.uint8)
+    known = cells >= 0
+    img[known & (cells / 100.0 > OCCUPIED_THRESH)] = PIXEL_OCCUPIED
+    img[known & (cells / 100.0 < FREE_THRESH)] = PIXEL_FREE
+    return img[::-1]
+
+
+def write_map(directory: Path, m: MapReply, name: str = "map") -> None:
+    img = map_image(m)
+    (directory / f"{name}.pgm").write_bytes(f"P5\n{m.width} {m.height}\n255\n".encode() + img.tobytes())
+    (directory / f"{name}.png").write_bytes(_png(img))
+    (directory / f"{name}.yaml").write_text(
+        f"image: {name}.pgm\nmode: trinary\nresolution: {m.resolution!r}\n"
+        f"origin: [{m.origin_x!r}, {m.origin_y!r}, 0.0]\nnegate: 0\n"
+        f"occupied_thresh: {OCCUPIED_THRESH}\nfree_thresh: {FREE_THRESH}\n")
+
+
+def _png(img: np.ndarray) -> bytes:
+    """An 8-bit greyscale PNG."""
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+    height, width = img.shape
+    raw = b"".join(b"\x00" + img[row].tobytes() for row in range(height))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 0, 0, 0, 0))
+            + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b""))
+
+
+def write_timings(path: Path, rows: list[dict]) -> None:
+    """One row per answered reading: sequence, stamp, latency_ms, then the trace's names."""
+    names: list[str] = []
+    for row in rows:
+        names += [n for n in row["trace"] if n not in names]
+    with open(path, "w", newline="") as out:
+        w = csv.writer(out)
+        w.writerow(["sequence", "stamp", "latency_ms", *names])
+        for row in rows:
+            trace = row["trace"]
+            w.writerow([row["sequence"], f"{row['stamp']:.9f}", f"{row['latency_ms']:.3f}",
+                        *(f"{trace[n]:.3f}" if n in trace and math.isfinite(trace[n]) else "" for n in names)])

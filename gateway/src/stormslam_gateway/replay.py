@@ -1,0 +1,216 @@
+"""Replay: stream readings to the cloud and collect its replies (docs/gateway-protocol.md).
+
+Rates: "lossless" keeps at most `window` scans unanswered (a pose reply for sequence s answers
+every scan up to s) and fails with a clear error when no reply comes for `timeout` seconds;
+"realtime" sends at the recording's pace and the cloud drops what it cannot keep up with;
+"max" sends as fast as the broker confirms. Replies that do not decode, belong to another
+session or answer nothing outstanding are ignored and counted.
+"""
+
+import logging
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from tqdm import tqdm
+
+from . import wire
+from .broker import Broker, redact
+from .errors import GatewayError
+from .geometry import Pose, ominus, oplus
+from .outputs import write_map, write_timings, write_tum
+from .reading import LaserReading
+from .registry import Registration, record
+from .session import reply_queue, scan_queue
+
+log = logging.getLogger(__name__)
+RATES = ("lossless", "realtime", "max")
+
+
+@dataclass
+class ReplayOptions:
+    broker_url: str
+    session: str
+    zk: str | None = None
+    rate: str = "lossless"
+    window: int = 2
+    timeout: float = 30.0  # longest wait for a reply before giving up
+    connect_timeout: float = 5.0
+    linger: float = 1.0  # after the last pose, how long to wait for a last map
+    progress: bool = True
+
+
+@dataclass
+class ReplayResult:
+    sent: int = 0
+    poses: dict[int, Pose] = field(default_factory=dict)
+    timings: list[dict] = field(default_factory=list)
+    map: wire.MapReply | None = None
+    malformed: int = 0
+    ignored: int = 0
+    elapsed: float = 0.0
+
+    @property
+    def answered(self) -> int:
+        return len(self.poses)
+
+    @property
+    def last_answered(self) -> int:
+        return max(self.poses, default=-1)
+
+    def dropped(self, final: bool = False) -> int:
+        """Sent readings without a pose: those before the latest answer (or all, at the end)."""
+        horizon = self.sent if final else self.last_answered + 1
+        return horizon - sum(1 for s in self.poses if s < horizon)
+
+
+class _Session:
+    """The replay loop's state: what was sent when, and what came back."""
+
+    def __init__(self, readings, options: ReplayOptions, broker: Broker):
+        self.readings, self.opt, self.broker = readings, options, broker
+        self.result = ReplayResult()
+        self.sent_at: dict[int, float] = {}
+        self.last_progress = time.monotonic()
+        self.bar = tqdm(total=len(readings), unit="scan", disable=not options.progress, leave=True,
+                        dynamic_ncols=True)
+        self.start = time.monotonic()
+
+    def send(self, i: int) -> None:
+        r = self.readings[i]
+        self.broker.publish(wire.encode(wire.ScanFrame(self.opt.session, i, r)), i)
+        self.sent_at[i] = time.monotonic()
+        self.result.sent += 1
+        self.bar.update(1)
+
+    def absorb(self, seconds: float) -> None:
+        for body in self.broker.poll(seconds):
+            self._reply(body)
+        res = self.result
+        elapsed = time.monotonic() - self.start
+        self.bar.set_postfix(answered=res.answered, dropped=res.dropped(), malformed=res.malformed,
+                             rate=f"{res.answered / elapsed if elapsed > 0 else 0:.1f}/s", refresh=False)
+
+    def _reply(self, body: bytes) -> None:
+        res, now = self.result, time.monotonic()
+        try:
+            msg = wire.decode(body)
+        except wire.WireFormatError as e:
+            res.malformed += 1
+            log.debug("malformed reply: %s", e)
+            return
+        if msg.session != self.opt.session:
+            res.ignored += 1
+        elif isinstance(msg, wire.PoseReply):
+            if msg.sequence not in self.sent_at or msg.sequence in res.poses:
+                res.ignored += 1
+                return
+            res.poses[msg.sequence] = msg.pose
+            res.timings.append({"sequence": msg.sequence, "stamp": self.readings[msg.sequence].stamp,
+                                "latency_ms": (now - self.sent_at[msg.sequence]) * 1e3,
+                                "trace": dict(msg.timings)})
+            self.last_progress = now
+        elif isinstance(msg, wire.MapReply):
+            if res.map is None or msg.step >= res.map.step:
+                res.map = msg
+        else:
+            res.ignored += 1  # a scan frame on the reply queue
+
+    def in_flight(self) -> int:
+        return self.result.sent - 1 - self.result.last_answered
+
+    def wait_for_reply(self, why: str) -> None:
+        """Polls briefly; raises when nothing came for the whole timeout."""
+        self.absorb(0.1)
+        if time.monotonic() - self.last_progress > self.opt.timeout:
+            res = self.result
+            raise GatewayError(
+                f"the cloud stopped answering: no reply for {self.opt.timeout:g} s while {why} "
+                f"(sent {res.sent}, answered {res.answered}); is the topology consuming "
+                f"{scan_queue(self.opt.session)}?")
+
+
+def replay(readings: list[LaserReading], options: ReplayOptions) -> ReplayResult:
+    if options.rate not in RATES:
+        raise GatewayError(f"unknown rate {options.rate!r} (choose {', '.join(RATES)})")
+    if options.window < 1:
+        raise GatewayError("--window must be at least 1")
+    if not readings:
+        raise GatewayError("no readings to replay")
+    sq, rq = scan_queue(options.session), reply_queue(options.session)
+    broker = Broker(options.broker_url, sq, rq, options.connect_timeout)
+    registration = None
+    try:
+        if options.zk:
+            registration = Registration(options.zk, record(options.session, redact(options.broker_url), sq, rq,
+                                                           options.rate), options.connect_timeout)
+        s = _Session(readings, options, broker)
+        try:
+            _stream(s)
+        finally:
+            s.bar.close()
+        s.result.elapsed = time.monotonic() - s.start
+        return s.result
+    finally:
+        if registration:
+            registration.close()
+        broker.close()
+
+
+def _stream(s: _Session) -> None:
+    opt, n = s.opt, len(s.readings)
+    t0_wall, t0_rec = time.monotonic(), s.readings[0].stamp
+    for i in range(n):
+        if opt.rate == "lossless":
+            while s.in_flight() >= opt.window:
+                s.wait_for_reply(f"waiting to send scan {i}")
+        elif opt.rate == "realtime":
+            due = t0_wall + (s.readings[i].stamp - t0_rec)
+            while (left := due - time.monotonic()) > 0:
+                s.absorb(min(left, 0.05))
+        s.send(i)
+        s.absorb(0)
+    s.last_progress = max(s.last_progress, time.monotonic())
+    while s.result.last_answered < n - 1:
+        if opt.rate == "lossless":
+            s.wait_for_reply("waiting for the last replies")
+        else:
+            s.absorb(0.1)
+            if time.monotonic() - s.last_progress > opt.timeout:
+                break  # realtime / max: what did not come back was dropped
+    if s.result.answered == 0:
+        raise GatewayError(f"the cloud answered none of the {n} scans within {opt.timeout:g} s; "
+                           f"is the topology consuming {scan_queue(opt.session)}?")
+    end = time.monotonic() + opt.linger
+    while (left := end - time.monotonic()) > 0:
+        s.absorb(min(left, 0.1))
+
+
+def trajectory(readings: list[LaserReading], poses: dict[int, Pose]) -> list[Pose]:
+    """A pose for every reading: the reply's pose where answered; elsewhere the nearest earlier
+    answered pose composed with the odometry motion since, `last ⊕ (odom_i ⊖ odom_last)` (before
+    the first answer: the first answered pose composed with the motion back to it)."""
+    if not poses:
+        raise GatewayError("no pose replies: no trajectory")
+    anchor = min(poses)
+    out = []
+    for i, r in enumerate(readings):
+        if i in poses:
+            anchor = i
+            out.append(poses[i])
+        else:
+            out.append(oplus(poses[anchor], ominus(r.odometry, readings[anchor].odometry)))
+    return out
+
+
+def write_outputs(directory: Path, readings: list[LaserReading], result: ReplayResult) -> list[str]:
+    directory.mkdir(parents=True, exist_ok=True)
+    write_tum(directory / "trajectory.tum", [r.stamp for r in readings], trajectory(readings, result.poses))
+    write_timings(directory / "timings.csv", sorted(result.timings, key=lambda row: row["sequence"]))
+    written = ["trajectory.tum", "timings.csv"]
+    if result.map is not None:
+        write_map(directory, result.map)
+        written += ["map.pgm", "map.yaml", "map.png"]
+    else:
+        log.warning("the cloud sent no map: no map.pgm written")
+    return written

@@ -1,0 +1,79 @@
+"""The command line: convert, and bad input giving one clear line on stderr and exit status 2."""
+
+import subprocess
+import sys
+
+import pytest
+
+from conftest import ACES_300, ACES_BAG
+from stormslam_gateway.carmen import read_carmen
+from stormslam_gateway.wire import read_scan_file
+
+
+def run(*args, timeout=60):
+    return subprocess.run([sys.executable, "-m", "stormslam_gateway", *map(str, args)],
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def assert_clear_error(proc, text):
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert lines[-1].startswith("stormslam: error: ") and text in lines[-1], proc.stderr
+    assert "Traceback" not in proc.stderr and "warning" not in proc.stderr and len(lines) <= 2, proc.stderr
+
+
+def test_convert_bag_to_carmen_and_wire(tmp_path):
+    clf, bin_ = tmp_path / "aces.clf", tmp_path / "aces.bin"
+    assert run("convert", ACES_BAG, clf).returncode == 0
+    assert run("convert", ACES_BAG, bin_, "--session", "aces").returncode == 0
+    from_log, frames = read_carmen(clf), read_scan_file(bin_)
+    assert len(from_log) == len(frames) == 7374
+    assert [f.sequence for f in frames[:3]] == [0, 1, 2] and frames[0].session == "aces"
+    for a, f in zip(from_log[:500], frames):
+        b = f.reading
+        assert a.ranges.tobytes() == b.ranges.tobytes() and a.stamp == b.stamp and a.odometry == b.odometry
+        assert a.angle_min == pytest.approx(b.angle_min) and a.angle_increment == pytest.approx(b.angle_increment)
+
+
+def test_convert_carmen_to_wire_keeps_every_bit(tmp_path):
+    out = tmp_path / "aces300.bin"
+    assert run("convert", ACES_300, out).returncode == 0
+    assert all(a.same_as(f.reading) for a, f in zip(read_carmen(ACES_300), read_scan_file(out), strict=True))
+
+
+def test_missing_input(tmp_path):
+    assert_clear_error(run("convert", tmp_path / "nope.bag", tmp_path / "x.clf"), "no such file")
+
+
+def test_unknown_input_type(tmp_path):
+    (tmp_path / "x.jpg").write_bytes(b"")
+    assert_clear_error(run("convert", tmp_path / "x.jpg", tmp_path / "x.clf"), "unknown input type")
+
+
+def test_truncated_bag(tmp_path):
+    cut = tmp_path / "cut.bag"
+    cut.write_bytes(ACES_BAG.read_bytes()[:100_000])
+    assert_clear_error(run("convert", cut, tmp_path / "x.clf"), "cannot read the bag")
+
+
+def test_malformed_log(tmp_path):
+    bad = tmp_path / "bad.clf"
+    bad.write_text("FLASER 3 1 2\n")
+    assert_clear_error(run("convert", bad, tmp_path / "x.bin"), "bad.clf:1: FLASER with 3 beams needs 14 fields")
+
+
+def test_corrupt_wire_file(tmp_path):
+    bad = tmp_path / "bad.bin"
+    bad.write_bytes(b"SSLM\x01\x00\x01\x00\xff\x00\x00\x00")
+    assert_clear_error(run("info", bad), "truncated")
+
+
+def test_replay_without_broker(tmp_path, monkeypatch):
+    monkeypatch.delenv("STORMSLAM_BROKER_URL", raising=False)
+    assert_clear_error(run("replay", ACES_300), "no broker")
+
+
+def test_replay_unreachable_broker(tmp_path):
+    proc = run("replay", ACES_300, "--broker", "amqp://user:secret@127.0.0.1:1/%2F", "--out", tmp_path, timeout=30)
+    assert_clear_error(proc, "cannot reach the broker at amqp://127.0.0.1:1/")
+    assert "secret" not in proc.stderr
