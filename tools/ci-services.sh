@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Installs (Debian packages, only if missing) and starts RabbitMQ and ZooKeeper on the loopback
+# interface for the tests that need real servers, and waits until both answer. Already running
+# servers are left as they are. Idempotent; every wait is bounded.
+#   RabbitMQ  127.0.0.1:${RABBIT_PORT:-5672}, node ${RABBIT_NODE:-rabbit@localhost}, guest/guest
+#   ZooKeeper 127.0.0.1:${ZK_PORT:-2181}, data in ${ZK_DIR:-/tmp/stormslam-zk-$ZK_PORT}
+set -euo pipefail
+RABBIT_PORT="${RABBIT_PORT:-5672}"
+RABBIT_NODE="${RABBIT_NODE:-rabbit@localhost}"
+ZK_PORT="${ZK_PORT:-2181}"
+ZK_DIR="${ZK_DIR:-/tmp/stormslam-zk-$ZK_PORT}"
+ZK_HOME=/usr/share/zookeeper
+
+say() { echo "ci-services: $*" >&2; }
+port_open() { (exec 3<>"/dev/tcp/127.0.0.1/$1") 2>/dev/null; }
+
+missing=()
+command -v rabbitmq-server >/dev/null || missing+=(rabbitmq-server)
+[[ -x "$ZK_HOME/bin/zkServer.sh" ]] || missing+=(zookeeper)
+if ((${#missing[@]})); then
+  say "installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  timeout 300 apt-get update -qq
+  timeout 600 apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
+
+# --- RabbitMQ
+if port_open "$RABBIT_PORT"; then
+  say "RabbitMQ already listening on 127.0.0.1:$RABBIT_PORT"
+else
+  say "starting RabbitMQ on 127.0.0.1:$RABBIT_PORT"
+  export RABBITMQ_NODENAME="$RABBIT_NODE" RABBITMQ_NODE_IP_ADDRESS=127.0.0.1 \
+         RABBITMQ_NODE_PORT="$RABBIT_PORT" ERL_EPMD_ADDRESS=127.0.0.1 \
+         RABBITMQ_DIST_PORT=$((RABBIT_PORT + 20000)) \
+         RABBITMQ_SERVER_ADDITIONAL_ERL_ARGS="-kernel inet_dist_use_interface {127,0,0,1}"
+  rabbitmq-server -detached
+  for _ in $(seq 60); do
+    if rabbitmqctl -q -n "$RABBIT_NODE" await_startup >/dev/null 2>&1; then break; fi
+    sleep 1
+  done
+  port_open "$RABBIT_PORT" || { say "RabbitMQ did not start within 60 s"; exit 1; }
+fi
+
+# --- ZooKeeper
+zk_ready() { [[ "$(timeout 2 bash -c "exec 3<>/dev/tcp/127.0.0.1/$ZK_PORT; echo srvr >&3; cat <&3" 2>/dev/null)" == *"Zookeeper version"* ]]; }
+if zk_ready; then
+  say "ZooKeeper already answering on 127.0.0.1:$ZK_PORT"
+else
+  say "starting ZooKeeper on 127.0.0.1:$ZK_PORT"
+  mkdir -p "$ZK_DIR/data" "$ZK_DIR/logs"
+  cat > "$ZK_DIR/zoo.cfg" <<CFG
+tickTime=2000
+initLimit=10
+syncLimit=5
+dataDir=$ZK_DIR/data
+clientPort=$ZK_PORT
+clientPortAddress=127.0.0.1
+admin.enableServer=false
+4lw.commands.whitelist=srvr
+CFG
+  ZOO_LOG_DIR="$ZK_DIR/logs" ZOOPIDFILE="$ZK_DIR/zk.pid" timeout 60 "$ZK_HOME/bin/zkServer.sh" start "$ZK_DIR/zoo.cfg" >"$ZK_DIR/logs/start.log" 2>&1
+  for _ in $(seq 30); do zk_ready && break; sleep 1; done
+  zk_ready || { say "ZooKeeper did not answer within 30 s (log: $ZK_DIR/logs)"; exit 1; }
+fi
+say "RabbitMQ and ZooKeeper ready"
