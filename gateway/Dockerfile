@@ -1,0 +1,16 @@
+# The stormslam gateway: python -m stormslam_gateway {convert,replay,info} ...
+# Build from the repository root:  docker build -f gateway/Dockerfile -t stormslam-gateway .
+FROM python:3.11-slim
+WORKDIR /opt/stormslam
+COPY gateway/requirements.lock gateway/requirements.lock
+RUN pip install --no-cache-dir -r gateway/requirements.lock
+COPY gateway/pyproject.toml gateway/pyproject.toml
+COPY gateway/src gateway/src
+RUN pip install --no-cache-dir --no-deps ./gateway
+RUN useradd --create-home gateway
+USER gateway
+WORKDIR /data
+# The broker URL (with credentials) comes from the environment, never from the image.
+ENV STORMSLAM_BROKER_URL=""
+ENTRYPOINT ["python", "-m", "stormslam_gateway"]
+CMD ["--help"]
