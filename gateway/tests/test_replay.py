@@ -1,16 +1,13 @@
 """Replay against a real RabbitMQ (and ZooKeeper), answered by the FakeCloud test fixture."""
 
 import csv
-import json
-import math
 import subprocess
 import sys
 import time
 
-import numpy as np
 import pytest
 
-from conftest import ACES_300, REPO
+from conftest import ACES_300
 from fake_cloud import FakeCloud
 from stormslam_gateway.carmen import read_carmen
 from stormslam_gateway.errors import GatewayError
@@ -123,3 +120,24 @@ def test_cli_replay_end_to_end(broker_url, cloud_factory, tmp_path):
     assert "dropped 0" in proc.stderr and "guest" not in proc.stderr
     n = len(read_carmen(clf))
     assert len((tmp_path / "out" / "trajectory.tum").read_text().splitlines()) == n
+
+
+def test_output_ros_bag(broker_url, cloud_factory, tmp_path):
+    from rosbags.highlevel import AnyReader
+    session = f"t-bag-{time.time_ns()}"
+    cloud_factory(session=session, map_every=5)
+    readings = READINGS[:20]
+    result = replay(readings, options(broker_url, session, rate="max"))
+    bag = tmp_path / "out_bag"
+    write_outputs(tmp_path / "out", readings, result, bag)
+    with AnyReader([bag]) as reader:
+        counts = {c.topic: c.msgcount for c in reader.connections}
+        assert counts == {"/scan": 20, "/pose": 20, "/tf": 20, "/tf_static": 1, "/map": 1}
+        for conn, _, raw in reader.messages([c for c in reader.connections if c.topic in ("/map", "/tf")]):
+            msg = reader.deserialize(raw, conn.msgtype)
+            if conn.topic == "/map":
+                assert (msg.info.width, msg.info.height) == (4, 3) and msg.data.tolist() == result.map.cells.tolist()
+            else:
+                # the fake cloud answers with the odometry pose: map→odom is the identity
+                map_odom = msg.transforms[0].transform
+                assert (map_odom.translation.x, map_odom.translation.y) == pytest.approx((0.0, 0.0), abs=1e-9)

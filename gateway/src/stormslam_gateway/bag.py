@@ -80,10 +80,10 @@ def _pick(connections, msgtype: str, wanted: str | None, preferred: str, what: s
     return None
 
 
-def read_bag(path: Path, options: BagOptions = BagOptions()) -> BagData:
+def read_bag(path: Path, options: BagOptions | None = None) -> BagData:
     """Reads a bag file (ROS1 .bag) or bag directory (ROS2); every problem is a GatewayError."""
     try:
-        return _read(path, options)
+        return _read(path, options or BagOptions())
     except GatewayError:
         raise
     except Exception as e:  # rosbags raises many types for corrupt, truncated or foreign files

@@ -54,13 +54,15 @@ def cmd_replay(args) -> None:
     if not url:
         raise GatewayError("no broker: give --broker amqp://USER:PASS@HOST:PORT/VHOST or set STORMSLAM_BROKER_URL")
     readings = _load(args)
+    if args.ros_bag is not None and args.ros_bag.exists():
+        raise GatewayError(f"{args.ros_bag} exists: the output bag must be a new path")
     session = check_session(args.session or new_session(args.input))
     opt = ReplayOptions(broker_url=url, session=session, zk=args.zk, rate=args.rate, window=args.window,
                         timeout=args.timeout, linger=args.linger,
                         progress=not args.no_progress and sys.stderr.isatty())
     print(f"session {session}: replaying {len(readings)} readings ({args.rate})", file=sys.stderr)
     result = replay(readings, opt)
-    written = write_outputs(args.out, readings, result)
+    written = write_outputs(args.out, readings, result, args.ros_bag)
     print(f"sent {result.sent}, answered {result.answered}, dropped {result.dropped(final=True)}, "
           f"malformed replies {result.malformed}, ignored {result.ignored}, "
           f"{result.answered / result.elapsed:.1f} replies/s; wrote {', '.join(written)} to {args.out}",
@@ -96,6 +98,7 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("--linger", type=float, default=1.0, help="seconds to wait for a last map after the last pose")
     r.add_argument("--session", help="session id (default: <input>-<UTC time>-<pid>)")
     r.add_argument("--out", type=Path, default=Path("out"), help="output directory (default ./out)")
+    r.add_argument("--ros-bag", type=Path, help="also write a ROS2 (mcap) bag: /map, /pose, /scan, tf map→odom→base_link→laser")
     r.add_argument("--no-progress", action="store_true")
     r.set_defaults(run=cmd_replay)
     i = sub.add_parser("info", help="summarise an input")

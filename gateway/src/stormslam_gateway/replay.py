@@ -20,6 +20,7 @@ from .errors import GatewayError
 from .geometry import Pose, ominus, oplus
 from .outputs import write_map, write_timings, write_tum
 from .reading import LaserReading
+from .rosout import write_ros_bag
 from .registry import Registration, record
 from .session import reply_queue, scan_queue
 
@@ -44,6 +45,7 @@ class ReplayOptions:
 class ReplayResult:
     sent: int = 0
     poses: dict[int, Pose] = field(default_factory=dict)
+    covariances: dict[int, tuple[float, ...]] = field(default_factory=dict)
     timings: list[dict] = field(default_factory=list)
     map: wire.MapReply | None = None
     malformed: int = 0
@@ -106,6 +108,7 @@ class _Session:
                 res.ignored += 1
                 return
             res.poses[msg.sequence] = msg.pose
+            res.covariances[msg.sequence] = msg.covariance
             res.timings.append({"sequence": msg.sequence, "stamp": self.readings[msg.sequence].stamp,
                                 "latency_ms": (now - self.sent_at[msg.sequence]) * 1e3,
                                 "trace": dict(msg.timings)})
@@ -203,9 +206,11 @@ def trajectory(readings: list[LaserReading], poses: dict[int, Pose]) -> list[Pos
     return out
 
 
-def write_outputs(directory: Path, readings: list[LaserReading], result: ReplayResult) -> list[str]:
+def write_outputs(directory: Path, readings: list[LaserReading], result: ReplayResult,
+                  ros_bag: Path | None = None) -> list[str]:
     directory.mkdir(parents=True, exist_ok=True)
-    write_tum(directory / "trajectory.tum", [r.stamp for r in readings], trajectory(readings, result.poses))
+    poses = trajectory(readings, result.poses)
+    write_tum(directory / "trajectory.tum", [r.stamp for r in readings], poses)
     write_timings(directory / "timings.csv", sorted(result.timings, key=lambda row: row["sequence"]))
     written = ["trajectory.tum", "timings.csv"]
     if result.map is not None:
@@ -213,4 +218,7 @@ def write_outputs(directory: Path, readings: list[LaserReading], result: ReplayR
         written += ["map.pgm", "map.yaml", "map.png"]
     else:
         log.warning("the cloud sent no map: no map.pgm written")
+    if ros_bag is not None:
+        write_ros_bag(ros_bag, readings, poses, result.covariances, result.map)
+        written.append(str(ros_bag))
     return written
