@@ -57,7 +57,7 @@ def tf_msg(store, t, parent, child, x, y, yaw=0.0, roll=0.0):
 
 
 def write_ros2(path: Path, storage: str, *, odometry="topic", mount=(0.2, 0.0, 0.0, 0.0), n_scans=5,
-               scan_topic="/scan", first_scan=1.0):
+               scan_topic="/scan", first_scan=1.0, angle_min=-math.pi / 2):
     """Odometry every 0.1 s from t=1.0 (x = t, y = 0, yaw = 0.1·t), scans every 0.25 s from
     first_scan; odometry from a topic or tf; static tf base_link→laser (x, y, yaw, roll)."""
     plugin = StoragePlugin.MCAP if storage == "mcap" else StoragePlugin.SQLITE3
@@ -75,7 +75,7 @@ def write_ros2(path: Path, storage: str, *, odometry="topic", mount=(0.2, 0.0, 0
             events.append((t, c_odom or c_tf, msg))
         for k in range(n_scans):
             t = first_scan + 0.25 * k
-            events.append((t, c_scan, scan_msg(STORE2, t, [1.0 + k, np.nan, np.inf, 2.0, 3.0])))
+            events.append((t, c_scan, scan_msg(STORE2, t, [1.0 + k, np.nan, np.inf, 2.0, 3.0], angle_min)))
         for t, conn, msg in sorted(events, key=lambda e: e[0]):
             w.write(conn, int(t * 1e9), STORE2.serialize_cdr(msg, conn.msgtype))
 

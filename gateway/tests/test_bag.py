@@ -70,6 +70,13 @@ def test_upside_down_laser_is_mirrored(tmp_path):
     assert (r.angle_min, r.angle_increment) == pytest.approx((math.pi / 2, -math.pi / 4))
 
 
+def test_scan_not_centred_keeps_its_angles(tmp_path):
+    path = tmp_path / "bag"
+    write_ros2(path, "sqlite3", angle_min=-0.3)
+    r = pair(read_bag(path))[0][0]
+    assert (r.angle_min, r.angle_increment) == pytest.approx((-0.3, math.pi / 4))
+
+
 def test_missing_mounting_warns_and_uses_zero(tmp_path):
     path = tmp_path / "bag"
     write_ros2(path, "sqlite3", mount=None)

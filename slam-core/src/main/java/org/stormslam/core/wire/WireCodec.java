@@ -1,6 +1,5 @@
 package org.stormslam.core.wire;
 
-import java.nio.BufferUnderflowException;
 import java.nio.ByteBuffer;
 import java.nio.ByteOrder;
 import java.nio.CharBuffer;
@@ -292,7 +291,7 @@ public final class WireCodec {
       }
     }
 
-    Pose2D pose() throws BufferUnderflowException {
+    Pose2D pose() {
       return new Pose2D(b.getDouble(), b.getDouble(), b.getDouble());
     }
   }

@@ -2,9 +2,9 @@ package org.stormslam.core.wire;
 
 import static org.junit.jupiter.api.Assertions.assertArrayEquals;
 import static org.junit.jupiter.api.Assertions.assertEquals;
-import static org.junit.jupiter.api.Assertions.assertFalse;
 import static org.junit.jupiter.api.Assertions.assertInstanceOf;
 import static org.junit.jupiter.api.Assertions.assertThrows;
+import static org.junit.jupiter.api.Assertions.assertTrue;
 
 import java.io.IOException;
 import java.nio.file.Files;
@@ -14,6 +14,7 @@ import java.util.List;
 import java.util.Map;
 import java.util.stream.Stream;
 import org.junit.jupiter.api.DynamicTest;
+import org.junit.jupiter.api.Test;
 import org.junit.jupiter.api.TestFactory;
 import org.stormslam.core.map.OccupancyMap;
 import org.stormslam.core.sensor.LaserReading;
@@ -148,7 +149,7 @@ class WireGoldenVectorsTest {
     }
   }
 
-  @org.junit.jupiter.api.Test
+  @Test
   void manifestListsEveryErrorKind() throws IOException {
     List<String> kinds = new ArrayList<>();
     for (Map<String, Object> v : manifest()) {
@@ -157,7 +158,7 @@ class WireGoldenVectorsTest {
       }
     }
     for (WireFormatException.Kind k : WireFormatException.Kind.values()) {
-      assertFalse(!kinds.contains(k.wireName()), "no vector for " + k.wireName());
+      assertTrue(kinds.contains(k.wireName()), "no vector for " + k.wireName());
     }
   }
 
