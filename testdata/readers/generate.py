@@ -9,6 +9,7 @@ SharedReaderVectorsTest) must both reproduce them. See README.md for the rules.
 
 import json
 import math
+from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
@@ -17,8 +18,25 @@ HERE = Path(__file__).resolve().parent
 vectors = []
 
 
+def nearest_f32(token: str) -> np.float32:
+    """The float32 nearest to the exact decimal (ties to even), by exact comparison of the
+    candidates around the double nearest to it."""
+    d = float(token)
+    if not math.isfinite(d):
+        return np.float32(d)
+    exact = Fraction(token)
+    top = Fraction(2**128 - 2**103)  # FLT_MAX + half an ulp: from there on, infinity
+    if abs(exact) >= top:
+        return np.float32(math.copysign(math.inf, d))
+    f = np.float32(max(-3.4028234663852886e38, min(3.4028234663852886e38, d)))
+    with np.errstate(over="ignore"):
+        candidates = [np.nextafter(f, np.float32(-np.inf)), f, np.nextafter(f, np.float32(np.inf))]
+    candidates = [c for c in candidates if math.isfinite(c)]
+    return min(candidates, key=lambda c: (abs(Fraction(float(c)) - exact), int(c.view(np.uint32)) & 1))
+
+
 def f32_bits(tokens) -> list[int]:
-    return np.array([float(t) for t in tokens], dtype=np.float32).view(np.uint32).tolist()
+    return [int(nearest_f32(t).view(np.uint32)) for t in tokens]
 
 
 def expect(stamp, odom, mount, amin, ainc, rmin, rmax, tokens) -> dict:
@@ -28,8 +46,8 @@ def expect(stamp, odom, mount, amin, ainc, rmin, rmax, tokens) -> dict:
 
 
 def flaser_angles(n):
-    inc = math.pi / (n - 1) if n % 2 else math.pi / n
-    return -((n - 1) / 2) * inc, inc
+    inc = math.pi if n == 1 else (math.pi / (n - 1) if n % 2 else math.pi / n)
+    return (1 - n) / 2 * inc, inc
 
 
 def flaser(tokens, odom, stamp):
@@ -103,14 +121,32 @@ def main():
           "ROBOTLASER1: own angles and range limit; mounting = laser pose ⊖ robot pose "
           "(compare mounting within 1e-12)")
 
+    halfway = ["1.0000000596046447753906251", "1.000000059604644775390625", "1.0000000596046447753906249",
+               "-1.0000000596046447753906251", "0.1", "3.4028235677973366e38", "3.5e38", "1e-46",
+               "7.00649232162409e-46", "7.006492321624085e-46"]
+    valid("flaser_rounding.clf", "carmen", ["PARAM robot_front_laser_max 10 nohost 0",
+                                            flaser(halfway, (0.0, 0.0, 0.0), "1.0")],
+          [expect(1.0, (0, 0, 0), (0, 0, 0), *flaser_angles(len(halfway)), 0.0, 10.0, halfway)],
+          "ranges rounded once, straight to the nearest float32 (a double first would round "
+          "1.0000000596046447753906251 down to 1.0; the expected bits are Java 17's Float.parseFloat), "
+          "FLT_MAX just below the overflow threshold, overflow to inf, underflow to 0 or the least subnormal")
+
+    one = ["2.5"]
+    valid("flaser_1.clf", "carmen", [flaser(one, (1.0, 1.0, 0.0), "3.0")],
+          [expect(3.0, (1.0, 1.0, 0.0), (0, 0, 0), 0.0, math.pi, 0.0, 2.5, one)],
+          "FLASER with one beam: increment π, angle_min 0.0 (not -0.0)")
+
     lines, readings = [], []
     for i, (amin, amax, inc, n) in enumerate(((-1.0, 1.0, 0.5, 5), (-1.0, 1.0, 0.5, 4), (-1.5, 1.5, 0.75, 4))):
         r = [f"{1 + 0.5 * k + i:.2f}" for k in range(n)]
         odom = (0.1 * i, -0.2 * i, 0.05 * i)
-        lines.append(",".join(map(str, (100.0, 0.1, amin, amax, inc, *odom, *r))))
+        lines.append(" " + ", ".join(map(str, (100.0, 0.1, amin, amax, inc, *odom, *r))))
+        if i == 1:
+            lines.append("")
         readings.append(expect(float(i), odom, (0, 0, 0), amin, inc, 0.1, 100.0, r))
     valid("simbad_small.txt", "simbad", lines, readings,
-          "three Simbad lines: beam count = span/increment + 1, = span/increment; stamp = line index")
+          "three Simbad lines, blanks around fields, a blank line (not counted); beam count = "
+          "span/increment + 1 or = span/increment; stamp = reading index")
 
     good = flaser(ranges(180, 5), (0, 0, 0), "1.0")
     invalid("bad_flaser_short.clf", "carmen", ["# fine", good, " ".join(good.split()[:150])], 3,
@@ -124,6 +160,9 @@ def main():
     invalid("bad_flaser_count.clf", "carmen", ["FLASER x 1 2 3"], 1, "a beam count that is not a count")
     invalid("bad_odom.clf", "carmen", [good, "ODOM 1 2 3 0 0"], 2, "an ODOM line with too few fields")
     invalid("bad_robotlaser1.clf", "carmen", [" ".join(fields[:-4])], 1, "a ROBOTLASER1 line cut short")
+    invalid("bad_param_range.clf", "carmen", ["# a limit must be positive", "PARAM robot_front_laser_max 0 nohost 0", good],
+            2, "a range limit PARAM of 0")
+    invalid("bad_unknown_format.txt", "simbad", ["hello, world"], 1, "a Simbad line whose first field is not a number")
     invalid("bad_simbad_count.txt", "simbad", [lines[0], "100.0,0.1,-1.0,1.0,0.5,0,0,0,1,2,3"], 2,
             "3 ranges where 4 or 5 are needed")
     invalid("bad_simbad_number.txt", "simbad", ["100.0,0.1,-1.0,1.0,0.5,0,zero,0,1,2,3,4,5"], 1,

@@ -55,10 +55,12 @@ class BagData:
     warnings: list[str] = field(default_factory=list)
 
 
-def is_bag(path: Path) -> bool:
-    if path.is_dir():
-        return (path / "metadata.yaml").exists() or any(path.glob("*.mcap")) or any(path.glob("*.db3"))
-    return path.suffix in (".bag", ".mcap", ".db3")
+BAG_MAGICS = (b"#ROSBAG", b"\x89MCAP", b"SQLite format 3\x00")
+
+
+def is_bag(path: Path, head: bytes) -> bool:
+    """A ROS2 bag directory, or a file starting like a ROS1 bag, an mcap or an sqlite3 file."""
+    return path.is_dir() or head.startswith(BAG_MAGICS)
 
 
 def _stamp(header) -> float:

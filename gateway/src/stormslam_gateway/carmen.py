@@ -1,9 +1,9 @@
 """CARMEN logs: read FLASER / ROBOTLASER1 readings (slam-core CarmenLogReader semantics), write
 FLASER or ROBOTLASER1 logs.
 
-Reading rules (testdata/readers/README.md): FLASER's odometry triple is the reading's pose and
-its beam angles are implied by n (increment π/(n−1) for odd n, π/n for even n, symmetric about
-0); ROBOTLASER1 carries its own angles, range limit and laser pose. ODOM is checked but is not a
+Reading rules (docs/input-formats.md, testdata/readers/README.md): FLASER's odometry triple is
+the reading's pose and its beam angles are implied by n (increment π/(n−1) for odd n, π/n for
+even n, π for n = 1; symmetric about 0); ROBOTLASER1 carries its own angles, range limit and laser pose. ODOM is checked but is not a
 reading; PARAM, SYNC, TRUEPOS, RLASER, NMEA*, comments, blank lines and unknown messages are
 skipped. The range limit of FLASER readings is PARAM robot_front_laser_max (or
 laser_front_laser_max_range), else the largest finite range in the file; PARAM
@@ -19,7 +19,7 @@ import numpy as np
 from .errors import GatewayError
 from .geometry import ominus, oplus
 from .reading import LaserReading
-from .textlog import Line, LogFormatError, check_beam_count
+from .textlog import Line, LogFormatError, check_count
 
 RANGE_MAX_PARAMS = ("robot_front_laser_max", "laser_front_laser_max_range")
 OFFSET_PARAM = "robot_frontlaser_offset"
@@ -28,8 +28,8 @@ _ODOM_FIELDS = 10  # ODOM x y θ tv rv accel ipc_ts host logger_ts
 
 def flaser_angles(n: int) -> tuple[float, float]:
     """(angle_min, angle_increment) that a FLASER line of n beams implies."""
-    increment = math.pi / (n - 1) if n % 2 else math.pi / n
-    return -(n - 1) / 2 * increment, increment
+    increment = math.pi if n == 1 else (math.pi / (n - 1) if n % 2 else math.pi / n)
+    return (1 - n) / 2 * increment, increment  # (1 - n) / 2 is exact; 0.0, not -0.0, for n = 1
 
 
 def read_carmen(path: Path) -> list[LaserReading]:
@@ -52,6 +52,8 @@ def read_carmen(path: Path) -> list[LaserReading]:
             elif kind == "PARAM" and len(fields) >= 3:
                 if fields[1] in RANGE_MAX_PARAMS:
                     range_max = line.finite_at(2, fields[1])
+                    if not range_max > 0:
+                        raise line.error(f"{fields[1]} must be positive: {fields[2]}")
                 elif fields[1] == OFFSET_PARAM:
                     offset = line.finite_at(2, fields[1])
     if range_max is None:
@@ -72,7 +74,7 @@ def _flaser(line: Line) -> LaserReading:
     if len(line.fields) < 2:
         raise line.error("FLASER without a beam count")
     n = line.int_at(1, "beam count")
-    check_beam_count(line, n, minimum=2)
+    check_count(line, n)
     if len(line.fields) != 2 + n + 9:
         raise line.error(f"FLASER with {n} beams needs {2 + n + 9} fields, has {len(line.fields)}")
     ranges = line.ranges(2, n)
@@ -90,14 +92,16 @@ def _robotlaser1(line: Line) -> LaserReading:
     f = line.fields
     if len(f) < 9:
         raise line.error(f"ROBOTLASER1 needs at least 9 fields, has {len(f)}")
-    start, _fov, res, max_range = (line.finite_at(i, w) for i, w in
-                                   ((2, "start_angle"), (3, "fov"), (4, "resolution"), (5, "max_range")))
+    for i, w in ((1, "laser type"), (3, "fov"), (6, "accuracy"), (7, "remission mode")):
+        line.number_at(i, w)
+    start, res, max_range = (line.finite_at(i, w) for i, w in ((2, "start_angle"), (4, "resolution"), (5, "max_range")))
     n = line.int_at(8, "beam count")
-    check_beam_count(line, n)
+    check_count(line, n)
     if len(f) < 9 + n + 1:
         raise line.error(f"ROBOTLASER1 ends inside its {n} ranges")
     ranges = line.ranges(9, n)
     nrem = line.int_at(9 + n, "remission count")
+    check_count(line, nrem, "remission count", minimum=0)
     base = 10 + n + nrem
     if len(f) != base + 14:
         raise line.error(f"ROBOTLASER1 with {n} ranges and {nrem} remissions needs {base + 14} fields, has {len(f)}")
@@ -118,7 +122,7 @@ def _check_odom(line: Line) -> None:
     if len(line.fields) != _ODOM_FIELDS:
         raise line.error(f"ODOM needs {_ODOM_FIELDS} fields, has {len(line.fields)}")
     for k, w in enumerate(("x", "y", "theta", "tv", "rv", "accel", "ipc_timestamp")):
-        line.finite_at(1 + k, w)
+        line.number_at(1 + k, w)
     line.number_at(9, "logger_timestamp")
 
 
@@ -135,13 +139,13 @@ def _ranges_text(r: LaserReading) -> str:
 
 
 def fits_flaser(r: LaserReading) -> bool:
-    """Whether FLASER's implied geometry reproduces this reading's beams (within 1e-4 rad per
-    beam angle, range_min 0, laser on the x axis facing forward)."""
-    angle_min, increment = flaser_angles(r.beam_count) if r.beam_count >= 2 else (math.nan, math.nan)
+    """Whether FLASER's implied geometry reproduces this reading's beams (first and last beam
+    within 1e-4 rad, laser on the robot's x axis facing forward)."""
+    angle_min, increment = flaser_angles(r.beam_count)
     last = r.angle_min + (r.beam_count - 1) * r.angle_increment
-    return (r.beam_count >= 2 and abs(r.angle_min - angle_min) < 1e-4
+    return (abs(r.angle_min - angle_min) < 1e-4
             and abs(last - (angle_min + (r.beam_count - 1) * increment)) < 1e-4
-            and r.range_min == 0 and r.mounting[1] == 0 and r.mounting[2] == 0)
+            and r.mounting[1] == 0 and r.mounting[2] == 0)
 
 
 def write_carmen(path: Path, readings: list[LaserReading], message: str = "auto") -> str:

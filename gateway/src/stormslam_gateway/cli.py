@@ -10,17 +10,18 @@ from pathlib import Path
 from .bag import BagOptions
 from .carmen import write_carmen
 from .errors import GatewayError
-from .inputs import InputOptions, WIRE_SUFFIXES, load_readings
+from .inputs import InputOptions, load_readings
 from .pairing import MODES
 from .replay import RATES, ReplayOptions, replay, write_outputs
 from .session import check_session, new_session
 from .wire import ScanFrame, WireFormatError, write_scan_file
 
 log = logging.getLogger("stormslam_gateway")
+WIRE_SUFFIXES = (".bin", ".sslm")  # convert's output: these are wire scan files, the rest CARMEN logs
 
 
 def _input_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("input", type=Path, help="ROS1 .bag, ROS2 bag (directory, .mcap, .db3), CARMEN log, Simbad CSV or wire scan file")
+    p.add_argument("input", type=Path, help="ROS1 bag, ROS2 bag (directory, .mcap, .db3), CARMEN log, Simbad CSV or wire scan file (recognised by content)")
     p.add_argument("--scan-topic", help="sensor_msgs/LaserScan topic (default: auto-detect)")
     p.add_argument("--odom-topic", help='nav_msgs/Odometry topic, or "tf" for tf odom→base_link (default: auto-detect)')
     p.add_argument("--odom-frame", default="odom")

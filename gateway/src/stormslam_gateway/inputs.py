@@ -1,8 +1,10 @@
-"""Opens any supported input as a list of LaserReadings: a ROS1/ROS2 bag, a CARMEN log, a Simbad
-CSV or a wire-format scan file (chosen by suffix, or a directory for a ROS2 bag)."""
+"""Opens any supported input as a list of LaserReadings, recognised by content (as slam-core's
+LogReaders does, docs/input-formats.md): a ROS2 bag directory or a file that starts like a ROS1
+bag, mcap or sqlite3 file; a wire-format scan file (magic SSLM); a CARMEN log (first non-blank
+line starts with `#` or a CARMEN message name); a Simbad CSV (first field a number)."""
 
 import logging
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from .bag import BagOptions, is_bag, read_bag
@@ -11,41 +13,56 @@ from .errors import GatewayError
 from .pairing import pair
 from .reading import LaserReading
 from .simbad import read_simbad
-from .wire import WireFormatError, read_scan_file
+from .textlog import NUMBER
+from .wire import MAGIC, WireFormatError, read_scan_file
 
 log = logging.getLogger(__name__)
 
-CARMEN_SUFFIXES = (".clf", ".log", ".carmen")
-SIMBAD_SUFFIXES = (".txt", ".csv")
-WIRE_SUFFIXES = (".bin", ".sslm")
+CARMEN_MESSAGES = {"FLASER", "ROBOTLASER1", "ODOM", "PARAM", "SYNC", "TRUEPOS", "RLASER"}
 
 
 @dataclass
 class InputOptions:
-    bag: BagOptions
+    bag: BagOptions = field(default_factory=BagOptions)
     pairing: str = "latest"
 
 
-def load_readings(path: Path, options: InputOptions | None = None) -> list[LaserReading]:
-    options = options or InputOptions(BagOptions())
+def input_kind(path: Path) -> str:
+    """"bag", "wire", "carmen" or "simbad"; a GatewayError for anything else."""
     if not path.exists():
         raise GatewayError(f"{path}: no such file or directory")
-    if is_bag(path):
-        data = read_bag(path, options.bag)
-        readings, skipped = pair(data, options.pairing)
+    head = b""
+    if path.is_file():
+        with open(path, "rb") as f:
+            head = f.read(16)
+    if is_bag(path, head):
+        return "bag"
+    if head.startswith(MAGIC):
+        return "wire"
+    with open(path, encoding="utf-8", errors="replace") as f:
+        first = next((line for line in f if line.strip()), "")
+    words = first.split()
+    if words and (words[0].startswith("#") or words[0] in CARMEN_MESSAGES or words[0].startswith("NMEA")):
+        return "carmen"
+    if NUMBER.fullmatch(first.split(",")[0].strip()):
+        return "simbad"
+    raise GatewayError(f"{path}: unknown input type (expected a ROS1/ROS2 bag, a wire scan file, "
+                       f"a CARMEN log or a Simbad CSV)")
+
+
+def load_readings(path: Path, options: InputOptions | None = None) -> list[LaserReading]:
+    options = options or InputOptions()
+    kind = input_kind(path)
+    if kind == "bag":
+        readings, skipped = pair(read_bag(path, options.bag), options.pairing)
         if skipped:
             log.warning("%s: %d scans before the first odometry left out", path, skipped)
         return readings
-    suffix = path.suffix.lower()
-    if suffix in CARMEN_SUFFIXES:
+    if kind == "carmen":
         return read_carmen(path)
-    if suffix in SIMBAD_SUFFIXES:
+    if kind == "simbad":
         return read_simbad(path)
-    if suffix in WIRE_SUFFIXES:
-        try:
-            return [f.reading for f in read_scan_file(path)]
-        except WireFormatError as e:
-            raise GatewayError(f"{path}: {e}") from None
-    raise GatewayError(f"{path}: unknown input type (expected a ROS bag (.bag, .mcap, .db3 or a ROS2 bag "
-                       f"directory), a CARMEN log {CARMEN_SUFFIXES}, a Simbad CSV {SIMBAD_SUFFIXES} "
-                       f"or a wire scan file {WIRE_SUFFIXES})")
+    try:
+        return [f.reading for f in read_scan_file(path)]
+    except WireFormatError as e:
+        raise GatewayError(f"{path}: {e}") from None
