@@ -40,6 +40,16 @@ def test_shared_reader_vector(vector):
         assert g == w
 
 
+def test_aces_300_wire_file_matches_the_committed_one(tmp_path):
+    """testdata/readers/aces_300.bin holds aces_300.clf's readings as wire frames (session
+    "aces_300"); slam-core's SharedReaderVectorsTest compares its CARMEN reader with it, so the
+    two readers agree bit for bit on a real log."""
+    from stormslam_gateway.wire import ScanFrame, write_scan_file
+    out = tmp_path / "aces_300.bin"
+    write_scan_file(out, [ScanFrame("aces_300", i, r) for i, r in enumerate(read_carmen(ACES_300))])
+    assert out.read_bytes() == (VECTORS / "aces_300.bin").read_bytes()
+
+
 def test_aces_300_has_336_readings_of_180_beams():
     readings = read_carmen(ACES_300)
     assert len(readings) == 336
