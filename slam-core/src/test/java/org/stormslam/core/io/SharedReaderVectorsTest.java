@@ -1,5 +1,6 @@
 package org.stormslam.core.io;
 
+import static org.junit.jupiter.api.Assertions.assertArrayEquals;
 import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertThrows;
 import static org.junit.jupiter.api.Assertions.assertTrue;
@@ -12,8 +13,11 @@ import java.util.List;
 import java.util.Map;
 import java.util.stream.Stream;
 import org.junit.jupiter.api.DynamicTest;
+import org.junit.jupiter.api.Test;
 import org.junit.jupiter.api.TestFactory;
 import org.stormslam.core.sensor.LaserReading;
+import org.stormslam.core.wire.ScanFrame;
+import org.stormslam.core.wire.WireScanFileReader;
 import org.yaml.snakeyaml.LoaderOptions;
 import org.yaml.snakeyaml.Yaml;
 
@@ -53,6 +57,26 @@ class SharedReaderVectorsTest {
       tests.add(DynamicTest.dynamicTest(input, () -> check(v, reader, VECTORS.resolve(input))));
     }
     return tests.stream();
+  }
+
+  /**
+   * testdata/readers/aces_300.bin is data/aces_300.clf read by the Python gateway and written as
+   * wire frames: both readers give the same bits on a real log.
+   */
+  @Test
+  void carmenReaderAgreesWithThePythonReaderOnAces300() throws IOException {
+    Path root = repoRoot();
+    List<LaserReading> java = CarmenLogReader.read(root.resolve("data").resolve("aces_300.clf"));
+    List<ScanFrame> python = WireScanFileReader.read(VECTORS.resolve("aces_300.bin"));
+    assertEquals(python.size(), java.size());
+    for (int i = 0; i < java.size(); i++) {
+      LaserReading a = java.get(i);
+      LaserReading b = python.get(i).reading();
+      assertEquals(b.stamp(), a.stamp(), "stamp " + i);
+      assertEquals(b.odometry(), a.odometry(), "odometry " + i);
+      assertEquals(b.laser(), a.laser(), "laser " + i);
+      assertArrayEquals(b.ranges(), a.ranges(), "ranges " + i);
+    }
   }
 
   @SuppressWarnings("unchecked")
