@@ -55,7 +55,7 @@ def test_lossless_replay_with_zookeeper_discovery(broker_url, zk_connect, cloud_
     first = [float(v) for v in tum[0].split()]
     assert first[:3] == pytest.approx([READINGS[0].stamp, *READINGS[0].odometry[:2]])
     rows = list(csv.DictReader(open(tmp_path / "timings.csv")))
-    assert len(rows) == 60 and set(rows[0]) == {"sequence", "stamp", "latency_ms", "compute", "io"}
+    assert len(rows) == 60 and set(rows[0]) == {"reading", "stamp", "latency_ms", "compute", "io"}
     assert all(float(r["latency_ms"]) > 0 for r in rows)
     assert (tmp_path / "map.pgm").read_bytes().startswith(b"P5\n4 3\n255\n")
     assert "mode: trinary" in (tmp_path / "map.yaml").read_text()

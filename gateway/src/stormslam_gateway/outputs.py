@@ -18,11 +18,12 @@ PIXEL_OCCUPIED, PIXEL_FREE, PIXEL_UNKNOWN = 0, 254, 205
 
 
 def write_tum(path: Path, stamps: list[float], poses: list[Pose]) -> None:
-    """`stamp x y z qx qy qz qw` per line (TUM / evo), z = 0."""
+    """`stamp x y 0 0 0 qz qw` per line (TUM / evo), formatted as slam-core's TrajectoryWriter:
+    stamps with 6 decimals, the rest with 10."""
     with open(path, "w") as out:
         for t, (x, y, theta) in zip(stamps, poses, strict=True):
-            qx, qy, qz, qw = yaw_to_quaternion(theta)
-            out.write(f"{t:.9f} {x:.9f} {y:.9f} 0 {qx:.9f} {qy:.9f} {qz:.9f} {qw:.9f}\n")
+            _, _, qz, qw = yaw_to_quaternion(theta)
+            out.write(f"{t:.6f} {x + 0.0:.10f} {y + 0.0:.10f} 0 0 0 {qz + 0.0:.10f} {qw:.10f}\n")
 
 
 def map_image(m: MapReply) -> np.ndarray:
@@ -35,14 +36,23 @@ def map_image(m: MapReply) -> np.ndarray:
     return img[::-1]
 
 
-def write_map(directory: Path, m: MapReply, name: str = "map") -> None:
+def write_map(directory: Path, m: MapReply, name: str = "map") -> bool:
+    """Writes name.pgm, name.yaml and name.png; False (nothing written) for an empty map."""
+    if m.width == 0 or m.height == 0:
+        return False
     img = map_image(m)
     (directory / f"{name}.pgm").write_bytes(f"P5\n{m.width} {m.height}\n255\n".encode() + img.tobytes())
     (directory / f"{name}.png").write_bytes(_png(img))
     (directory / f"{name}.yaml").write_text(
-        f"image: {name}.pgm\nmode: trinary\nresolution: {m.resolution!r}\n"
-        f"origin: [{m.origin_x!r}, {m.origin_y!r}, 0.0]\nnegate: 0\n"
+        f"image: {name}.pgm\nmode: trinary\nresolution: {_plain(m.resolution)}\n"
+        f"origin: [{_plain(m.origin_x)}, {_plain(m.origin_y)}, 0.0]\nnegate: 0\n"
         f"occupied_thresh: {OCCUPIED_THRESH}\nfree_thresh: {FREE_THRESH}\n")
+    return True
+
+
+def _plain(v: float) -> str:
+    """Shortest round-trip decimal without an exponent (YAML 1.1 reads 1e-05 as a string)."""
+    return np.format_float_positional(v, unique=True, trim="0")
 
 
 def _png(img: np.ndarray) -> bytes:
@@ -56,14 +66,15 @@ def _png(img: np.ndarray) -> bytes:
 
 
 def write_timings(path: Path, rows: list[dict]) -> None:
-    """One row per answered reading: sequence, stamp, latency_ms, then the trace's names."""
+    """One row per answered reading: reading (its index = wire sequence), stamp, latency_ms,
+    then one column per name of the replies' timing traces, in order of first appearance."""
     names: list[str] = []
     for row in rows:
         names += [n for n in row["trace"] if n not in names]
     with open(path, "w", newline="") as out:
-        w = csv.writer(out)
-        w.writerow(["sequence", "stamp", "latency_ms", *names])
+        w = csv.writer(out, lineterminator="\n")
+        w.writerow(["reading", "stamp", "latency_ms", *names])
         for row in rows:
             trace = row["trace"]
-            w.writerow([row["sequence"], f"{row['stamp']:.9f}", f"{row['latency_ms']:.3f}",
+            w.writerow([row["sequence"], f"{row['stamp']:.6f}", f"{row['latency_ms']:.3f}",
                         *(f"{trace[n]:.3f}" if n in trace and math.isfinite(trace[n]) else "" for n in names)])

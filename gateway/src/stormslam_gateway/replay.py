@@ -213,11 +213,10 @@ def write_outputs(directory: Path, readings: list[LaserReading], result: ReplayR
     write_tum(directory / "trajectory.tum", [r.stamp for r in readings], poses)
     write_timings(directory / "timings.csv", sorted(result.timings, key=lambda row: row["sequence"]))
     written = ["trajectory.tum", "timings.csv"]
-    if result.map is not None:
-        write_map(directory, result.map)
+    if result.map is not None and write_map(directory, result.map):
         written += ["map.pgm", "map.yaml", "map.png"]
     else:
-        log.warning("the cloud sent no map: no map.pgm written")
+        log.warning("the cloud sent no map (or an empty one): no map.pgm written")
     if ros_bag is not None:
         write_ros_bag(ros_bag, readings, poses, result.covariances, result.map)
         written.append(str(ros_bag))
