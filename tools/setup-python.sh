@@ -14,7 +14,11 @@ if [[ -x "$venv/bin/python" && -f "$stamp" && "$(cat "$stamp")" == "$want" ]]; t
 fi
 if [[ ! -x "$venv/bin/python" ]]; then
   echo "setup-python: creating $venv" >&2
-  python3 -m venv "$venv"
+  if ! python3 -m venv "$venv"; then
+    echo "setup-python: python3 -m venv failed; on Debian/Ubuntu install python3-venv" >&2
+    rm -rf "$venv"
+    exit 1
+  fi
 fi
 echo "setup-python: installing gateway/requirements.lock and the gateway package" >&2
 "$venv/bin/python" -m pip install -q --disable-pip-version-check -r "$lock"

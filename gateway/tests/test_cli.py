@@ -77,3 +77,9 @@ def test_replay_unreachable_broker(tmp_path):
     proc = run("replay", ACES_300, "--broker", "amqp://user:secret@127.0.0.1:1/%2F", "--out", tmp_path, timeout=30)
     assert_clear_error(proc, "cannot reach the broker at amqp://127.0.0.1:1/")
     assert "secret" not in proc.stderr
+
+
+def test_session_ids_are_unique_and_safe(tmp_path):
+    from stormslam_gateway.session import check_session, new_session
+    ids = {new_session(tmp_path / "my bag.v2.bag") for _ in range(3)}
+    assert len(ids) == 3 and all(check_session(s) and s.startswith("my_bag_v2-") for s in ids)

@@ -1,5 +1,6 @@
 """Session ids and the broker/ZooKeeper names derived from them (docs/gateway-protocol.md)."""
 
+import itertools
 import os
 import re
 from datetime import datetime, timezone
@@ -9,12 +10,15 @@ from .errors import GatewayError
 
 _ALLOWED = re.compile(r"[A-Za-z0-9_-]{1,64}")
 ZK_ROOT = "/stormslam/gateways"
+_CALLS = itertools.count()
 
 
 def new_session(input_path: Path) -> str:
-    """`<input stem>-<UTC start yyyymmddThhmmss>-<pid>`: readable, unique per run on a host."""
+    """`<input stem>-<UTC start yyyymmddThhmmss>-<pid>`, plus `-<n>` for the n-th further
+    session of the same process: readable, and unique per run on a host."""
     stem = re.sub(r"[^A-Za-z0-9_-]", "_", input_path.stem or input_path.name)[:32] or "input"
-    return f"{stem}-{datetime.now(timezone.utc):%Y%m%dT%H%M%S}-{os.getpid()}"
+    n = next(_CALLS)
+    return f"{stem}-{datetime.now(timezone.utc):%Y%m%dT%H%M%S}-{os.getpid()}" + (f"-{n}" if n else "")
 
 
 def check_session(session: str) -> str:
