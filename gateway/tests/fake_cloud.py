@@ -66,37 +66,38 @@ class FakeCloud(threading.Thread):
         ch = conn.channel()
         for q in (scans, replies):
             ch.queue_declare(q, durable=False, auto_delete=False)
+        self.step = 0
+        ch.basic_consume(scans, lambda c, m, p, body: self._answer(c, replies, body), auto_ack=True)
         self.ready.set()
-        step = 0
         try:
             while not self.stopping.is_set():
-                method, _, body = ch.basic_get(scans, auto_ack=True)
-                if method is None:
-                    conn.process_data_events(time_limit=0.01)
-                    continue
-                frame = wire.decode(body)
-                self.received += 1
-                if self.stop_after is not None and self.received > self.stop_after:
-                    continue
-                if self.delay:
-                    time.sleep(self.delay)
-                if self.malformed_every and self.received % self.malformed_every == 0:
-                    ch.basic_publish("", replies, b"SSLM\x01\x00\x02\x00garbage")
-                if self.drop(frame.sequence):
-                    continue
-                step += 1
-                pose = wire.PoseReply(frame.session, step, frame.sequence, frame.reading.odometry,
-                                      (0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.001),
-                                      (("compute", 1.0 + frame.sequence % 3), ("io", 0.5)))
-                ch.basic_publish("", replies, wire.encode(pose))
-                if self.map_every and step % self.map_every == 0:
-                    cells = np.full(4 * 3, -1, dtype=np.int8)
-                    cells[:step % 12 + 1] = 0
-                    cells[0] = 100
-                    ch.basic_publish("", replies, wire.encode(
-                        wire.MapReply(frame.session, step, 4, 3, 0.05, -0.1, -0.05, cells)))
+                conn.process_data_events(time_limit=0.05)
         finally:
             conn.close()
+
+    def _answer(self, ch, replies: str, body: bytes) -> None:
+        frame = wire.decode(body)
+        self.received += 1
+        if self.stop_after is not None and self.received > self.stop_after:
+            return
+        if self.delay:
+            time.sleep(self.delay)
+        if self.malformed_every and self.received % self.malformed_every == 0:
+            ch.basic_publish("", replies, b"SSLM\x01\x00\x02\x00garbage")
+        if self.drop(frame.sequence):
+            return
+        self.step += 1
+        step = self.step
+        pose = wire.PoseReply(frame.session, step, frame.sequence, frame.reading.odometry,
+                              (0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.001),
+                              (("compute", 1.0 + frame.sequence % 3), ("io", 0.5)))
+        ch.basic_publish("", replies, wire.encode(pose))
+        if self.map_every and step % self.map_every == 0:
+            cells = np.full(4 * 3, -1, dtype=np.int8)
+            cells[:step % 12 + 1] = 0
+            cells[0] = 100
+            ch.basic_publish("", replies, wire.encode(
+                wire.MapReply(frame.session, step, 4, 3, 0.05, -0.1, -0.05, cells)))
 
     def stop(self):
         self.stopping.set()

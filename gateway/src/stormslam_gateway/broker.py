@@ -2,6 +2,7 @@
 with publisher confirms, and collects reply frames. Every wait is bounded."""
 
 import logging
+import time
 import urllib.parse
 
 import pika
@@ -27,7 +28,7 @@ class Broker:
 
     def __init__(self, url: str, scan_queue: str, reply_queue: str, timeout: float = 5.0):
         self.scan_queue, self.reply_queue = scan_queue, reply_queue
-        self.replies: list[bytes] = []
+        self.replies: list[tuple[float, bytes]] = []  # (time.monotonic() on arrival, frame)
         try:
             params = pika.URLParameters(url)
         except Exception as e:
@@ -50,7 +51,7 @@ class Broker:
             raise GatewayError(f"cannot reach the broker at {redact(url)}: {_describe(e)}") from None
 
     def _on_reply(self, _channel, _method, _props, body: bytes) -> None:
-        self.replies.append(body)
+        self.replies.append((time.monotonic(), body))
 
     def publish(self, frame: bytes, sequence: int) -> None:
         try:
@@ -61,8 +62,9 @@ class Broker:
         except (pika.exceptions.AMQPError, OSError) as e:
             raise GatewayError(f"publishing scan {sequence} failed: {_describe(e)}") from None
 
-    def poll(self, seconds: float) -> list[bytes]:
-        """Waits up to `seconds` for replies (returns early when some arrived); takes them."""
+    def poll(self, seconds: float) -> list[tuple[float, bytes]]:
+        """Waits up to `seconds` for replies (returns early when some arrived); takes them, each
+        with its arrival time."""
         try:
             if not self.replies:
                 self.conn.process_data_events(time_limit=max(0.0, seconds))

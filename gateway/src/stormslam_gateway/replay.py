@@ -79,22 +79,22 @@ class _Session:
         self.start = time.monotonic()
 
     def send(self, i: int) -> None:
-        r = self.readings[i]
-        self.broker.publish(wire.encode(wire.ScanFrame(self.opt.session, i, r)), i)
-        self.sent_at[i] = time.monotonic()
+        frame = wire.encode(wire.ScanFrame(self.opt.session, i, self.readings[i]))
+        self.sent_at[i] = time.monotonic()  # before publishing: the confirm wait is latency too
+        self.broker.publish(frame, i)
         self.result.sent += 1
         self.bar.update(1)
 
     def absorb(self, seconds: float) -> None:
-        for body in self.broker.poll(seconds):
-            self._reply(body)
+        for arrived, body in self.broker.poll(seconds):
+            self._reply(arrived, body)
         res = self.result
         elapsed = time.monotonic() - self.start
         self.bar.set_postfix(answered=res.answered, dropped=res.dropped(), malformed=res.malformed,
                              rate=f"{res.answered / elapsed if elapsed > 0 else 0:.1f}/s", refresh=False)
 
-    def _reply(self, body: bytes) -> None:
-        res, now = self.result, time.monotonic()
+    def _reply(self, now: float, body: bytes) -> None:
+        res = self.result
         try:
             msg = wire.decode(body)
         except wire.WireFormatError as e:
