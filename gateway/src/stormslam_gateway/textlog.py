@@ -11,7 +11,9 @@ from .wire import MAX_BEAMS
 
 # Decimal numbers, optionally signed, with optional exponent, plus nan/inf/infinity in any case.
 # Deliberately narrower than Python's float() and Java's Double.parseDouble (no "1_0", "1f", hex).
-NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?|[+-]?(nan|inf|infinity)", re.IGNORECASE)
+_NUM = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|[+-]?(?:nan|inf|infinity)"
+NUMBER = re.compile(_NUM, re.IGNORECASE)
+_NUMBERS = re.compile(rf"(?:{_NUM})(?: (?:{_NUM}))*", re.IGNORECASE)  # space-joined, checked at once
 
 
 class LogFormatError(GatewayError):
@@ -79,7 +81,11 @@ class Line:
         return int(token)
 
     def ranges(self, start: int, n: int) -> np.ndarray:
-        return parse_float32([self._token(start + k, f"range {k}") for k in range(n)])
+        tokens = self.fields[start:start + n]
+        if not _NUMBERS.fullmatch(" ".join(tokens)):
+            for k in range(n):
+                self._token(start + k, f"range {k}")  # raises, naming the first bad one
+        return parse_float32(tokens)
 
 
 def check_count(line: Line, n: int, what: str = "beam count", minimum: int = 1) -> None:
