@@ -7,9 +7,10 @@ RUN pip install --no-cache-dir -r gateway/requirements.lock
 COPY gateway/pyproject.toml gateway/pyproject.toml
 COPY gateway/src gateway/src
 RUN pip install --no-cache-dir --no-deps ./gateway
-RUN useradd --create-home gateway
+RUN useradd --create-home gateway && mkdir /data && chown gateway /data
 USER gateway
 WORKDIR /data
+VOLUME /data
 # The broker URL (with credentials) comes from the environment, never from the image.
 ENV STORMSLAM_BROKER_URL=""
 ENTRYPOINT ["python", "-m", "stormslam_gateway"]

@@ -83,3 +83,8 @@ def test_session_ids_are_unique_and_safe(tmp_path):
     from stormslam_gateway.session import check_session, new_session
     ids = {new_session(tmp_path / "my bag.v2.bag") for _ in range(3)}
     assert len(ids) == 3 and all(check_session(s) and s.startswith("my_bag_v2-") for s in ids)
+
+
+def test_replay_unreachable_zookeeper(broker_url, tmp_path):
+    proc = run("replay", ACES_300, "--broker", broker_url, "--zk", "127.0.0.1:1", "--out", tmp_path, timeout=30)
+    assert_clear_error(proc, "cannot reach ZooKeeper at 127.0.0.1:1")
