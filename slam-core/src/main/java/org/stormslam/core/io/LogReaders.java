@@ -7,6 +7,8 @@ import java.nio.file.Files;
 import java.nio.file.Path;
 import java.util.Arrays;
 import java.util.List;
+import org.stormslam.core.wire.ScanFrame;
+import org.stormslam.core.wire.WireScanFileReader;
 import org.stormslam.core.sensor.LaserReading;
 
 /**
@@ -36,8 +38,7 @@ public final class LogReaders {
     return switch (detect(file)) {
       case CARMEN -> CarmenLogReader.read(file);
       case SIMBAD_CSV -> SimbadCsvReader.read(file);
-      case WIRE -> throw new LogFormatException(file,
-          "wire-format scan files are not supported yet");
+      case WIRE -> WireScanFileReader.read(file).stream().map(ScanFrame::reading).toList();
     };
   }
 

@@ -1,5 +1,6 @@
 package org.stormslam.core.io;
 
+import static org.junit.jupiter.api.Assertions.assertArrayEquals;
 import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertThrows;
 import static org.junit.jupiter.api.Assertions.assertTrue;
@@ -7,10 +8,13 @@ import static org.junit.jupiter.api.Assertions.assertTrue;
 import java.io.IOException;
 import java.nio.file.Files;
 import java.nio.file.Path;
+import java.util.List;
 import org.junit.jupiter.api.Test;
 import org.junit.jupiter.api.io.TempDir;
 import org.stormslam.core.io.LogReaders.Format;
+import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;
+import org.stormslam.core.wire.WireFormatException;
 
 class LogReadersTest {
 
@@ -39,8 +43,20 @@ class LogReadersTest {
     Path file = dir.resolve("scans.bin");
     Files.write(file, new byte[] {'S', 'S', 'L', 'M', 0, 1, (byte) 0xff});
     assertEquals(Format.WIRE, LogReaders.detect(file));
-    String msg = assertThrows(LogFormatException.class, () -> LogReaders.read(file)).getMessage();
-    assertEquals(file + ": wire-format scan files are not supported yet", msg);
+    String msg = assertThrows(WireFormatException.class, () -> LogReaders.read(file)).getMessage();
+    assertTrue(msg.contains(file + ": frame at byte 0"), msg);
+  }
+
+  @Test
+  void wireScanFileReadsAsTheSameReadingsAsItsLog() throws IOException {
+    Path bin = TestData.repoRoot().resolve("testdata/readers/aces_300.bin");
+    List<LaserReading> fromWire = LogReaders.read(bin);
+    List<LaserReading> fromLog = LogReaders.read(TestData.shipped("aces_300.clf"));
+    assertEquals(fromLog.size(), fromWire.size());
+    for (int i = 0; i < fromLog.size(); i++) {
+      assertArrayEquals(fromLog.get(i).ranges(), fromWire.get(i).ranges(), "reading " + i);
+      assertEquals(fromLog.get(i).odometry(), fromWire.get(i).odometry(), "reading " + i);
+    }
   }
 
   @Test
