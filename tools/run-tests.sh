@@ -12,5 +12,5 @@ mvn -B -ntp test "$@"
 if [[ -d gateway ]]; then
   echo "== Python gateway tests (pytest) =="
   tools/setup-python.sh
-  .venv/bin/python -m pytest -q gateway/tests
+  (cd gateway && ../.venv/bin/python -m pytest -rs)
 fi
