@@ -1,0 +1,65 @@
+package org.stormslam.core.filter;
+
+import static org.junit.jupiter.api.Assertions.assertEquals;
+
+import java.util.List;
+import org.junit.jupiter.api.Test;
+import org.stormslam.core.geometry.Pose2D;
+import org.stormslam.core.geometry.StampedPose;
+
+class TrajectoriesTest {
+
+  private static void assertPose(Pose2D expected, Pose2D actual) {
+    assertEquals(expected.x(), actual.x(), 1e-12, "x of " + actual);
+    assertEquals(expected.y(), actual.y(), 1e-12, "y of " + actual);
+    assertEquals(0, Pose2D.normalizeAngle(expected.theta() - actual.theta()), 1e-12);
+  }
+
+  /** Odometry drives east 1 m per reading; the filter believes it started facing north. */
+  private static final List<StampedPose> ODOM = List.of(
+      new StampedPose(10, new Pose2D(5, 5, 0)),
+      new StampedPose(11, new Pose2D(6, 5, 0)),
+      new StampedPose(12, new Pose2D(7, 5, 0)),
+      new StampedPose(13, new Pose2D(8, 5, Math.PI / 2)),
+      new StampedPose(14, new Pose2D(8, 6, Math.PI / 2)));
+
+  @Test
+  void processedReadingsTakeNodePosesAndTheRestDeadReckon() {
+    TrajectoryNode root = new TrajectoryNode(null, 0, 10, new Pose2D(0, 0, Math.PI / 2));
+    TrajectoryNode leaf = new TrajectoryNode(root, 2, 12, new Pose2D(-0.5, 2.5, 1.5));
+    List<StampedPose> t = Trajectories.assemble(ODOM, leaf);
+    assertEquals(5, t.size());
+    for (int k = 0; k < 5; k++) {
+      assertEquals(ODOM.get(k).stamp(), t.get(k).stamp());
+    }
+    assertEquals(root.pose(), t.get(0).pose());
+    // one metre "forward" from the root, which faces north
+    assertPose(new Pose2D(0, 1, Math.PI / 2), t.get(1).pose());
+    assertEquals(leaf.pose(), t.get(2).pose());
+    // from the leaf: odom 2 → 3 is 1 m forward and a left quarter turn, 3 → 4 one more metre
+    Pose2D p3 = leaf.pose().oplus(new Pose2D(1, 0, Math.PI / 2));
+    assertPose(p3, t.get(3).pose());
+    assertPose(p3.oplus(new Pose2D(1, 0, 0)), t.get(4).pose());
+    assertPose(leaf.pose().oplus(ODOM.get(4).pose().ominus(ODOM.get(2).pose())),
+        t.get(4).pose());
+  }
+
+  @Test
+  void readingsBeforeTheFirstNodeKeepTheirOdometry() {
+    TrajectoryNode only = new TrajectoryNode(null, 2, 12, new Pose2D(1, 1, 0));
+    List<StampedPose> t = Trajectories.assemble(ODOM, only);
+    assertEquals(ODOM.get(0).pose(), t.get(0).pose());
+    assertEquals(ODOM.get(1).pose(), t.get(1).pose());
+    assertEquals(only.pose(), t.get(2).pose());
+    assertPose(new Pose2D(2, 1, Math.PI / 2), t.get(3).pose());
+  }
+
+  @Test
+  void depthCountsTheNodesToTheRoot() {
+    TrajectoryNode a = new TrajectoryNode(null, 0, 0, Pose2D.ZERO);
+    TrajectoryNode b = new TrajectoryNode(a, 1, 1, Pose2D.ZERO);
+    assertEquals(1, a.depth());
+    assertEquals(2, b.depth());
+    assertEquals(3, new TrajectoryNode(b, 4, 4, Pose2D.ZERO).depth());
+  }
+}

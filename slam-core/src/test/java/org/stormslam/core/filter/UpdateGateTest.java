@@ -1,0 +1,125 @@
+package org.stormslam.core.filter;
+
+import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertFalse;
+import static org.junit.jupiter.api.Assertions.assertTrue;
+
+import org.junit.jupiter.api.Test;
+import org.stormslam.core.config.Parameter;
+import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.geometry.Pose2D;
+import org.stormslam.core.testing.Scans;
+
+class UpdateGateTest {
+
+  /** Feeds odometry poses at stamps 0, 1, 2, …; returns which were accepted. */
+  private static boolean[] feed(UpdateGate gate, Pose2D... odometry) {
+    boolean[] out = new boolean[odometry.length];
+    for (int k = 0; k < odometry.length; k++) {
+      out[k] = gate.accept(Scans.odometryOnly(k, odometry[k]));
+    }
+    return out;
+  }
+
+  private static Pose2D xy(double x, double y) {
+    return new Pose2D(x, y, 0);
+  }
+
+  private static Pose2D th(double theta) {
+    return new Pose2D(0, 0, theta);
+  }
+
+  @Test
+  void theFirstReadingIsAcceptedEvenWithoutMotion() {
+    UpdateGate gate = new UpdateGate(SlamConfig.defaults());
+    assertTrue(gate.accept(Scans.odometryOnly(0, new Pose2D(5, 5, 1))));
+    assertEquals(Pose2D.ZERO, gate.motionNoise());
+    assertFalse(gate.accept(Scans.odometryOnly(1, new Pose2D(5, 5, 1))));
+  }
+
+  @Test
+  void linearUpdateCountsPathLengthNotDisplacement() {
+    UpdateGate gate = new UpdateGate(SlamConfig.defaults()); // linearUpdate 1.0
+    // back and forth: 0.375 m each way, displacement never above 0.375 m; accepted at a path
+    // of 1.125 m; then 0.375 + 0.375 + 0.125 = 0.875 m is not enough, and + 0.125 = 1.0 is
+    assertArrayEquals(new boolean[] {true, false, false, true, false, false, false, true},
+        feed(gate, xy(0, 0), xy(0.375, 0), xy(0, 0), xy(0.375, 0), xy(0, 0), xy(0, 0.375),
+            xy(0, 0.5), xy(0, 0.375)));
+  }
+
+  @Test
+  void theAccumulatedPathResetsWhenAReadingIsAccepted() {
+    UpdateGate gate = new UpdateGate(SlamConfig.defaults());
+    assertArrayEquals(new boolean[] {true, false, true, false, true},
+        feed(gate, xy(0, 0), xy(0.5, 0), xy(1, 0), xy(1.75, 0), xy(2, 0)));
+  }
+
+  @Test
+  void angularUpdateSumsWrappedTurns() {
+    UpdateGate gate = new UpdateGate(SlamConfig.defaults()); // angularUpdate 0.5
+    // +0.25, −0.25: net rotation zero, summed 0.5
+    assertArrayEquals(new boolean[] {true, false, true}, feed(gate, th(0), th(0.25), th(0)));
+    // across ±π: 3.0 → −3.0 is a turn of 2π − 6 ≈ 0.283 rad, not 6
+    UpdateGate wrap = new UpdateGate(SlamConfig.defaults());
+    assertArrayEquals(new boolean[] {true, false, true},
+        feed(wrap, th(3.0), th(-3.0), th(3.0)));
+  }
+
+  @Test
+  void temporalUpdateIsOffWhenNegative() {
+    UpdateGate gate = new UpdateGate(SlamConfig.defaults()); // temporalUpdate −1
+    boolean[] accepted = new boolean[50];
+    for (int k = 0; k < accepted.length; k++) {
+      accepted[k] = gate.accept(Scans.odometryOnly(k * 100.0, Pose2D.ZERO));
+    }
+    assertTrue(accepted[0]);
+    for (int k = 1; k < accepted.length; k++) {
+      assertFalse(accepted[k], "reading " + k);
+    }
+  }
+
+  @Test
+  void temporalUpdateAcceptsReadingsMoreThanThatManySecondsLater() {
+    UpdateGate gate = new UpdateGate(Scans.config(Parameter.temporalUpdate, 2));
+    // stamps 0 1 2 3 4 5 6: 2 − 0 is not more than 2; 3 is; then 5 − 3 is not, 6 is
+    assertArrayEquals(new boolean[] {true, false, false, true, false, false, true},
+        feed(gate, th(0), th(0), th(0), th(0), th(0), th(0), th(0)));
+    UpdateGate zero = new UpdateGate(Scans.config(Parameter.temporalUpdate, 0));
+    assertArrayEquals(new boolean[] {true, true, true}, feed(zero, th(0), th(0), th(0)));
+  }
+
+  @Test
+  void motionNoiseIsTheRootOfTheSummedPerReadingVariances() {
+    // srr .1 srt .2 str .1 stt .2; motions (1, 0, 0) then (0, 0, 0.5):
+    // σ = (0.1, 0.03, 0.2) and (0.05, 0.05, 0.1)
+    UpdateGate g = new UpdateGate(Scans.config(Parameter.linearUpdate, 1.5));
+    assertTrue(g.accept(Scans.odometryOnly(0, Pose2D.ZERO)));
+    assertFalse(g.accept(Scans.odometryOnly(1, new Pose2D(1, 0, 0))));
+    assertTrue(g.accept(Scans.odometryOnly(2, new Pose2D(1, 0, 0.5))));
+    Pose2D s = g.motionNoise();
+    assertEquals(Math.sqrt(0.1 * 0.1 + 0.05 * 0.05), s.x(), 1e-15);
+    assertEquals(Math.sqrt(0.03 * 0.03 + 0.05 * 0.05), s.y(), 1e-15);
+    assertEquals(Math.sqrt(0.2 * 0.2 + 0.1 * 0.1), s.theta(), 1e-15);
+    // the sum restarts after an accepted reading: next, one reading of (0, 0, 0.5) alone
+    assertTrue(g.accept(Scans.odometryOnly(3, new Pose2D(1, 0, 1.0))));
+    assertEquals(0.05, g.motionNoise().x(), 1e-15);
+    assertEquals(0.05, g.motionNoise().y(), 1e-15);
+    assertEquals(0.1, g.motionNoise().theta(), 1e-15);
+  }
+
+  @Test
+  void eachReadingsMotionIsInTheFrameOfTheReadingBefore() {
+    UpdateGate g = new UpdateGate(Scans.config(Parameter.linearUpdate, 0.5));
+    g.accept(Scans.odometryOnly(0, new Pose2D(0, 0, Math.PI / 2)));
+    // 1 m along world +y while facing +y: forward motion (1, 0, 0) → σx = 0.1, σy = 0.03
+    assertTrue(g.accept(Scans.odometryOnly(1, new Pose2D(0, 1, Math.PI / 2))));
+    assertEquals(0.1, g.motionNoise().x(), 1e-12);
+    assertEquals(0.03, g.motionNoise().y(), 1e-12);
+    assertEquals(0.2, g.motionNoise().theta(), 1e-12);
+  }
+
+  private static void assertArrayEquals(boolean[] expected, boolean[] actual) {
+    org.junit.jupiter.api.Assertions.assertArrayEquals(expected, actual,
+        java.util.Arrays.toString(actual));
+  }
+}

@@ -1,0 +1,143 @@
+package org.stormslam.core.map;
+
+import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertFalse;
+import static org.junit.jupiter.api.Assertions.assertNotSame;
+import static org.junit.jupiter.api.Assertions.assertThrows;
+import static org.junit.jupiter.api.Assertions.assertTrue;
+
+import org.junit.jupiter.api.Test;
+
+class PatchTest {
+
+  @Test
+  void occupiedMeansMoreThanTenPercentOfVisitsEndedInTheCell() {
+    assertEquals(Patch.FREE, Patch.stateOf(0, 0), "never visited: free (GMapping's -1)");
+    assertEquals(Patch.FREE, Patch.stateOf(0, 5));
+    assertEquals(Patch.OCCUPIED, Patch.stateOf(1, 1));
+    assertEquals(Patch.OCCUPIED, Patch.stateOf(1, 9));
+    assertEquals(Patch.AT_THRESHOLD, Patch.stateOf(1, 10));
+    assertEquals(Patch.AT_THRESHOLD, Patch.stateOf(3, 30));
+    assertEquals(Patch.FREE, Patch.stateOf(1, 11));
+    assertEquals(Patch.OCCUPIED, Patch.stateOf(4, 39));
+    assertEquals(Patch.FREE, Patch.stateOf(4, 41));
+    // 10·hits does not overflow int arithmetic
+    assertEquals(Patch.OCCUPIED, Patch.stateOf(1_000_000_000, 1_000_000_001));
+  }
+
+  @Test
+  void theStateFollowsHitsAndVisits() {
+    Patch p = new Patch(7);
+    int c = Patch.cellIndex(3, 4);
+    p.addHit(c, 0, 0);
+    assertEquals(Patch.OCCUPIED, p.state(c));
+    for (int k = 0; k < 8; k++) {
+      p.addVisit(c);
+    }
+    assertEquals(Patch.OCCUPIED, p.state(c), "1 hit in 9 visits");
+    p.addVisit(c);
+    assertEquals(Patch.AT_THRESHOLD, p.state(c), "1 hit in 10 visits");
+    p.addVisit(c);
+    assertEquals(Patch.FREE, p.state(c), "1 hit in 11 visits");
+    p.addHit(c, 0, 0);
+    assertEquals(Patch.OCCUPIED, p.state(c), "2 hits in 12 visits");
+    assertEquals(12, p.visits(c));
+    assertEquals(2, p.hits(c));
+    int other = Patch.cellIndex(0, 0);
+    p.addVisit(other);
+    assertEquals(Patch.FREE, p.state(other));
+    assertEquals(1, p.visits(other));
+    assertEquals(0, p.hits(other));
+  }
+
+  @Test
+  void theMeanHitPointIsTheRunningMean() {
+    Patch p = new Patch(1);
+    int c = Patch.cellIndex(31, 31);
+    p.addHit(c, 0.25f, -0.125f);
+    p.addHit(c, -0.125f, 0.125f);
+    p.addHit(c, 0.125f, 0.5f);
+    assertEquals(0.25f / 3 - 0.125f / 3 + 0.125f / 3, p.meanX(c), 1e-7);
+    assertEquals(0.5f / 3, p.meanY(c), 1e-7);
+  }
+
+  @Test
+  void cellIndexIsTheLowFiveBitsOfEachCoordinate() {
+    assertEquals(0, Patch.cellIndex(0, 0));
+    assertEquals(31, Patch.cellIndex(31, 0));
+    assertEquals(32, Patch.cellIndex(0, 1));
+    assertEquals(Patch.CELLS - 1, Patch.cellIndex(-1, -1), "cell -1 is the last of patch -1");
+    assertEquals(Patch.cellIndex(5, 6), Patch.cellIndex(5 + 32 * 7, 6 - 32 * 3));
+  }
+
+  @Test
+  void ofRebuildsAFrozenPatchWithDerivedStates() {
+    int[] visits = new int[Patch.CELLS];
+    int[] hits = new int[Patch.CELLS];
+    float[] mx = new float[Patch.CELLS];
+    float[] my = new float[Patch.CELLS];
+    visits[0] = 10;
+    hits[0] = 1;
+    visits[1] = 3;
+    hits[1] = 3;
+    mx[1] = 0.125f;
+    my[1] = -0.25f;
+    visits[2] = 4;
+    Patch p = Patch.of(99, visits, hits, mx, my);
+    assertTrue(p.frozen());
+    assertEquals(99, p.id());
+    assertEquals(Patch.AT_THRESHOLD, p.state(0));
+    assertEquals(Patch.OCCUPIED, p.state(1));
+    assertEquals(Patch.FREE, p.state(2));
+    assertEquals(Patch.FREE, p.state(3));
+    assertEquals(0.125f, p.meanX(1));
+    assertEquals(-0.25f, p.meanY(1));
+    assertEquals(3, p.hits(1));
+  }
+
+  @Test
+  void copiesOfTheRawArraysAreIndependent() {
+    Patch p = new Patch(1);
+    p.addHit(5, 0.125f, 0.25f);
+    int[] v = p.visitsCopy();
+    v[5] = 100;
+    assertEquals(1, p.visits(5));
+    assertEquals(0.125f, p.meanXCopy()[5]);
+    assertEquals(0.25f, p.meanYCopy()[5]);
+    assertEquals(1, p.hitsCopy()[5]);
+    Patch copy = p.copy(2);
+    assertEquals(2, copy.id());
+    assertFalse(copy.frozen());
+    copy.addHit(5, 0, 0);
+    assertEquals(1, p.hits(5));
+    assertEquals(2, copy.hits(5));
+    assertNotSame(p.state, copy.state);
+  }
+
+  @Test
+  void ofRejectsWrongSizesAndImpossibleCounts() {
+    int n = Patch.CELLS;
+    float[] f = new float[n];
+    assertThrows(IllegalArgumentException.class,
+        () -> Patch.of(1, new int[n - 1], new int[n], f, f));
+    assertThrows(IllegalArgumentException.class,
+        () -> Patch.of(1, new int[n], new int[n + 1], f, f));
+    assertThrows(IllegalArgumentException.class,
+        () -> Patch.of(1, new int[n], new int[n], new float[1], f));
+    assertThrows(IllegalArgumentException.class,
+        () -> Patch.of(1, new int[n], new int[n], f, new float[0]));
+    int[] negative = new int[n];
+    negative[17] = -1;
+    assertThrows(IllegalArgumentException.class,
+        () -> Patch.of(1, negative, new int[n], f, f));
+    assertThrows(IllegalArgumentException.class,
+        () -> Patch.of(1, new int[n], negative.clone(), f, f));
+    int[] visits = new int[n];
+    int[] hits = new int[n];
+    visits[3] = 2;
+    hits[3] = 3;
+    IllegalArgumentException e = assertThrows(IllegalArgumentException.class,
+        () -> Patch.of(8, visits, hits, f, f));
+    assertTrue(e.getMessage().contains("cell 3"), e.getMessage());
+  }
+}

@@ -1,0 +1,231 @@
+package org.stormslam.core.matching;
+
+import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertNotEquals;
+import static org.junit.jupiter.api.Assertions.assertTrue;
+
+import java.lang.management.ManagementFactory;
+import org.junit.jupiter.api.Test;
+import org.stormslam.core.config.Parameter;
+import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.geometry.Pose2D;
+import org.stormslam.core.map.MapUpdater;
+import org.stormslam.core.map.PatchIds;
+import org.stormslam.core.map.PatchedGrid;
+import org.stormslam.core.sensor.BeamSet;
+import org.stormslam.core.sensor.LaserParams;
+import org.stormslam.core.sensor.LaserReading;
+import org.stormslam.core.testing.Scans;
+
+class ScanMatcherTest {
+
+  // ---- a tiny world: cells of 0.5 m, the robot at (0.25, 0.25) facing +x ----
+
+  private static final SlamConfig TINY = Scans.config(Parameter.delta, 0.5);
+  private static final Pose2D ROBOT = new Pose2D(0.25, 0.25, 0);
+
+  /** A grid with one hit at (2.125, 0.125), in cell (4, 0) whose centre is (2.25, 0.25). */
+  private static PatchedGrid oneHit() {
+    PatchedGrid g = new PatchedGrid(0.5, -5, -5, 5, 5);
+    g.addHit(4, 0, 2.125, 0.125, new PatchIds(0));
+    return g;
+  }
+
+  /** Beam 0 along +x, beam 1 along +y, both 2 m: beam 0 ends at (2.25, 0.25). */
+  private static BeamSet twoBeams(SlamConfig config) {
+    LaserParams laser = new LaserParams(2, 0, Math.PI / 2, 0, 50, Pose2D.ZERO);
+    return new BeamSet(new LaserReading(0, Pose2D.ZERO, laser, new float[] {2f, 2f}), config);
+  }
+
+  private static BeamSet oneBeam(SlamConfig config) {
+    LaserParams laser = Scans.laser(1, 0, 1);
+    return new BeamSet(new LaserReading(0, Pose2D.ZERO, laser, new float[] {2f}), config);
+  }
+
+  /** d² from (2.25, 0.25) to (2.125, 0.125). */
+  private static final double D2 = 0.125 * 0.125 + 0.125 * 0.125;
+
+  @Test
+  void scoreOfOneBeamIsTheGaussianOfItsDistanceToTheMeanHitPoint() {
+    double s = new ScanMatcher(TINY).score(oneHit(), oneBeam(TINY), 0.25, 0.25, 0);
+    assertEquals(Math.exp(-D2 / TINY.sigma()), s, 0);
+  }
+
+  @Test
+  void scoreDependsOnSigmaAsAVarianceDivisor() {
+    SlamConfig wide = TINY.with(Parameter.sigma, 0.5);
+    double s = new ScanMatcher(wide).score(oneHit(), oneBeam(wide), 0.25, 0.25, 0);
+    assertEquals(Math.exp(-D2 / 0.5), s, 1e-15);
+  }
+
+  @Test
+  void theScoreSumsOverBeamsAndIgnoresBeamsWithoutCorrespondence() {
+    PatchedGrid g = oneHit();
+    ScanMatcher m = new ScanMatcher(TINY);
+    assertEquals(Math.exp(-D2 / TINY.sigma()), m.score(g, twoBeams(TINY), 0.25, 0.25, 0), 1e-15);
+    g.addHit(0, 4, 0.25, 2.25, new PatchIds(1)); // where beam 1 ends: distance 0
+    assertEquals(Math.exp(-D2 / TINY.sigma()) + 1, m.score(g, twoBeams(TINY), 0.25, 0.25, 0),
+        1e-15);
+  }
+
+  @Test
+  void anOccupiedCellWhoseFreeCellIsOccupiedIsNoCorrespondence() {
+    PatchedGrid g = oneHit();
+    // the free point of beam 0 is 0.707 m back, at x ≈ 1.54: cell (3, 0). Occupy it.
+    g.addHit(3, 0, 1.75, 0.25, new PatchIds(1));
+    SlamConfig k0 = TINY.with(Parameter.kernelSize, 0);
+    assertEquals(0, new ScanMatcher(k0).score(g, oneBeam(k0), 0.25, 0.25, 0), 0,
+        "the only cell in a 1×1 window is blocked by its free cell");
+    // with a 3×3 window, (3, 0) itself qualifies (its free cell (2, 0) is unknown): d² = 0.25
+    assertEquals(Math.exp(-0.25 / TINY.sigma()),
+        new ScanMatcher(TINY).score(g, oneBeam(TINY), 0.25, 0.25, 0), 1e-15);
+  }
+
+  @Test
+  void aVisitedFreeCellTowardsTheSensorKeepsTheCorrespondence() {
+    PatchedGrid g = oneHit();
+    g.patchForWrite(3, 0, new PatchIds(1)); // allocated, unvisited
+    SlamConfig k0 = TINY.with(Parameter.kernelSize, 0);
+    assertEquals(Math.exp(-D2 / TINY.sigma()),
+        new ScanMatcher(k0).score(g, oneBeam(k0), 0.25, 0.25, 0), 0);
+  }
+
+  @Test
+  void likelihoodAddsMinusDistanceSquaredOverLsigmaAndTheNullLikelihoodPerUnmatchedBeam() {
+    ScanMatcher m = new ScanMatcher(TINY);
+    double expected = -D2 / TINY.lsigma() + ScanMatcher.NULL_LIKELIHOOD / TINY.lsigma();
+    assertEquals(expected, m.likelihood(oneHit(), twoBeams(TINY), ROBOT), 1e-12);
+    SlamConfig l = TINY.with(Parameter.lsigma, 0.5);
+    assertEquals(-D2 / 0.5 - 0.5 / 0.5,
+        new ScanMatcher(l).likelihood(oneHit(), twoBeams(l), ROBOT), 1e-12);
+    // an empty map: every matched beam scores the null likelihood
+    assertEquals(2 * -0.5 / TINY.lsigma(),
+        m.likelihood(new PatchedGrid(0.5, -5, -5, 5, 5), twoBeams(TINY), ROBOT), 1e-12);
+  }
+
+  @Test
+  void likelihoodIsNotCountedAsAnEvaluation() {
+    ScanMatcher m = new ScanMatcher(TINY);
+    m.likelihood(oneHit(), twoBeams(TINY), ROBOT);
+    assertEquals(0, m.evaluations());
+    m.score(oneHit(), twoBeams(TINY), 0, 0, 0);
+    m.score(oneHit(), twoBeams(TINY), 0, 0, 0);
+    assertEquals(2, m.evaluations());
+  }
+
+  // ---- a box room at 5 cm: walls x ∈ {−3, 2.5}, y ∈ {−2, 3.2} ----
+
+  private static final SlamConfig ROOM = SlamConfig.defaults();
+  private static final Pose2D TRUTH = new Pose2D(0.3, -0.2, 0.1);
+  private static final LaserParams RING =
+      new LaserParams(360, -Math.PI, Math.PI / 180, 0, 20, new Pose2D(0.1, 0, 0));
+
+  private static BeamSet roomScan() {
+    float[] r = Scans.boxRoom(RING, TRUTH, -3, -2, 2.5, 3.2);
+    return new BeamSet(new LaserReading(0, Pose2D.ZERO, RING, r), ROOM);
+  }
+
+  private static PatchedGrid roomMap(BeamSet scan) {
+    PatchedGrid g = new PatchedGrid(ROOM.delta(), -10, -10, 10, 10);
+    MapUpdater.registerHits(g, scan, TRUTH, new PatchIds(0));
+    return g;
+  }
+
+  private static final Pose2D GUESS =
+      new Pose2D(TRUTH.x() + 0.03, TRUTH.y() - 0.02, TRUTH.theta() + 0.015);
+
+  /**
+   * From guesses a few centimetres and up to 1.1° off, the climber ends within a centimetre and
+   * 3 mrad of the truth, with a better score than the guess. Measured on this room: errors up to
+   * 7.5 mm and 2.5 mrad — the climber stops in a local optimum of the piecewise score (moves
+   * along one axis at a time, finest step lstep/32 = 1.6 mm), not exactly at the truth.
+   */
+  @Test
+  void matchConvergesToTheTruthFromNearbyGuesses() {
+    BeamSet scan = roomScan();
+    PatchedGrid g = roomMap(scan);
+    double[][] offsets = {
+      {0.03, -0.02, 0.015}, {0.02, 0.02, 0}, {-0.03, 0.01, -0.01}, {0, 0, 0.01},
+      {0.04, 0.03, 0.02}, {-0.02, -0.03, 0.005},
+    };
+    for (double[] o : offsets) {
+      Pose2D guess = new Pose2D(TRUTH.x() + o[0], TRUTH.y() + o[1], TRUTH.theta() + o[2]);
+      ScanMatcher m = new ScanMatcher(ROOM);
+      ScanMatcher.Match match = m.match(g, scan, guess);
+      Pose2D p = match.pose();
+      String what = "from " + java.util.Arrays.toString(o) + " to " + p;
+      assertTrue(Math.hypot(p.x() - TRUTH.x(), p.y() - TRUTH.y()) < 0.01, what);
+      assertEquals(TRUTH.theta(), p.theta(), 0.003, what);
+      assertTrue(match.score() > m.score(g, scan, guess.x(), guess.y(), guess.theta()), what);
+      assertEquals(match.score(), m.score(g, scan, p.x(), p.y(), p.theta()), 0,
+          "the reported score is the score at the returned pose");
+      assertEquals(m.evaluations() - 2, match.evaluations(), "the matcher counts every score()");
+    }
+  }
+
+  @Test
+  void matchAtTheTruthStaysThere() {
+    BeamSet scan = roomScan();
+    ScanMatcher.Match match = new ScanMatcher(ROOM).match(roomMap(scan), scan, TRUTH);
+    assertEquals(TRUTH.x(), match.pose().x(), 0.002);
+    assertEquals(TRUTH.y(), match.pose().y(), 0.002);
+    assertEquals(TRUTH.theta(), match.pose().theta(), 0.001);
+  }
+
+  @Test
+  void theCutOffStopsExactlyAtTheGivenNumberOfEvaluations() {
+    BeamSet scan = roomScan();
+    PatchedGrid g = roomMap(scan);
+    int unlimited = new ScanMatcher(ROOM).match(g, scan, GUESS).evaluations();
+    assertTrue(unlimited > 20, "needs more than the cut-offs below: " + unlimited);
+    for (int cut : new int[] {1, 2, 7, 20}) {
+      SlamConfig c = ROOM.with(Parameter.maxScoreEvaluations, cut);
+      ScanMatcher m = new ScanMatcher(c);
+      ScanMatcher.Match match = m.match(g, scan, GUESS);
+      assertEquals(cut, match.evaluations(), "cut-off " + cut);
+      assertEquals(cut, m.evaluations());
+    }
+    SlamConfig generous = ROOM.with(Parameter.maxScoreEvaluations, unlimited + 50);
+    assertEquals(unlimited, new ScanMatcher(generous).match(g, scan, GUESS).evaluations(),
+        "a cut-off that is not reached changes nothing");
+  }
+
+  @Test
+  void belowMinimumScoreTheGuessIsKept() {
+    BeamSet scan = roomScan();
+    PatchedGrid g = roomMap(scan);
+    Pose2D moved = new ScanMatcher(ROOM).match(g, scan, GUESS).pose();
+    assertNotEquals(GUESS, moved);
+    // the score is at most one per matched beam
+    SlamConfig strict = ROOM.with(Parameter.minimumScore, scan.matchedBeams() + 1);
+    ScanMatcher.Match kept = new ScanMatcher(strict).match(g, scan, GUESS);
+    assertEquals(GUESS, kept.pose());
+    assertTrue(kept.score() > 0 && kept.score() <= scan.matchedBeams());
+  }
+
+  @Test
+  void scoreAllocatesNothing() {
+    java.lang.management.ThreadMXBean bean = ManagementFactory.getThreadMXBean();
+    if (!(bean instanceof com.sun.management.ThreadMXBean sun)
+        || !sun.isThreadAllocatedMemorySupported()) {
+      org.junit.jupiter.api.Assumptions.assumeTrue(false, "no allocation counter on this JVM");
+      return;
+    }
+    sun.setThreadAllocatedMemoryEnabled(true);
+    BeamSet scan = roomScan();
+    PatchedGrid g = roomMap(scan);
+    ScanMatcher m = new ScanMatcher(ROOM);
+    double sink = 0;
+    for (int k = 0; k < 20_000; k++) {
+      sink += m.score(g, scan, TRUTH.x() + k * 1e-6, TRUTH.y(), TRUTH.theta());
+    }
+    long tid = Thread.currentThread().getId();
+    long before = sun.getThreadAllocatedBytes(tid);
+    for (int k = 0; k < 5_000; k++) {
+      sink += m.score(g, scan, TRUTH.x() - k * 1e-6, TRUTH.y(), TRUTH.theta());
+    }
+    long allocated = sun.getThreadAllocatedBytes(tid) - before;
+    assertTrue(sink > 0);
+    assertTrue(allocated <= 256, allocated + " bytes allocated by 5000 score() calls");
+  }
+}
