@@ -118,6 +118,12 @@ public final class SlamProcessor {
     return next;
   }
 
+  private void requireStarted() {
+    if (particles == null) {
+      throw new IllegalStateException("no reading processed yet");
+    }
+  }
+
   /** Processed readings so far. */
   public long steps() {
     return step;
@@ -129,6 +135,7 @@ public final class SlamProcessor {
 
   /** The particle with the largest weightSum now. */
   public Particle bestParticle() {
+    requireStarted();
     double[] sums = new double[n];
     for (int i = 0; i < n; i++) {
       sums[i] = particles[i].weightSum;
@@ -138,6 +145,7 @@ public final class SlamProcessor {
 
   /** The current particles, in global index order (read-only use). */
   public List<Particle> particles() {
+    requireStarted();
     return List.of(particles);
   }
 

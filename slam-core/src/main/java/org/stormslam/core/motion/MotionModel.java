@@ -47,8 +47,8 @@ public final class MotionModel {
   /**
    * Draws a new pose for a particle at {@code pose} given the odometry moved from
    * {@code previousOdometry} to {@code odometry}, with noise of standard deviations
-   * {@code sigma} (x, y, theta; see {@code UpdateGate#motionNoise}). Draws exactly three
-   * Gaussians from {@code rng}.
+   * {@code sigma} (x, y, theta; see {@code UpdateGate#motionNoise}). Draws one Gaussian from
+   * {@code rng} per component with a nonzero sigma, in the order x, y, theta.
    */
   public static Pose2D sample(
       Pose2D pose, Pose2D previousOdometry, Pose2D odometry, Pose2D sigma, CounterRng rng) {

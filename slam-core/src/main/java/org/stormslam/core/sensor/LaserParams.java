@@ -6,7 +6,7 @@ import org.stormslam.core.geometry.Pose2D;
  * The geometry of a laser range finder: beam i points at {@code angleMin + i * angleIncrement}
  * in the laser frame, which sits at {@code mounting} in the robot frame. Readings outside
  * [rangeMin, rangeMax] are not returns; a reading at or above rangeMax (or +inf) means "no return
- * within range", which still clears free space (see {@code BeamClass}).
+ * within range", which still clears free space (see {@code BeamSet}).
  *
  * <p>Upside-down lasers are expressed with a negative {@code angleIncrement}; the constructor
  * accepts either sign.

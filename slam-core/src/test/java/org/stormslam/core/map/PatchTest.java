@@ -111,7 +111,8 @@ class PatchTest {
     copy.addHit(5, 0, 0);
     assertEquals(1, p.hits(5));
     assertEquals(2, copy.hits(5));
-    assertNotSame(p.state, copy.state);
+    assertNotSame(p.occupied, copy.occupied);
+    assertNotSame(p.solid, copy.solid);
   }
 
   @Test
