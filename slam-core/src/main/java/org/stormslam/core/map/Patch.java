@@ -4,8 +4,8 @@ package org.stormslam.core.map;
  * A 32×32 block of occupancy accumulators in flat primitive arrays, the unit of sharing and of
  * transfer between tasks. Per cell: {@code visits} (beams that reached it), {@code hits} (beams
  * that ended in it), the mean hit point as a float offset from the cell's centre (small
- * magnitudes, so float keeps micrometre precision), and the derived {@link #state} that the
- * scan matcher reads.
+ * magnitudes, so float keeps micrometre precision), and the derived {@link #isOccupied occupied}
+ * bit that the scan matcher reads.
  *
  * <p>Sharing: a patch is mutable only until {@link #freeze() frozen}; a grid that wants to write
  * into a frozen patch writes into a fresh copy with a new id. So an id always names one fixed
@@ -19,48 +19,31 @@ public final class Patch {
   public static final int MASK = SIZE - 1;
   public static final int CELLS = SIZE * SIZE;
 
-  /*
-   * GMapping's fullness threshold of the scan matcher (hard-coded there too) is 0.1: a cell is
-   * an obstacle for matching when more than 10% of the beams that reached it ended in it.
-   */
-
-  /** Occupancy hits/visits below the fullness threshold, or never visited (GMapping: -1). */
-  public static final byte FREE = 0;
-  /** Occupancy above the fullness threshold. */
-  public static final byte OCCUPIED = 1;
-  /** Occupancy exactly at the threshold: neither occupied nor free. */
-  public static final byte AT_THRESHOLD = 2;
-
   private final long id;
   final int[] visits;
   final int[] hits;
   /** Mean hit offsets, interleaved (x, y) per cell: the matcher reads both together. */
   final float[] mean;
   /**
-   * The matcher's state as two bit sets, bit c for cell c (row y = bits 32y … 32y+31):
-   * {@code occupied} for OCCUPIED, {@code solid} for OCCUPIED or AT_THRESHOLD (so "free" is a
-   * clear solid bit). 256 bytes per patch: a scan's worth of them stays in the L1 cache while
-   * the hill climber scores the same neighbourhood a hundred times.
+   * The matcher's view, a bit per cell (row y = bits 32y … 32y+31): set when the cell is
+   * occupied. 128 bytes per patch, so a scan's worth of them stays in the L1 cache while the
+   * hill climber scores the same neighbourhood a hundred times.
    */
   final long[] occupied;
-  final long[] solid;
   private boolean frozen;
 
   private static final int WORDS = CELLS / 64;
 
   Patch(long id) {
-    this(id, new int[CELLS], new int[CELLS], new float[2 * CELLS], new long[WORDS],
-        new long[WORDS]);
+    this(id, new int[CELLS], new int[CELLS], new float[2 * CELLS], new long[WORDS]);
   }
 
-  private Patch(
-      long id, int[] visits, int[] hits, float[] mean, long[] occupied, long[] solid) {
+  private Patch(long id, int[] visits, int[] hits, float[] mean, long[] occupied) {
     this.id = id;
     this.visits = visits;
     this.hits = hits;
     this.mean = mean;
     this.occupied = occupied;
-    this.solid = solid;
   }
 
   /**
@@ -82,29 +65,25 @@ public final class Patch {
       mean[2 * c] = meanX[c];
       mean[2 * c + 1] = meanY[c];
     }
-    Patch p = new Patch(id, visits, hits, mean, new long[WORDS], new long[WORDS]);
+    Patch p = new Patch(id, visits, hits, mean, new long[WORDS]);
     for (int c = 0; c < CELLS; c++) {
-      p.setState(c, stateOf(hits[c], visits[c]));
+      p.setOccupied(c, occupied(hits[c], visits[c]));
     }
     p.frozen = true;
     return p;
   }
 
   /**
-   * The matcher's state of a cell. "Occupancy above 10%" is tested as 10·hits > visits: exact
-   * integer arithmetic, where the reference compares the double n/visits with 0.1.
+   * Whether the matcher sees a cell as an obstacle: more than 10% of the beams that reached it
+   * ended in it (GMapping's fullness threshold 0.1, hard-coded there too), tested as
+   * 10·hits > visits — exact integer arithmetic where the reference compares a double with 0.1.
    */
-  static byte stateOf(int hits, int visits) {
-    if (visits == 0) {
-      return FREE;
-    }
-    long tenHits = 10L * hits;
-    return tenHits > visits ? OCCUPIED : tenHits < visits ? FREE : AT_THRESHOLD;
+  static boolean occupied(int hits, int visits) {
+    return 10L * hits > visits;
   }
 
   Patch copy(long newId) {
-    return new Patch(
-        newId, visits.clone(), hits.clone(), mean.clone(), occupied.clone(), solid.clone());
+    return new Patch(newId, visits.clone(), hits.clone(), mean.clone(), occupied.clone());
   }
 
   /** Cell index within the patch of global cell (i, j). */
@@ -114,8 +93,8 @@ public final class Patch {
 
   void addVisit(int c) {
     int v = ++visits[c];
-    if (isSolid(c)) { // a visit without a hit never raises the occupancy
-      setState(c, stateOf(hits[c], v));
+    if (isOccupied(c)) { // a visit without a hit never raises the occupancy
+      setOccupied(c, occupied(hits[c], v));
     }
   }
 
@@ -125,7 +104,7 @@ public final class Patch {
     int n = ++hits[c];
     mean[2 * c] += (dx - mean[2 * c]) / n;
     mean[2 * c + 1] += (dy - mean[2 * c + 1]) / n;
-    setState(c, stateOf(n, v));
+    setOccupied(c, occupied(n, v));
   }
 
   public long id() {
@@ -140,16 +119,9 @@ public final class Patch {
     frozen = true;
   }
 
-  public byte state(int c) {
-    return isOccupied(c) ? OCCUPIED : isSolid(c) ? AT_THRESHOLD : FREE;
-  }
-
-  boolean isOccupied(int c) {
+  /** Whether the matcher sees cell c as an obstacle. */
+  public boolean isOccupied(int c) {
     return (occupied[c >> 6] & (1L << c)) != 0;
-  }
-
-  boolean isSolid(int c) {
-    return (solid[c >> 6] & (1L << c)) != 0;
   }
 
   /** The occupied bits of row y (cells y·32 … y·32+31) in the low 32 bits. */
@@ -157,11 +129,10 @@ public final class Patch {
     return occupied[y >> 1] >>> ((y & 1) << 5);
   }
 
-  private void setState(int c, byte s) {
+  private void setOccupied(int c, boolean on) {
     long bit = 1L << c;
     int w = c >> 6;
-    occupied[w] = s == OCCUPIED ? occupied[w] | bit : occupied[w] & ~bit;
-    solid[w] = s != FREE ? solid[w] | bit : solid[w] & ~bit;
+    occupied[w] = on ? occupied[w] | bit : occupied[w] & ~bit;
   }
 
   public int visits(int c) {

@@ -79,10 +79,10 @@ public final class PatchedGrid {
     return patches[pj * widthP + pi];
   }
 
-  /** The matcher's view of cell (i, j): {@link Patch#FREE} when unknown. */
-  public byte state(int i, int j) {
+  /** Whether the matcher sees cell (i, j) as an obstacle (unknown cells are not). */
+  public boolean occupied(int i, int j) {
     Patch p = patchAt(i, j);
-    return p == null ? Patch.FREE : p.state(Patch.cellIndex(i, j));
+    return p != null && p.isOccupied(Patch.cellIndex(i, j));
   }
 
   /**
@@ -147,18 +147,18 @@ public final class PatchedGrid {
   }
 
   /**
-   * The scan matcher's correspondence query: among the cells of the (2·kernel+1)² window around
-   * cell (gi, gj) that are occupied and whose neighbour at offset (oi, oj) — the free cell — is
-   * free or unknown, the smallest squared distance from (px, py) to the cell's mean hit point;
-   * +inf when there is none. Allocation-free. Most windows lie inside one patch, which is then
-   * looked up once (the free cell too, unless it falls across the patch's edge).
+   * The scan matcher's correspondence query: the smallest squared distance from (px, py) to the
+   * mean hit point of an occupied cell in the (2·kernel+1)² window around the cell holding
+   * (px, py); +inf when there is none. Allocation-free. Most windows lie inside one patch,
+   * which is then looked up once and scanned row by row in its occupancy bits.
    */
-  public double nearestHit(
-      double px, double py, int gi, int gj, int oi, int oj, int kernel) {
+  public double nearestHit(double px, double py, int kernel) {
+    int gi = cellOf(px);
+    int gj = cellOf(py);
     int li = gi & Patch.MASK;
     int lj = gj & Patch.MASK;
     if (li < kernel || lj < kernel || li + kernel > Patch.MASK || lj + kernel > Patch.MASK) {
-      return nearestHitAcrossPatches(px, py, gi, gj, oi, oj, kernel);
+      return nearestHitAcrossPatches(px, py, gi, gj, kernel);
     }
     Patch p = patchAt(gi, gj);
     if (p == null) {
@@ -170,33 +170,27 @@ public final class PatchedGrid {
     for (int dj = -kernel; dj <= kernel; dj++) {
       int y = lj + dj;
       int bits = (int) (p.occupiedRow(y) >>> (li - kernel)) & window;
-      double cy = py - cellCentre(gj + dj);
-      while (bits != 0) {
-        int x = li - kernel + Integer.numberOfTrailingZeros(bits);
-        bits &= bits - 1;
-        int fi = x + oi;
-        int fj = y + oj;
-        boolean free =
-            (fi | fj) >= 0 && fi <= Patch.MASK && fj <= Patch.MASK
-                ? !p.isSolid(fi | (fj << Patch.BITS))
-                : state(gi + (x - li) + oi, gj + dj + oj) == Patch.FREE;
-        if (free) {
-          int c = x | (y << Patch.BITS);
-          double mx = px - cellCentre(gi + (x - li)) - mean[2 * c];
-          double my = cy - mean[2 * c + 1];
-          double d2 = mx * mx + my * my;
-          if (d2 < best) {
-            best = d2;
-          }
-        }
+      if (bits == 0) {
+        continue;
       }
+      double cy = py - cellCentre(gj + dj);
+      do {
+        int dx = Integer.numberOfTrailingZeros(bits) - kernel;
+        bits &= bits - 1;
+        int c = (li + dx) | (y << Patch.BITS);
+        double mx = px - cellCentre(gi + dx) - mean[2 * c];
+        double my = cy - mean[2 * c + 1];
+        double d2 = mx * mx + my * my;
+        if (d2 < best) {
+          best = d2;
+        }
+      } while (bits != 0);
     }
     return best;
   }
 
   /** {@link #nearestHit} for a window that spans patches: a lookup per cell. */
-  private double nearestHitAcrossPatches(
-      double px, double py, int gi, int gj, int oi, int oj, int kernel) {
+  private double nearestHitAcrossPatches(double px, double py, int gi, int gj, int kernel) {
     double best = Double.POSITIVE_INFINITY;
     for (int j = gj - kernel; j <= gj + kernel; j++) {
       for (int i = gi - kernel; i <= gi + kernel; i++) {
@@ -205,7 +199,7 @@ public final class PatchedGrid {
           continue;
         }
         int c = Patch.cellIndex(i, j);
-        if (p.isOccupied(c) && state(i + oi, j + oj) == Patch.FREE) {
+        if (p.isOccupied(c)) {
           double mx = px - cellCentre(i) - p.mean[2 * c];
           double my = py - cellCentre(j) - p.mean[2 * c + 1];
           double d2 = mx * mx + my * my;

@@ -10,12 +10,18 @@ import org.stormslam.core.sensor.BeamSet;
  * hill climber that maximises it (with the paper's cut-off on score evaluations, its
  * Algorithm 2), and the log-likelihood that becomes the particle's weight.
  *
- * <p>Correspondence of one beam: in the (2·kernelSize+1)² window around the cell of its endpoint,
- * the cells that are occupied and whose neighbour one step back towards the sensor (the "free
- * cell") is free or unknown; the distance to the nearest such cell's mean hit point. The
- * reference computes the free cell as {@code world2map(pfree − phit)}, an offset used as if it
- * were an absolute point, so its free-cell test almost always passes; we apply the offset
- * between the free point's cell and the endpoint's cell, as intended.
+ * <p>Correspondence of one beam: the nearest mean hit point among the occupied cells of the
+ * (2·kernelSize+1)² window around the cell of its endpoint.
+ *
+ * <p>Where we deliberately keep the reference's behaviour: GMapping also asks that the cell one
+ * step back towards the sensor (the "free cell", √2 cells back along the beam) be free, but
+ * computes that cell as {@code world2map(pfree − phit)} — an offset used as an absolute point —
+ * so its test almost always passes. We implemented the test as intended and measured it (ROS
+ * defaults, 30 particles): on Intel the translational error rose from 0.049 m to 0.074–0.102 m
+ * over four seeds, on ACES it changed nothing beyond seed-to-seed spread. Particle maps hold
+ * hits only, so "free" there just means "no hit yet", and the test discards good
+ * correspondences on slanted or noise-thickened walls, where hit cells line up along the beam.
+ * So there is no free-cell test, which is what the reference effectively does.
  *
  * <p>{@link #score} allocates nothing. An instance holds an evaluation counter and is used by
  * one thread.
@@ -92,13 +98,7 @@ public final class ScanMatcher {
     double hy = beams.hitY(b);
     double px = x + c * hx - s * hy;
     double py = y + s * hx + c * hy;
-    double fx = beams.freeX(b);
-    double fy = beams.freeY(b);
-    int gi = grid.cellOf(px);
-    int gj = grid.cellOf(py);
-    int oi = grid.cellOf(x + c * fx - s * fy) - gi;
-    int oj = grid.cellOf(y + s * fx + c * fy) - gj;
-    return grid.nearestHit(px, py, gi, gj, oi, oj, kernel);
+    return grid.nearestHit(px, py, kernel);
   }
 
   /** The result of matching one particle: its new pose and the score there. */

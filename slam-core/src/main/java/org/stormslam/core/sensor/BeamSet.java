@@ -21,11 +21,9 @@ import org.stormslam.core.geometry.Pose2D;
  */
 public final class BeamSet {
 
-  /** Matched beams (every (lskip+1)-th hit beam): endpoint and free point, robot frame. */
+  /** Matched beams (every (lskip+1)-th hit beam): endpoint, robot frame. */
   final double[] hitX;
   final double[] hitY;
-  final double[] freeX;
-  final double[] freeY;
   final int matched;
 
   /** Traced beams: end point (robot frame) and whether it is a hit. */
@@ -38,14 +36,7 @@ public final class BeamSet {
   final double originX;
   final double originY;
 
-  /**
-   * Distance back along a beam from its endpoint to its "free cell" point, in cells
-   * (GMapping: √2, so the point falls in a neighbouring cell whatever the beam's direction).
-   */
-  public static final double FREE_CELL_RATIO = Math.sqrt(2);
-
   public BeamSet(LaserReading reading, SlamConfig config) {
-    double freeDelta = config.delta() * FREE_CELL_RATIO;
     LaserParams laser = reading.laser();
     float[] ranges = reading.ranges();
     int n = ranges.length;
@@ -59,8 +50,6 @@ public final class BeamSet {
     originY = m.y();
     double[] hx = new double[n];
     double[] hy = new double[n];
-    double[] fx = new double[n];
-    double[] fy = new double[n];
     double[] ex = new double[n];
     double[] ey = new double[n];
     boolean[] eh = new boolean[n];
@@ -97,15 +86,11 @@ public final class BeamSet {
       if (hit && i % stride == stride - 1) {
         hx[nm] = originX + r * dx;
         hy[nm] = originY + r * dy;
-        fx[nm] = originX + (r - freeDelta) * dx;
-        fy[nm] = originY + (r - freeDelta) * dy;
         nm++;
       }
     }
     this.hitX = hx;
     this.hitY = hy;
-    this.freeX = fx;
-    this.freeY = fy;
     this.matched = nm;
     this.endX = ex;
     this.endY = ey;
@@ -129,14 +114,6 @@ public final class BeamSet {
 
   public double hitY(int b) {
     return hitY[b];
-  }
-
-  public double freeX(int b) {
-    return freeX[b];
-  }
-
-  public double freeY(int b) {
-    return freeY[b];
   }
 
   public double endX(int b) {

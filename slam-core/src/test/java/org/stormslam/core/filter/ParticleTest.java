@@ -1,6 +1,8 @@
 package org.stormslam.core.filter;
 
 import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertFalse;
+import static org.junit.jupiter.api.Assertions.assertTrue;
 import static org.junit.jupiter.api.Assertions.assertNotSame;
 import static org.junit.jupiter.api.Assertions.assertSame;
 
@@ -46,8 +48,8 @@ class ParticleTest {
     assertSame(shared, next[0].grid().patchAt(1, 1));
     assertSame(shared, next[1].grid().patchAt(1, 1));
     next[0].grid().addHit(2, 2, 1.25, 1.25, new PatchIds(1));
-    assertEquals(Patch.OCCUPIED, next[0].grid().state(2, 2));
-    assertEquals(Patch.FREE, next[1].grid().state(2, 2), "copy-on-write between siblings");
+    assertTrue(next[0].grid().occupied(2, 2));
+    assertFalse(next[1].grid().occupied(2, 2), "copy-on-write between siblings");
     assertEquals(0, shared.visits(Patch.cellIndex(2, 2)));
   }
 }

@@ -12,17 +12,17 @@ class PatchTest {
 
   @Test
   void occupiedMeansMoreThanTenPercentOfVisitsEndedInTheCell() {
-    assertEquals(Patch.FREE, Patch.stateOf(0, 0), "never visited: free (GMapping's -1)");
-    assertEquals(Patch.FREE, Patch.stateOf(0, 5));
-    assertEquals(Patch.OCCUPIED, Patch.stateOf(1, 1));
-    assertEquals(Patch.OCCUPIED, Patch.stateOf(1, 9));
-    assertEquals(Patch.AT_THRESHOLD, Patch.stateOf(1, 10));
-    assertEquals(Patch.AT_THRESHOLD, Patch.stateOf(3, 30));
-    assertEquals(Patch.FREE, Patch.stateOf(1, 11));
-    assertEquals(Patch.OCCUPIED, Patch.stateOf(4, 39));
-    assertEquals(Patch.FREE, Patch.stateOf(4, 41));
+    assertFalse(Patch.occupied(0, 0), "never visited: free (GMapping's -1)");
+    assertFalse(Patch.occupied(0, 5));
+    assertTrue(Patch.occupied(1, 1));
+    assertTrue(Patch.occupied(1, 9));
+    assertFalse(Patch.occupied(1, 10));
+    assertFalse(Patch.occupied(3, 30));
+    assertFalse(Patch.occupied(1, 11));
+    assertTrue(Patch.occupied(4, 39));
+    assertFalse(Patch.occupied(4, 41));
     // 10·hits does not overflow int arithmetic
-    assertEquals(Patch.OCCUPIED, Patch.stateOf(1_000_000_000, 1_000_000_001));
+    assertTrue(Patch.occupied(1_000_000_000, 1_000_000_001));
   }
 
   @Test
@@ -30,22 +30,22 @@ class PatchTest {
     Patch p = new Patch(7);
     int c = Patch.cellIndex(3, 4);
     p.addHit(c, 0, 0);
-    assertEquals(Patch.OCCUPIED, p.state(c));
+    assertTrue(p.isOccupied(c));
     for (int k = 0; k < 8; k++) {
       p.addVisit(c);
     }
-    assertEquals(Patch.OCCUPIED, p.state(c), "1 hit in 9 visits");
+    assertTrue(p.isOccupied(c), "1 hit in 9 visits");
     p.addVisit(c);
-    assertEquals(Patch.AT_THRESHOLD, p.state(c), "1 hit in 10 visits");
+    assertFalse(p.isOccupied(c), "1 hit in 10 visits");
     p.addVisit(c);
-    assertEquals(Patch.FREE, p.state(c), "1 hit in 11 visits");
+    assertFalse(p.isOccupied(c), "1 hit in 11 visits");
     p.addHit(c, 0, 0);
-    assertEquals(Patch.OCCUPIED, p.state(c), "2 hits in 12 visits");
+    assertTrue(p.isOccupied(c), "2 hits in 12 visits");
     assertEquals(12, p.visits(c));
     assertEquals(2, p.hits(c));
     int other = Patch.cellIndex(0, 0);
     p.addVisit(other);
-    assertEquals(Patch.FREE, p.state(other));
+    assertFalse(p.isOccupied(other));
     assertEquals(1, p.visits(other));
     assertEquals(0, p.hits(other));
   }
@@ -86,10 +86,10 @@ class PatchTest {
     Patch p = Patch.of(99, visits, hits, mx, my);
     assertTrue(p.frozen());
     assertEquals(99, p.id());
-    assertEquals(Patch.AT_THRESHOLD, p.state(0));
-    assertEquals(Patch.OCCUPIED, p.state(1));
-    assertEquals(Patch.FREE, p.state(2));
-    assertEquals(Patch.FREE, p.state(3));
+    assertFalse(p.isOccupied(0));
+    assertTrue(p.isOccupied(1));
+    assertFalse(p.isOccupied(2));
+    assertFalse(p.isOccupied(3));
     assertEquals(0.125f, p.meanX(1));
     assertEquals(-0.25f, p.meanY(1));
     assertEquals(3, p.hits(1));
@@ -112,7 +112,6 @@ class PatchTest {
     assertEquals(1, p.hits(5));
     assertEquals(2, copy.hits(5));
     assertNotSame(p.occupied, copy.occupied);
-    assertNotSame(p.solid, copy.solid);
   }
 
   @Test

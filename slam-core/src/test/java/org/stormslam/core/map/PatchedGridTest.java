@@ -2,6 +2,7 @@ package org.stormslam.core.map;
 
 import static org.junit.jupiter.api.Assertions.assertArrayEquals;
 import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertFalse;
 import static org.junit.jupiter.api.Assertions.assertNotEquals;
 import static org.junit.jupiter.api.Assertions.assertNotNull;
 import static org.junit.jupiter.api.Assertions.assertNotSame;
@@ -82,18 +83,18 @@ class PatchedGridTest {
   @Test
   void unknownCellsReadAsFreeToTheMatcher() {
     PatchedGrid g = grid();
-    assertEquals(Patch.FREE, g.state(3, 3));
-    assertEquals(Patch.FREE, g.state(100_000, -100_000), "far outside the window");
+    assertFalse(g.occupied(3, 3));
+    assertFalse(g.occupied(100_000, -100_000), "far outside the window");
     PatchIds ids = new PatchIds(0);
     hit(g, 3, 3, 0, 0, ids);
-    assertEquals(Patch.OCCUPIED, g.state(3, 3));
-    assertEquals(Patch.FREE, g.state(4, 3), "allocated patch, never visited");
+    assertTrue(g.occupied(3, 3));
+    assertFalse(g.occupied(4, 3), "allocated patch, never visited");
     for (int k = 0; k < 9; k++) {
       visit(g, 3, 3, ids);
     }
-    assertEquals(Patch.AT_THRESHOLD, g.state(3, 3));
+    assertFalse(g.occupied(3, 3));
     visit(g, 3, 3, ids);
-    assertEquals(Patch.FREE, g.state(3, 3));
+    assertFalse(g.occupied(3, 3));
   }
 
   @Test
@@ -127,9 +128,9 @@ class PatchedGridTest {
     Patch b00 = b.patchAt(2, 2);
     assertNotSame(p00, b00);
     assertNotEquals(p00.id(), b00.id());
-    assertEquals(Patch.OCCUPIED, b.state(2, 2));
-    assertEquals(Patch.OCCUPIED, b.state(1, 1), "the copy keeps the shared content");
-    assertEquals(Patch.FREE, a.state(2, 2), "the original is unchanged");
+    assertTrue(b.occupied(2, 2));
+    assertTrue(b.occupied(1, 1), "the copy keeps the shared content");
+    assertFalse(a.occupied(2, 2), "the original is unchanged");
     assertEquals(0, a.patchAt(2, 2).visits(Patch.cellIndex(2, 2)));
     assertSame(p00, a.patchAt(1, 1));
     assertSame(pmm, b.patchAt(-1, -1), "untouched patches stay shared");
@@ -139,7 +140,7 @@ class PatchedGridTest {
     Patch amm = a.patchAt(-2, -2);
     assertNotSame(pmm, amm);
     assertNotEquals(pmm.id(), amm.id());
-    assertEquals(Patch.FREE, b.state(-2, -2), "the copy is unchanged");
+    assertFalse(b.occupied(-2, -2), "the copy is unchanged");
     assertSame(pmm, b.patchAt(-1, -1));
     assertEquals(1, pmm.visits(Patch.cellIndex(-1, -1)));
     assertEquals(0, pmm.visits(Patch.cellIndex(-2, -2)));
@@ -169,11 +170,11 @@ class PatchedGridTest {
     hit(g, -3000, -2000, 0, 0, ids); // far south-west
     hit(g, 10, 9000, 0, 0, ids); // far north
     assertSame(first, g.patchAt(5, 6));
-    assertEquals(Patch.OCCUPIED, g.state(5, 6));
+    assertTrue(g.occupied(5, 6));
     assertEquals(0.125f, first.meanX(Patch.cellIndex(5, 6)));
-    assertEquals(Patch.OCCUPIED, g.state(1000, 7));
-    assertEquals(Patch.OCCUPIED, g.state(-3000, -2000));
-    assertEquals(Patch.OCCUPIED, g.state(10, 9000));
+    assertTrue(g.occupied(1000, 7));
+    assertTrue(g.occupied(-3000, -2000));
+    assertTrue(g.occupied(10, 9000));
     assertEquals(4, g.export().size());
   }
 
@@ -212,11 +213,11 @@ class PatchedGridTest {
       assertArrayEquals(a.meanXCopy(), b.meanXCopy());
       assertArrayEquals(a.meanYCopy(), b.meanYCopy());
       for (int c = 0; c < Patch.CELLS; c++) {
-        assertEquals(a.state(c), b.state(c));
+        assertEquals(a.isOccupied(c), b.isOccupied(c));
       }
     }
     assertArrayEquals(g.render(0.25).cells(), r.render(0.25).cells());
-    assertEquals(Patch.FREE, r.state(500, 500));
+    assertFalse(r.occupied(500, 500));
 
     // the rebuilt grid writes into copies: the received patches keep their content
     Patch received12 = r.patchAt(1, 2);
@@ -295,15 +296,12 @@ class PatchedGridTest {
   }
 
   /**
-   * The same arrangement around cell (gi, gj), the beam coming from -x (free cell offset
-   * (-1, 0)), query point = centre of (gi, gj) + (0.125, 0):
+   * The same arrangement around cell (gi, gj), query point = centre of (gi, gj) + (0.125, 0);
+   * (gi, gj) itself is empty:
    * <ul>
-   *   <li>(gi, gj) occupied, hit at +(0.125, 0) — distance 0, but its free cell (gi−1, gj) is
-   *       occupied: no correspondence;
-   *   <li>(gi−1, gj) occupied at +(0.125, 0.125), free cell (gi−2, gj) unknown:
-   *       d² = 0.5² + 0.125² = 0.265625;
-   *   <li>(gi+1, gj+1) occupied at +(−0.125, −0.125), free cell (gi, gj+1) unknown:
-   *       d² = 0.25² + 0.375² = 0.203125 — the answer;
+   *   <li>(gi−1, gj) occupied at +(0.125, 0.125): d² = 0.5² + 0.125² = 0.265625;
+   *   <li>(gi+1, gj+1) occupied at +(−0.125, −0.125): d² = 0.25² + 0.375² = 0.203125 — the
+   *       answer;
    *   <li>(gi+1, gj−1) at the threshold (1 hit, 10 visits) at +(−0.1875, 0.1875):
    *       d² = 0.1875² + 0.3125² = 0.1328125, but not occupied;
    *   <li>(gi−2, gj−2) occupied at +(0, 0): outside the 3×3 window.
@@ -312,7 +310,6 @@ class PatchedGridTest {
   private static double arrangementAt(int gi, int gj, int kernel) {
     PatchedGrid g = grid();
     PatchIds ids = new PatchIds(0);
-    hit(g, gi, gj, 0.125, 0, ids);
     hit(g, gi - 1, gj, 0.125, 0.125, ids);
     hit(g, gi + 1, gj + 1, -0.125, -0.125, ids);
     hit(g, gi + 1, gj - 1, -0.1875, 0.1875, ids);
@@ -322,15 +319,15 @@ class PatchedGridTest {
     hit(g, gi - 2, gj - 2, 0, 0, ids);
     double px = g.cellCentre(gi) + 0.125;
     double py = g.cellCentre(gj);
-    return g.nearestHit(px, py, gi, gj, -1, 0, kernel);
+    return g.nearestHit(px, py, kernel);
   }
 
   @Test
-  void nearestHitFindsTheNearestOccupiedCellWithAFreeCellTowardsTheSensor() {
+  void nearestHitFindsTheNearestMeanHitPointOfAnOccupiedCellInTheWindow() {
     assertEquals(0.203125, arrangementAt(16, 16, 1), 0);
     assertEquals(0.203125, arrangementAt(-16, 48, 1), 0);
     assertEquals(Double.POSITIVE_INFINITY, arrangementAt(16, 16, 0),
-        "the only cell in the window has an occupied free cell");
+        "a 1×1 window holds only the empty cell");
     // a 5×5 window also reaches (gi−2, gj−2): d² = 1.125² + 1² = 2.265625, farther
     assertEquals(0.203125, arrangementAt(16, 16, 2), 0);
   }
@@ -338,9 +335,8 @@ class PatchedGridTest {
   @Test
   void nearestHitSlowPathAcrossPatchBordersAgreesWithTheFastPath() {
     double fast = arrangementAt(16, 16, 1); // window well inside patch (0, 0)
-    // (32, 32): the window and its free cells straddle four patches
-    assertEquals(fast, arrangementAt(32, 32, 1), 0);
-    assertEquals(fast, arrangementAt(0, 0, 1), 0); // free cells in patch -1
+    assertEquals(fast, arrangementAt(32, 32, 1), 0); // the window straddles four patches
+    assertEquals(fast, arrangementAt(0, 0, 1), 0);
     assertEquals(fast, arrangementAt(31, 16, 1), 0); // window crosses pi 0 → 1
     assertEquals(fast, arrangementAt(16, 1, 1), 0); // the arrangement reaches pj −1
     assertEquals(arrangementAt(16, 16, 0), arrangementAt(32, 32, 0));
@@ -350,7 +346,7 @@ class PatchedGridTest {
   @Test
   void nearestHitInAnUnallocatedPatchIsInfinite() {
     PatchedGrid g = grid();
-    assertEquals(Double.POSITIVE_INFINITY, g.nearestHit(8.25, 8.25, 16, 16, -1, 0, 1));
-    assertEquals(Double.POSITIVE_INFINITY, g.nearestHit(0.25, 0.25, 0, 0, -1, 0, 1));
+    assertEquals(Double.POSITIVE_INFINITY, g.nearestHit(8.25, 8.25, 1));
+    assertEquals(Double.POSITIVE_INFINITY, g.nearestHit(0.25, 0.25, 1));
   }
 }

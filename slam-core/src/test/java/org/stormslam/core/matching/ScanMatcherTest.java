@@ -69,25 +69,16 @@ class ScanMatcherTest {
   }
 
   @Test
-  void anOccupiedCellWhoseFreeCellIsOccupiedIsNoCorrespondence() {
+  void anOccupiedCellBehindTheEndpointDoesNotBlockTheCorrespondence() {
+    // No free-cell test (see ScanMatcher): occupying cell (3, 0), one step back along the
+    // beam, leaves the endpoint cell's correspondence as it was; the nearest mean wins.
     PatchedGrid g = oneHit();
-    // the free point of beam 0 is 0.707 m back, at x ≈ 1.54: cell (3, 0). Occupy it.
     g.addHit(3, 0, 1.75, 0.25, new PatchIds(1));
-    SlamConfig k0 = TINY.with(Parameter.kernelSize, 0);
-    assertEquals(0, new ScanMatcher(k0).score(g, oneBeam(k0), 0.25, 0.25, 0), 0,
-        "the only cell in a 1×1 window is blocked by its free cell");
-    // with a 3×3 window, (3, 0) itself qualifies (its free cell (2, 0) is unknown): d² = 0.25
-    assertEquals(Math.exp(-0.25 / TINY.sigma()),
-        new ScanMatcher(TINY).score(g, oneBeam(TINY), 0.25, 0.25, 0), 1e-15);
-  }
-
-  @Test
-  void aVisitedFreeCellTowardsTheSensorKeepsTheCorrespondence() {
-    PatchedGrid g = oneHit();
-    g.patchForWrite(3, 0, new PatchIds(1)); // allocated, unvisited
     SlamConfig k0 = TINY.with(Parameter.kernelSize, 0);
     assertEquals(Math.exp(-D2 / TINY.sigma()),
         new ScanMatcher(k0).score(g, oneBeam(k0), 0.25, 0.25, 0), 0);
+    assertEquals(Math.exp(-D2 / TINY.sigma()),
+        new ScanMatcher(TINY).score(g, oneBeam(TINY), 0.25, 0.25, 0), 0);
   }
 
   @Test

@@ -83,26 +83,21 @@ class BeamSetTest {
     assertEquals(0.1 + 5 * Math.sqrt(0.5), b.endX(0), EPS);
     assertEquals(0.2 + 5 * Math.sqrt(0.5), b.endY(0), EPS);
     assertFalse(b.endIsHit(0));
-    // matched beam 0 is beam 10: hit point and the free point δ·√2 = 0.0707 m back
+    // matched beam 0 is beam 10
     assertEquals(0.1, b.hitX(0), EPS);
     assertEquals(3.2, b.hitY(0), EPS);
-    assertEquals(0.1, b.freeX(0), EPS);
-    assertEquals(3.2 - 0.05 * Math.sqrt(2), b.freeY(0), EPS);
     assertEquals(0.1, b.originX());
     assertEquals(0.2, b.originY());
   }
 
   @Test
-  void matchedBeamsCarryHitAndFreePoints() {
+  void matchedBeamsCarryTheirHitPoints() {
     BeamSet b = beams(0);
     for (int m = 0; m < HITS.length; m++) {
       int i = HITS[m];
       double[] h = along(i, RANGES[i]);
-      double[] f = along(i, RANGES[i] - 0.05 * BeamSet.FREE_CELL_RATIO);
       assertEquals(h[0], b.hitX(m), EPS);
       assertEquals(h[1], b.hitY(m), EPS);
-      assertEquals(f[0], b.freeX(m), EPS);
-      assertEquals(f[1], b.freeY(m), EPS);
     }
   }
 
