@@ -13,6 +13,7 @@
 
   <modules>
     <module>slam-core</module>
+    <module>topology</module>
   </modules>
 
   <properties>
@@ -24,6 +25,10 @@
     <jmh.version>1.37</jmh.version>
     <picocli.version>4.7.7</picocli.version>
     <progressbar.version>0.10.2</progressbar.version>
+    <!-- the Kryo that storm-client 2.8.3 depends on: keep them aligned, never shade another -->
+    <kryo.version>5.6.2</kryo.version>
+    <amqp-client.version>5.26.0</amqp-client.version>
+    <qpid-broker.version>10.1.0</qpid-broker.version>
   </properties>
 
   <dependencyManagement>
@@ -54,6 +59,36 @@
         <groupId>me.tongfei</groupId>
         <artifactId>progressbar</artifactId>
         <version>${progressbar.version}</version>
+      </dependency>
+      <dependency>
+        <groupId>org.stormslam</groupId>
+        <artifactId>slam-core</artifactId>
+        <version>${project.version}</version>
+      </dependency>
+      <dependency>
+        <groupId>com.esotericsoftware</groupId>
+        <artifactId>kryo</artifactId>
+        <version>${kryo.version}</version>
+      </dependency>
+      <dependency>
+        <groupId>com.rabbitmq</groupId>
+        <artifactId>amqp-client</artifactId>
+        <version>${amqp-client.version}</version>
+      </dependency>
+      <dependency>
+        <groupId>org.apache.qpid</groupId>
+        <artifactId>qpid-broker-core</artifactId>
+        <version>${qpid-broker.version}</version>
+      </dependency>
+      <dependency>
+        <groupId>org.apache.qpid</groupId>
+        <artifactId>qpid-broker-plugins-amqp-0-8-protocol</artifactId>
+        <version>${qpid-broker.version}</version>
+      </dependency>
+      <dependency>
+        <groupId>org.apache.qpid</groupId>
+        <artifactId>qpid-broker-plugins-memory-store</artifactId>
+        <version>${qpid-broker.version}</version>
       </dependency>
       <dependency>
         <groupId>org.openjdk.jmh</groupId>
