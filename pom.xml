@@ -29,6 +29,8 @@
     <kryo.version>5.6.2</kryo.version>
     <amqp-client.version>5.26.0</amqp-client.version>
     <qpid-broker.version>10.1.0</qpid-broker.version>
+    <!-- Qpid Broker-J 10 is built against SLF4J 2; amqp-client would otherwise pull 1.7 -->
+    <slf4j.version>2.0.18</slf4j.version>
   </properties>
 
   <dependencyManagement>
@@ -74,6 +76,11 @@
         <groupId>com.rabbitmq</groupId>
         <artifactId>amqp-client</artifactId>
         <version>${amqp-client.version}</version>
+      </dependency>
+      <dependency>
+        <groupId>org.slf4j</groupId>
+        <artifactId>slf4j-api</artifactId>
+        <version>${slf4j.version}</version>
       </dependency>
       <dependency>
         <groupId>org.apache.qpid</groupId>

@@ -1,0 +1,221 @@
+package org.stormslam.topology.broker;
+
+import com.rabbitmq.client.AMQP;
+import com.rabbitmq.client.BuiltinExchangeType;
+import com.rabbitmq.client.Channel;
+import com.rabbitmq.client.Connection;
+import com.rabbitmq.client.ConnectionFactory;
+import com.rabbitmq.client.DeliverCallback;
+import com.rabbitmq.client.Return;
+import java.io.IOException;
+import java.time.Duration;
+import java.util.concurrent.BlockingQueue;
+import java.util.concurrent.TimeUnit;
+import java.util.concurrent.atomic.AtomicReference;
+import org.stormslam.topology.messages.MessageChecks;
+
+/**
+ * The broker side of particle reassignment, per session: a topic exchange
+ * {@code stormslam.<session>.assign} whose messages reach every subscriber (assignment
+ * broadcasts), and one queue per task {@code stormslam.<session>.task.<id>}, reached through the
+ * default exchange by task id (particle values, map transfers).
+ *
+ * <p>Payloads are opaque bytes. Publishing waits for the broker's confirm, at most the timeout,
+ * and a direct message that no queue takes is an error (mandatory flag). Consumers only hand
+ * the bytes to a {@link BlockingQueue}: the broker's threads never touch particle state. Every
+ * broker interaction is bounded by the timeout; no automatic recovery, so a lost broker is
+ * reported instead of waited for. Only plain AMQP 0-9-1 declarations (no {@code x-} arguments):
+ * the same code runs against RabbitMQ and the embedded Qpid broker.
+ *
+ * <p>Publishing is not thread-safe: one publishing thread per transport (a bolt's executor).
+ */
+public final class ReassignmentTransport implements AutoCloseable {
+
+  private static final String ASSIGNMENT_KEY = "assignment";
+  private static final int PREFETCH = 64;
+
+  private final String session;
+  private final int taskCount;
+  private final Duration timeout;
+  private final Connection connection;
+  private final Channel publisher;
+  private final AtomicReference<Return> returned = new AtomicReference<>();
+
+  private ReassignmentTransport(
+      String session, int taskCount, Duration timeout, Connection connection, Channel publisher) {
+    this.session = session;
+    this.taskCount = taskCount;
+    this.timeout = timeout;
+    this.connection = connection;
+    this.publisher = publisher;
+    publisher.addReturnListener(returned::set);
+  }
+
+  /**
+   * Connects and declares the session's exchange and its {@code taskCount} task queues
+   * (idempotent: every participant may declare them).
+   */
+  public static ReassignmentTransport open(
+      String amqpUrl, String session, int taskCount, Duration timeout) throws TransportException {
+    MessageChecks.session(session);
+    if (taskCount < 1) {
+      throw new IllegalArgumentException("need at least one task, got " + taskCount);
+    }
+    int millis = Math.toIntExact(timeout.toMillis());
+    ConnectionFactory factory = new ConnectionFactory();
+    try {
+      factory.setUri(amqpUrl);
+    } catch (Exception e) {
+      throw new IllegalArgumentException("not an AMQP URL", e);
+    }
+    factory.setConnectionTimeout(millis);
+    factory.setHandshakeTimeout(millis);
+    factory.setChannelRpcTimeout(millis);
+    factory.setShutdownTimeout(millis);
+    factory.setRequestedHeartbeat(Math.max(1, millis / 1000));
+    factory.setAutomaticRecoveryEnabled(false);
+    factory.setTopologyRecoveryEnabled(false);
+    Connection connection = null;
+    try {
+      connection = factory.newConnection("stormslam-" + session);
+      Channel publisher = connection.createChannel();
+      publisher.confirmSelect();
+      publisher.exchangeDeclare(assignExchange(session), BuiltinExchangeType.TOPIC, false);
+      for (int t = 0; t < taskCount; t++) {
+        publisher.queueDeclare(taskQueue(session, t), false, false, false, null);
+      }
+      return new ReassignmentTransport(session, taskCount, timeout, connection, publisher);
+    } catch (Exception e) {
+      if (connection != null) {
+        connection.abort(millis);
+      }
+      throw new TransportException(
+          "cannot open the reassignment transport of session " + session + " at "
+              + factory.getHost() + ":" + factory.getPort() + ": " + describe(e), e);
+    }
+  }
+
+  public static String assignExchange(String session) {
+    return "stormslam." + session + ".assign";
+  }
+
+  public static String taskQueue(String session, int taskId) {
+    return "stormslam." + session + ".task." + taskId;
+  }
+
+  /** Sends to every assignment subscriber of the session. */
+  public void broadcastAssignment(byte[] payload) throws TransportException {
+    publish(assignExchange(session), ASSIGNMENT_KEY, payload, "assignment broadcast");
+  }
+
+  /** Sends to the queue of task {@code taskId} only. */
+  public void sendToTask(int taskId, byte[] payload) throws TransportException {
+    checkTask(taskId);
+    publish("", taskQueue(session, taskId), payload, "message to task " + taskId);
+  }
+
+  /**
+   * An unroutable mandatory message comes back as a return (RabbitMQ acks it as well, Qpid
+   * nacks it); the return, when there is one, is the clearer report. The channel stays usable
+   * after a nack.
+   */
+  private void publish(String exchange, String key, byte[] payload, String what)
+      throws TransportException {
+    returned.set(null);
+    Exception failure = null;
+    boolean acked = false;
+    try {
+      publisher.basicPublish(exchange, key, true, new AMQP.BasicProperties(), payload);
+      acked = publisher.waitForConfirms(timeout.toMillis());
+    } catch (Exception e) {
+      failure = e;
+    }
+    Return r = returned.get();
+    if (r != null) {
+      throw new TransportException(what + " in session " + session + " was not routed: "
+          + r.getReplyCode() + " " + r.getReplyText());
+    }
+    if (failure != null) {
+      throw new TransportException(
+          what + " in session " + session + " failed: " + describe(failure), failure);
+    }
+    if (!acked) {
+      throw new TransportException(what + " in session " + session + " was refused by the broker");
+    }
+  }
+
+  /**
+   * Delivers every later assignment broadcast of the session to {@code sink}, through a private
+   * queue that disappears with the subscription.
+   */
+  public Subscription subscribeAssignments(BlockingQueue<byte[]> sink) throws TransportException {
+    try {
+      Channel channel = connection.createChannel();
+      String queue = channel.queueDeclare().getQueue();
+      channel.queueBind(queue, assignExchange(session), ASSIGNMENT_KEY);
+      return consume(channel, queue, sink);
+    } catch (IOException | RuntimeException e) {
+      throw new TransportException(
+          "cannot subscribe to the assignments of session " + session + ": " + describe(e), e);
+    }
+  }
+
+  /** Delivers the messages sent to task {@code taskId} to {@code sink}. */
+  public Subscription subscribeTask(int taskId, BlockingQueue<byte[]> sink)
+      throws TransportException {
+    checkTask(taskId);
+    try {
+      return consume(connection.createChannel(), taskQueue(session, taskId), sink);
+    } catch (IOException | RuntimeException e) {
+      throw new TransportException(
+          "cannot subscribe to task " + taskId + " of session " + session + ": " + describe(e), e);
+    }
+  }
+
+  /**
+   * A message is acknowledged once the sink took it; a sink still full after the timeout gets
+   * it back later (requeued), so nothing is lost and the broker thread is never blocked forever.
+   */
+  private Subscription consume(Channel channel, String queue, BlockingQueue<byte[]> sink)
+      throws IOException {
+    channel.basicQos(PREFETCH);
+    DeliverCallback deliver = (tag, delivery) -> {
+      long deliveryTag = delivery.getEnvelope().getDeliveryTag();
+      boolean taken;
+      try {
+        taken = sink.offer(delivery.getBody(), timeout.toMillis(), TimeUnit.MILLISECONDS);
+      } catch (InterruptedException e) {
+        Thread.currentThread().interrupt();
+        taken = false;
+      }
+      if (taken) {
+        channel.basicAck(deliveryTag, false);
+      } else {
+        channel.basicNack(deliveryTag, false, true);
+      }
+    };
+    channel.basicConsume(queue, false, deliver, tag -> { });
+    return new Subscription(channel, queue);
+  }
+
+  private void checkTask(int taskId) {
+    if (taskId < 0 || taskId >= taskCount) {
+      throw new IllegalArgumentException("task " + taskId + " outside [0, " + taskCount + ")");
+    }
+  }
+
+  private static String describe(Exception e) {
+    String m = e.getMessage();
+    if (m == null && e.getCause() != null) {
+      m = e.getCause().toString();
+    }
+    return e.getClass().getSimpleName() + (m == null ? "" : ": " + m);
+  }
+
+  @Override
+  public void close() {
+    if (connection.isOpen()) {
+      connection.abort(Math.toIntExact(timeout.toMillis()));
+    }
+  }
+}
