@@ -20,7 +20,7 @@ import org.stormslam.topology.assign.ReassignmentProblem;
 
 /**
  * One reassignment after resampling, cost table included: N particles over p tasks, maps of up
- * to 300 patches drawn from a shared pool. It runs once per resampling step and must stay well
+ * to 300 patches drawn from a shared pool (see {@link RandomProblems}). It runs once per resampling step and must stay well
  * below a filter step (50–500 ms).
  */
 @State(Scope.Benchmark)
@@ -37,11 +37,16 @@ public class AssignmentBenchmark {
   @Param({"4"})
   int tasks;
 
+  /** "skewed": many parents, children skewed to a few; "oneParent": every child of one. */
+  @Param({"skewed", "oneParent"})
+  String resampling;
+
   private ReassignmentProblem problem;
 
   @Setup
   public void setUp() {
-    problem = RandomProblems.generate(new SplittableRandom(42), particles, tasks, 300);
+    problem = RandomProblems.generate(
+        new SplittableRandom(42), particles, tasks, 300, resampling.equals("oneParent"));
   }
 
   @Benchmark

@@ -46,15 +46,20 @@ public final class HungarianAssignment {
     int size = p * slotsPerTask;
     // Dearer than any assignment that keeps dummies on optional slots.
     long forbidden = Math.addExact(total, 1);
-    int[] taskOfColumn = new int[size];
-    boolean[] optional = new boolean[size];
+    // Column groups: 2t = the mandatory slots of task t, 2t + 1 = its optional slot.
+    int[] groupOf = new int[size];
     for (int c = 0; c < size; c++) {
-      taskOfColumn[c] = c / slotsPerTask;
-      optional[c] = extra != 0 && c % slotsPerTask == base;
+      boolean optional = extra != 0 && c % slotsPerTask == base;
+      groupOf[c] = 2 * (c / slotsPerTask) + (optional ? 1 : 0);
     }
-    Hungarian.Costs costs = (row, column) ->
-        row < n ? cost[row][taskOfColumn[column]] : optional[column] ? 0 : forbidden;
-    int[] columnOfRow = Hungarian.solve(size, costs);
+    long[][] groupCost = new long[size][2 * p];
+    for (int row = 0; row < size; row++) {
+      for (int t = 0; t < p; t++) {
+        groupCost[row][2 * t] = row < n ? cost[row][t] : forbidden;
+        groupCost[row][2 * t + 1] = row < n ? cost[row][t] : 0;
+      }
+    }
+    int[] columnOfRow = Hungarian.solve(groupCost, groupOf);
     int[] taskOf = new int[n];
     long bytesMoved = 0;
     int particlesMoved = 0;

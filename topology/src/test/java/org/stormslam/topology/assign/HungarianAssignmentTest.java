@@ -99,7 +99,7 @@ class HungarianAssignmentTest {
     for (int n = 1; n <= 7; n++) {
       for (int p = 1; p <= 3; p++) {
         for (int trial = 0; trial < 25; trial++) {
-          ReassignmentProblem problem = RandomProblems.generate(rng, n, p, 12);
+          ReassignmentProblem problem = RandomProblems.generate(rng, n, p, 12, trial % 5 == 0);
           Assignment a = HungarianAssignment.assign(problem);
           assertBalanced(a.taskOfParticle(), p);
           long[][] bytes = problem.bytesToMove();

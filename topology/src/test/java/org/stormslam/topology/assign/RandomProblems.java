@@ -11,8 +11,18 @@ public final class RandomProblems {
 
   private RandomProblems() {}
 
+  /** Resampling that kept many parents: children drawn with a skew towards low indices. */
   public static ReassignmentProblem generate(
       SplittableRandom rng, int n, int p, int patchesPerMap) {
+    return generate(rng, n, p, patchesPerMap, false);
+  }
+
+  /**
+   * With {@code oneParent}, resampling after a degenerate step: every child descends from one
+   * parent, so (p − 1)/p of them must leave its task, all with the same costs.
+   */
+  public static ReassignmentProblem generate(
+      SplittableRandom rng, int n, int p, int patchesPerMap, boolean oneParent) {
     int pool = patchesPerMap * 3;
     int[] sizeOf = new int[pool];
     for (int id = 0; id < pool; id++) {
@@ -46,7 +56,7 @@ public final class RandomProblems {
     int[] parentOf = new int[n];
     for (int j = 0; j < n; j++) {
       // resampling favours few parents: draw from a skewed distribution
-      parentOf[j] = (int) (n * Math.pow(rng.nextDouble(), 2));
+      parentOf[j] = oneParent ? 0 : (int) (n * Math.pow(rng.nextDouble(), 2));
     }
     return new ReassignmentProblem(p, parentOf, parentTask, maps, patchesHeld);
   }

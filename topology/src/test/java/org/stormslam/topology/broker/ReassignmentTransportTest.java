@@ -1,6 +1,7 @@
 package org.stormslam.topology.broker;
 
 import static org.junit.jupiter.api.Assertions.assertArrayEquals;
+import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertNotEquals;
 import static org.junit.jupiter.api.Assertions.assertNotNull;
 import static org.junit.jupiter.api.Assertions.assertThrows;
@@ -81,8 +82,8 @@ class ReassignmentTransportTest {
     resampler.broadcastAssignment(bytes("step 1"));
     resampler.broadcastAssignment(bytes("step 2"));
     for (BlockingQueue<byte[]> sink : sinks) {
-      assertTrue(next(sink).equals("step 1"));
-      assertTrue(next(sink).equals("step 2"));
+      assertEquals("step 1", next(sink));
+      assertEquals("step 2", next(sink));
     }
   }
 
@@ -105,7 +106,7 @@ class ReassignmentTransportTest {
     // queues are FIFO: had the map leaked to task 0 or 2, it would come before the marker
     assertArrayEquals(map, sinks.get(1).poll(TIMEOUT.toMillis(), TimeUnit.MILLISECONDS));
     for (int t = 0; t < p; t++) {
-      assertTrue(next(sinks.get(t)).equals("marker " + t));
+      assertEquals("marker " + t, next(sinks.get(t)));
     }
   }
 
@@ -132,10 +133,10 @@ class ReassignmentTransportTest {
     ta.sendToTask(0, bytes("ta2"));
     tb.sendToTask(0, bytes("tb2"));
     // each sink sees its own session's two messages back to back: nothing of the other between
-    assertTrue(List.of(next(assignA), next(assignA)).equals(List.of("a1", "a2")));
-    assertTrue(List.of(next(assignB), next(assignB)).equals(List.of("b1", "b2")));
-    assertTrue(List.of(next(taskA), next(taskA)).equals(List.of("ta1", "ta2")));
-    assertTrue(List.of(next(taskB), next(taskB)).equals(List.of("tb1", "tb2")));
+    assertEquals(List.of("a1", "a2"), List.of(next(assignA), next(assignA)));
+    assertEquals(List.of("b1", "b2"), List.of(next(assignB), next(assignB)));
+    assertEquals(List.of("ta1", "ta2"), List.of(next(taskA), next(taskA)));
+    assertEquals(List.of("tb1", "tb2"), List.of(next(taskB), next(taskB)));
   }
 
   @Test
@@ -169,6 +170,6 @@ class ReassignmentTransportTest {
     assertNotEquals(url, wrong);
     TransportException e = assertThrows(TransportException.class,
         () -> ReassignmentTransport.open(wrong, "s", 1, TIMEOUT));
-    assertTrue(!e.getMessage().contains(password));
+    assertTrue(!e.getMessage().contains(password), "the error does not leak the password");
   }
 }
