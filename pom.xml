@@ -31,6 +31,8 @@
     <qpid-broker.version>10.1.0</qpid-broker.version>
     <!-- Qpid Broker-J 10 is built against SLF4J 2; amqp-client would otherwise pull 1.7 -->
     <slf4j.version>2.0.18</slf4j.version>
+    <!-- Qpid's jackson-databind 3 needs annotations 2.22; storm-server would pull an older one -->
+    <jackson-annotations.version>2.22</jackson-annotations.version>
   </properties>
 
   <dependencyManagement>
@@ -76,6 +78,11 @@
         <groupId>com.rabbitmq</groupId>
         <artifactId>amqp-client</artifactId>
         <version>${amqp-client.version}</version>
+      </dependency>
+      <dependency>
+        <groupId>com.fasterxml.jackson.core</groupId>
+        <artifactId>jackson-annotations</artifactId>
+        <version>${jackson-annotations.version}</version>
       </dependency>
       <dependency>
         <groupId>org.slf4j</groupId>
