@@ -72,10 +72,10 @@ class MapTransferRoundTripTest {
     assertArrayEquals(expected.cells(), actual.cells());
     double px = 2.97;
     double py = 0.31;
-    double nearest = source.nearestHit(px, py, source.cellOf(px), source.cellOf(py), 1, 0, 2);
+    double nearest = source.nearestHit(px, py, 2);
     assertTrue(Double.isFinite(nearest), "the query sees hits");
     assertEquals(
-        nearest, rebuilt.nearestHit(px, py, rebuilt.cellOf(px), rebuilt.cellOf(py), 1, 0, 2));
+        nearest, rebuilt.nearestHit(px, py, 2));
 
     // sparse patches travel compactly: well under the 16 KB of a patch's arrays
     assertTrue(bytes.length < missing.size() * 4096,

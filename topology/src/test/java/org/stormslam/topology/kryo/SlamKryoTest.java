@@ -62,7 +62,7 @@ class SlamKryoTest {
     assertArrayEquals(expected.meanXCopy(), actual.meanXCopy());
     assertArrayEquals(expected.meanYCopy(), actual.meanYCopy());
     for (int c = 0; c < Patch.CELLS; c++) {
-      assertEquals(expected.state(c), actual.state(c));
+      assertEquals(expected.isOccupied(c), actual.isOccupied(c));
     }
     assertTrue(actual.frozen());
   }
