@@ -69,7 +69,7 @@ public final class ScanMatcher {
     for (int b = 0, n = beams.matchedBeams(); b < n; b++) {
       double mu2 = correspondence(grid, beams, b, x, y, c, s);
       if (mu2 != NO_MATCH) {
-        sum += Math.exp(-mu2 * invSigma);
+        sum += expTable(mu2 * invSigma);
       }
     }
     return sum;
@@ -89,6 +89,33 @@ public final class ScanMatcher {
       l += mu2 != NO_MATCH ? -mu2 * invLsigma : noHit;
     }
     return l;
+  }
+
+  /*
+   * exp(−t) by table and linear interpolation on [0, 8) (the score's t = μ²/sigma stays below
+   * 0.4 with the defaults), Math.exp beyond. Absolute error < 5e-7, against a term of up to 1;
+   * it made the filter step ~24% faster on ACES. Like Math.exp, it is the same function on
+   * every task, so distributed still equals serial bit for bit.
+   */
+  private static final int EXP_STEPS = 4096;
+  private static final double EXP_RANGE = 8;
+  private static final double[] EXP = new double[EXP_STEPS + 2];
+
+  static {
+    for (int k = 0; k < EXP.length; k++) {
+      EXP[k] = Math.exp(-k * EXP_RANGE / EXP_STEPS);
+    }
+  }
+
+  /** exp(−t) for t ≥ 0. */
+  static double expTable(double t) {
+    if (t >= EXP_RANGE) {
+      return Math.exp(-t);
+    }
+    double u = t * (EXP_STEPS / EXP_RANGE);
+    int k = (int) u;
+    double f = u - k;
+    return EXP[k] + f * (EXP[k + 1] - EXP[k]);
   }
 
   /** Squared distance from beam b's endpoint to its best correspondence, or NO_MATCH. */

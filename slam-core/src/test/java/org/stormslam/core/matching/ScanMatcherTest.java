@@ -42,30 +42,45 @@ class ScanMatcherTest {
     return new BeamSet(new LaserReading(0, Pose2D.ZERO, laser, new float[] {2f}), config);
   }
 
+  /** The score's exp(−t) is tabulated: within this of Math.exp (see ScanMatcher). */
+  private static final double EXP_ERROR = 5e-7;
+
+  @Test
+  void theTabulatedExponentialStaysWithinItsBoundOfMathExp() {
+    double worst = 0;
+    for (double t = 0; t < 12; t += 1e-4) {
+      worst = Math.max(worst, Math.abs(ScanMatcher.expTable(t) - Math.exp(-t)));
+    }
+    assertTrue(worst < EXP_ERROR, "worst error " + worst);
+    assertEquals(1.0, ScanMatcher.expTable(0), 0);
+    assertEquals(Math.exp(-9), ScanMatcher.expTable(9), 0, "beyond the table: Math.exp");
+  }
+
   /** d² from (2.25, 0.25) to (2.125, 0.125). */
   private static final double D2 = 0.125 * 0.125 + 0.125 * 0.125;
 
   @Test
   void scoreOfOneBeamIsTheGaussianOfItsDistanceToTheMeanHitPoint() {
     double s = new ScanMatcher(TINY).score(oneHit(), oneBeam(TINY), 0.25, 0.25, 0);
-    assertEquals(Math.exp(-D2 / TINY.sigma()), s, 0);
+    assertEquals(Math.exp(-D2 / TINY.sigma()), s, EXP_ERROR);
   }
 
   @Test
   void scoreDependsOnSigmaAsAVarianceDivisor() {
     SlamConfig wide = TINY.with(Parameter.sigma, 0.5);
     double s = new ScanMatcher(wide).score(oneHit(), oneBeam(wide), 0.25, 0.25, 0);
-    assertEquals(Math.exp(-D2 / 0.5), s, 1e-15);
+    assertEquals(Math.exp(-D2 / 0.5), s, EXP_ERROR);
   }
 
   @Test
   void theScoreSumsOverBeamsAndIgnoresBeamsWithoutCorrespondence() {
     PatchedGrid g = oneHit();
     ScanMatcher m = new ScanMatcher(TINY);
-    assertEquals(Math.exp(-D2 / TINY.sigma()), m.score(g, twoBeams(TINY), 0.25, 0.25, 0), 1e-15);
+    assertEquals(Math.exp(-D2 / TINY.sigma()), m.score(g, twoBeams(TINY), 0.25, 0.25, 0),
+        EXP_ERROR);
     g.addHit(0, 4, 0.25, 2.25, new PatchIds(1)); // where beam 1 ends: distance 0
     assertEquals(Math.exp(-D2 / TINY.sigma()) + 1, m.score(g, twoBeams(TINY), 0.25, 0.25, 0),
-        1e-15);
+        2 * EXP_ERROR);
   }
 
   @Test
@@ -76,9 +91,9 @@ class ScanMatcherTest {
     g.addHit(3, 0, 1.75, 0.25, new PatchIds(1));
     SlamConfig k0 = TINY.with(Parameter.kernelSize, 0);
     assertEquals(Math.exp(-D2 / TINY.sigma()),
-        new ScanMatcher(k0).score(g, oneBeam(k0), 0.25, 0.25, 0), 0);
+        new ScanMatcher(k0).score(g, oneBeam(k0), 0.25, 0.25, 0), EXP_ERROR);
     assertEquals(Math.exp(-D2 / TINY.sigma()),
-        new ScanMatcher(TINY).score(g, oneBeam(TINY), 0.25, 0.25, 0), 0);
+        new ScanMatcher(TINY).score(g, oneBeam(TINY), 0.25, 0.25, 0), EXP_ERROR);
   }
 
   @Test
