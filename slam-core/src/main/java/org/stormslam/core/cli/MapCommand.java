@@ -4,7 +4,9 @@ import java.io.IOException;
 import java.io.PrintWriter;
 import java.nio.file.Files;
 import java.nio.file.Path;
+import java.util.LinkedHashMap;
 import java.util.List;
+import java.util.Map;
 import java.util.Locale;
 import java.util.Optional;
 import java.util.concurrent.Callable;
@@ -93,8 +95,9 @@ final class MapCommand implements Callable<Integer> {
       }
     }
     double seconds = (System.nanoTime() - t0) / 1e9;
-    outputs.finish(processor.trajectory(), processor.map(), cfg);
     PrintWriter o = spec.commandLine().getOut();
+    outputs.finish(processor.trajectory(), processor.map(), cfg)
+        .ifPresent(why -> o.println("trajectory.clf not written: " + why));
     o.printf(Locale.ROOT, "%d readings, %d processed, %d particles, %.1f s; outputs in %s%n",
         readings.size(), processor.steps(), cfg.particles(), seconds, out);
     return 0;
@@ -102,7 +105,7 @@ final class MapCommand implements Callable<Integer> {
 
   private SlamConfig effectiveConfig() {
     SlamConfig cfg = config == null ? SlamConfig.defaults() : SlamConfigLoader.load(config);
-    java.util.Map<String, Object> flags = new java.util.LinkedHashMap<>();
+    Map<String, Object> flags = new LinkedHashMap<>();
     for (String kv : overrides) {
       int eq = kv.indexOf('=');
       if (eq <= 0) {

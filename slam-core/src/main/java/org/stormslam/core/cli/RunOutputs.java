@@ -6,6 +6,7 @@ import java.nio.file.Files;
 import java.nio.file.Path;
 import java.util.List;
 import java.util.Locale;
+import java.util.Optional;
 import java.util.StringJoiner;
 import org.stormslam.core.config.Parameter;
 import org.stormslam.core.config.SlamConfig;
@@ -45,21 +46,22 @@ final class RunOutputs {
     }
   }
 
-  void finish(List<StampedPose> trajectory, OccupancyMap map, SlamConfig config)
+  /** Writes the rest; returns why {@code trajectory.clf} was not written, if it was not. */
+  Optional<String> finish(List<StampedPose> trajectory, OccupancyMap map, SlamConfig config)
       throws IOException {
     timings.close();
     MapWriter.write(map, dir, "map");
     TrajectoryWriter.writeTum(trajectory, dir.resolve("trajectory.tum"));
-    try {
+    // e.g. Simbad's 640 beams: FLASER cannot express the beam angles; the TUM file remains.
+    Optional<String> notFlaser = CarmenLogWriter.whyNotFlaser(readings);
+    if (notFlaser.isEmpty()) {
       CarmenLogWriter.writeCorrected(readings, trajectory, dir.resolve("trajectory.clf"));
-    } catch (IllegalArgumentException e) {
-      // e.g. Simbad's 640 beams: FLASER cannot express the beam angles; the TUM file remains.
-      Files.deleteIfExists(dir.resolve("trajectory.clf"));
     }
     StringJoiner yaml = new StringJoiner("\n", "", "\n");
     yaml.add("# parameters of this run");
     config.asMap().forEach((p, v) -> yaml.add(p.name() + ": " + format(p, v)));
     Files.writeString(dir.resolve("config.yaml"), yaml.toString());
+    return notFlaser;
   }
 
   private static String format(Parameter p, double v) {

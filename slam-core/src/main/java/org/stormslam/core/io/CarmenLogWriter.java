@@ -6,6 +6,7 @@ import java.nio.charset.StandardCharsets;
 import java.nio.file.Files;
 import java.nio.file.Path;
 import java.util.List;
+import java.util.Optional;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.geometry.StampedPose;
 import org.stormslam.core.sensor.LaserParams;
@@ -39,13 +40,11 @@ public final class CarmenLogWriter {
    */
   public static void writeCorrected(
       List<LaserReading> readings, List<StampedPose> corrected, Path file) throws IOException {
-    if (readings.isEmpty()) {
-      throw new IllegalArgumentException("no readings to write");
+    Optional<String> notFlaser = whyNotFlaser(readings);
+    if (notFlaser.isPresent()) {
+      throw new IllegalArgumentException(notFlaser.get());
     }
     LaserParams laser = readings.get(0).laser();
-    for (LaserReading r : readings) {
-      checkFlaserLaser(r.laser(), laser, r.stamp());
-    }
     try (BufferedWriter out = Files.newBufferedWriter(file, StandardCharsets.UTF_8)) {
       out.write("# stormslam corrected log: FLASER x y theta = SLAM pose, "
           + "odom_x odom_y odom_theta = odometry\n");
@@ -68,24 +67,42 @@ public final class CarmenLogWriter {
     }
   }
 
-  private static void checkFlaserLaser(LaserParams laser, LaserParams first, double stamp) {
+  /**
+   * Why these readings cannot be written as FLASER lines, or empty when they can: FLASER implies
+   * the beam angles from the beam count, a laser mounted straight ahead, and one laser per log.
+   */
+  public static Optional<String> whyNotFlaser(List<LaserReading> readings) {
+    if (readings.isEmpty()) {
+      return Optional.of("no readings to write");
+    }
+    LaserParams first = readings.get(0).laser();
+    for (LaserReading r : readings) {
+      String reason = whyNotFlaser(r.laser(), first);
+      if (reason != null) {
+        return Optional.of("reading at " + r.stamp() + ": " + reason);
+      }
+    }
+    return Optional.empty();
+  }
+
+  private static String whyNotFlaser(LaserParams laser, LaserParams first) {
     LaserParams implied =
         CarmenLogReader.flaserGeometry(laser.beamCount(), laser.rangeMax(), laser.mounting());
     if (Math.abs(laser.angleMin() - implied.angleMin()) > ANGLE_TOLERANCE
         || Math.abs(laser.angleIncrement() - implied.angleIncrement()) > ANGLE_TOLERANCE) {
-      throw new IllegalArgumentException("reading at " + stamp + ": FLASER implies angleMin "
-          + implied.angleMin() + " and increment " + implied.angleIncrement() + " for "
-          + laser.beamCount() + " beams; this laser has " + laser.angleMin() + " and "
-          + laser.angleIncrement());
+      return "FLASER implies angleMin " + implied.angleMin() + " and increment "
+          + implied.angleIncrement() + " for " + laser.beamCount() + " beams; this laser has "
+          + laser.angleMin() + " and " + laser.angleIncrement();
     }
     if (laser.mounting().y() != 0 || laser.mounting().theta() != 0) {
-      throw new IllegalArgumentException("reading at " + stamp + ": FLASER can only express a "
-          + "laser mounted straight ahead, (d, 0, 0), not " + laser.mounting());
+      return "FLASER can only express a laser mounted straight ahead, (d, 0, 0), not "
+          + laser.mounting();
     }
     if (laser.rangeMax() != first.rangeMax() || !laser.mounting().equals(first.mounting())) {
-      throw new IllegalArgumentException("reading at " + stamp + ": a CARMEN log has one range "
-          + "limit and mounting; this reading's differ from the first reading's");
+      return "a CARMEN log has one range limit and mounting; this reading's differ from the "
+          + "first reading's";
     }
+    return null;
   }
 
   static String flaserLine(LaserReading r, Pose2D pose) {
