@@ -33,6 +33,8 @@
     <slf4j.version>2.0.18</slf4j.version>
     <!-- Qpid's jackson-databind 3 needs annotations 2.22; storm-server would pull an older one -->
     <jackson-annotations.version>2.22</jackson-annotations.version>
+    <storm.version>2.8.3</storm.version>
+    <curator.version>5.9.0</curator.version>
   </properties>
 
   <dependencyManagement>
@@ -103,6 +105,31 @@
         <groupId>org.apache.qpid</groupId>
         <artifactId>qpid-broker-plugins-memory-store</artifactId>
         <version>${qpid-broker.version}</version>
+      </dependency>
+      <dependency>
+        <groupId>org.apache.storm</groupId>
+        <artifactId>storm-client</artifactId>
+        <version>${storm.version}</version>
+      </dependency>
+      <dependency>
+        <groupId>org.apache.storm</groupId>
+        <artifactId>storm-server</artifactId>
+        <version>${storm.version}</version>
+      </dependency>
+      <dependency>
+        <groupId>org.apache.curator</groupId>
+        <artifactId>curator-framework</artifactId>
+        <version>${curator.version}</version>
+      </dependency>
+      <dependency>
+        <groupId>org.apache.curator</groupId>
+        <artifactId>curator-recipes</artifactId>
+        <version>${curator.version}</version>
+      </dependency>
+      <dependency>
+        <groupId>org.apache.curator</groupId>
+        <artifactId>curator-test</artifactId>
+        <version>${curator.version}</version>
       </dependency>
       <dependency>
         <groupId>org.openjdk.jmh</groupId>

@@ -42,6 +42,31 @@
       <artifactId>qpid-broker-plugins-memory-store</artifactId>
     </dependency>
     <dependency>
+      <!-- on every worker's classpath; the shaded jar must not carry it -->
+      <groupId>org.apache.storm</groupId>
+      <artifactId>storm-client</artifactId>
+      <scope>provided</scope>
+    </dependency>
+    <dependency>
+      <!-- LocalCluster, for the local runner and the tests; never in the shaded jar -->
+      <groupId>org.apache.storm</groupId>
+      <artifactId>storm-server</artifactId>
+      <scope>provided</scope>
+    </dependency>
+    <dependency>
+      <groupId>org.apache.curator</groupId>
+      <artifactId>curator-framework</artifactId>
+    </dependency>
+    <dependency>
+      <groupId>org.apache.curator</groupId>
+      <artifactId>curator-recipes</artifactId>
+    </dependency>
+    <dependency>
+      <!-- TestingServer: the embedded ZooKeeper of the local runner -->
+      <groupId>org.apache.curator</groupId>
+      <artifactId>curator-test</artifactId>
+    </dependency>
+    <dependency>
       <groupId>org.junit.jupiter</groupId>
       <artifactId>junit-jupiter</artifactId>
       <scope>test</scope>
