@@ -34,6 +34,8 @@
     <!-- Qpid's jackson-databind 3 needs annotations 2.22; storm-server would pull an older one -->
     <jackson-annotations.version>2.22</jackson-annotations.version>
     <storm.version>2.8.3</storm.version>
+    <!-- the version storm-client 2.8.3 brings -->
+    <jackson-databind.version>2.20.0</jackson-databind.version>
     <curator.version>5.9.0</curator.version>
   </properties>
 
@@ -105,6 +107,11 @@
         <groupId>org.apache.qpid</groupId>
         <artifactId>qpid-broker-plugins-memory-store</artifactId>
         <version>${qpid-broker.version}</version>
+      </dependency>
+      <dependency>
+        <groupId>com.fasterxml.jackson.core</groupId>
+        <artifactId>jackson-databind</artifactId>
+        <version>${jackson-databind.version}</version>
       </dependency>
       <dependency>
         <groupId>org.apache.storm</groupId>

@@ -220,12 +220,24 @@ public final class PatchedGrid {
    * Together with {@link #fromPatches} this moves a particle's map to another task.
    */
   public List<PlacedPatch> export() {
+    List<PlacedPatch> out = placedPatches();
+    for (PlacedPatch pp : out) {
+      pp.patch().freeze();
+    }
+    return out;
+  }
+
+  /**
+   * Every allocated patch in {@link #export()} order, left as they are (not frozen): for
+   * looking at ids and contents only. A patch that is to appear in another grid must go
+   * through {@link #export()} or {@link #fromPatches}, which freeze it.
+   */
+  public List<PlacedPatch> placedPatches() {
     List<PlacedPatch> out = new ArrayList<>();
     for (int y = 0; y < heightP; y++) {
       for (int x = 0; x < widthP; x++) {
         Patch p = patches[y * widthP + x];
         if (p != null) {
-          p.freeze();
           out.add(new PlacedPatch(x + minPi, y + minPj, p));
         }
       }

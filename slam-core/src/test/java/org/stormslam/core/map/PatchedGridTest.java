@@ -179,6 +179,25 @@ class PatchedGridTest {
   }
 
   @Test
+  void placedPatchesListsWhatExportWouldWithoutFreezing() {
+    PatchedGrid g = grid();
+    PatchIds ids = new PatchIds(2);
+    hit(g, 1, 2, 0, 0, ids);
+    hit(g, 100, 2, 0, 0, ids);
+    List<PlacedPatch> looked = g.placedPatches();
+    assertEquals(2, looked.size());
+    for (PlacedPatch pp : looked) {
+      assertFalse(pp.patch().frozen(), "looking does not freeze");
+    }
+    List<PlacedPatch> exported = g.export();
+    for (int k = 0; k < looked.size(); k++) {
+      assertSame(looked.get(k).patch(), exported.get(k).patch());
+      assertEquals(looked.get(k).pi(), exported.get(k).pi());
+      assertEquals(looked.get(k).pj(), exported.get(k).pj());
+    }
+  }
+
+  @Test
   void exportAndFromPatchesRoundTrip() {
     PatchedGrid g = grid();
     PatchIds ids = new PatchIds(5);

@@ -5,12 +5,10 @@ import com.rabbitmq.client.BuiltinExchangeType;
 import com.rabbitmq.client.Channel;
 import com.rabbitmq.client.Connection;
 import com.rabbitmq.client.ConnectionFactory;
-import com.rabbitmq.client.DeliverCallback;
 import com.rabbitmq.client.Return;
 import java.io.IOException;
 import java.time.Duration;
 import java.util.concurrent.BlockingQueue;
-import java.util.concurrent.TimeUnit;
 import java.util.concurrent.atomic.AtomicReference;
 import org.stormslam.topology.messages.MessageChecks;
 
@@ -62,19 +60,7 @@ public final class ReassignmentTransport implements AutoCloseable {
       throw new IllegalArgumentException("need at least one task, got " + taskCount);
     }
     int millis = Math.toIntExact(timeout.toMillis());
-    ConnectionFactory factory = new ConnectionFactory();
-    try {
-      factory.setUri(amqpUrl);
-    } catch (Exception e) {
-      throw new IllegalArgumentException("not an AMQP URL", e);
-    }
-    factory.setConnectionTimeout(millis);
-    factory.setHandshakeTimeout(millis);
-    factory.setChannelRpcTimeout(millis);
-    factory.setShutdownTimeout(millis);
-    factory.setRequestedHeartbeat(Math.max(1, millis / 1000));
-    factory.setAutomaticRecoveryEnabled(false);
-    factory.setTopologyRecoveryEnabled(false);
+    ConnectionFactory factory = Amqp.factory(amqpUrl, timeout);
     Connection connection = null;
     try {
       connection = factory.newConnection("stormslam-" + session);
@@ -91,7 +77,7 @@ public final class ReassignmentTransport implements AutoCloseable {
       }
       throw new TransportException(
           "cannot open the reassignment transport of session " + session + " at "
-              + factory.getHost() + ":" + factory.getPort() + ": " + describe(e), e);
+              + factory.getHost() + ":" + factory.getPort() + ": " + Amqp.describe(e), e);
     }
   }
 
@@ -137,7 +123,7 @@ public final class ReassignmentTransport implements AutoCloseable {
     }
     if (failure != null) {
       throw new TransportException(
-          what + " in session " + session + " failed: " + describe(failure), failure);
+          what + " in session " + session + " failed: " + Amqp.describe(failure), failure);
     }
     if (!acked) {
       throw new TransportException(what + " in session " + session + " was refused by the broker");
@@ -153,10 +139,10 @@ public final class ReassignmentTransport implements AutoCloseable {
       Channel channel = connection.createChannel();
       String queue = channel.queueDeclare().getQueue();
       channel.queueBind(queue, assignExchange(session), ASSIGNMENT_KEY);
-      return consume(channel, queue, sink);
+      return Amqp.consume(channel, queue, sink, timeout, PREFETCH);
     } catch (IOException | RuntimeException e) {
       throw new TransportException(
-          "cannot subscribe to the assignments of session " + session + ": " + describe(e), e);
+          "cannot subscribe to the assignments of session " + session + ": " + Amqp.describe(e), e);
     }
   }
 
@@ -165,51 +151,18 @@ public final class ReassignmentTransport implements AutoCloseable {
       throws TransportException {
     checkTask(taskId);
     try {
-      return consume(connection.createChannel(), taskQueue(session, taskId), sink);
+      return Amqp.consume(connection.createChannel(), taskQueue(session, taskId), sink, timeout,
+          PREFETCH);
     } catch (IOException | RuntimeException e) {
       throw new TransportException(
-          "cannot subscribe to task " + taskId + " of session " + session + ": " + describe(e), e);
+          "cannot subscribe to task " + taskId + " of session " + session + ": " + Amqp.describe(e), e);
     }
-  }
-
-  /**
-   * A message is acknowledged once the sink took it; a sink still full after the timeout gets
-   * it back later (requeued), so nothing is lost and the broker thread is never blocked forever.
-   */
-  private Subscription consume(Channel channel, String queue, BlockingQueue<byte[]> sink)
-      throws IOException {
-    channel.basicQos(PREFETCH);
-    DeliverCallback deliver = (tag, delivery) -> {
-      long deliveryTag = delivery.getEnvelope().getDeliveryTag();
-      boolean taken;
-      try {
-        taken = sink.offer(delivery.getBody(), timeout.toMillis(), TimeUnit.MILLISECONDS);
-      } catch (InterruptedException e) {
-        Thread.currentThread().interrupt();
-        taken = false;
-      }
-      if (taken) {
-        channel.basicAck(deliveryTag, false);
-      } else {
-        channel.basicNack(deliveryTag, false, true);
-      }
-    };
-    channel.basicConsume(queue, false, deliver, tag -> { });
-    return new Subscription(channel, queue);
   }
 
   private void checkTask(int taskId) {
     if (taskId < 0 || taskId >= taskCount) {
       throw new IllegalArgumentException("task " + taskId + " outside [0, " + taskCount + ")");
     }
-  }
-
-  private static String describe(Exception e) {
-    String m = e.getMessage();
-    if (m == null && e.getCause() != null) {
-      m = e.getCause().toString();
-    }
-    return e.getClass().getSimpleName() + (m == null ? "" : ": " + m);
   }
 
   @Override

@@ -4,7 +4,12 @@ import com.esotericsoftware.kryo.KryoException;
 import com.esotericsoftware.kryo.io.Input;
 import com.esotericsoftware.kryo.io.Output;
 import java.nio.charset.StandardCharsets;
+import java.util.ArrayList;
+import java.util.Arrays;
+import java.util.List;
 import java.util.function.Supplier;
+import org.stormslam.core.wire.PoseReply.Timing;
+import org.stormslam.core.wire.WireFormat;
 import org.stormslam.topology.messages.MessageChecks;
 
 /**
@@ -49,5 +54,55 @@ final class Limits {
     } catch (IllegalArgumentException | NullPointerException e) {
       throw new KryoException("invalid " + what + ": " + e.getMessage(), e);
     }
+  }
+
+  /** Patch ids as a sorted copy, delta-coded: ids of one task's namespace are close together. */
+  static void writeIds(Output out, long[] ids) {
+    long[] sorted = ids.clone();
+    Arrays.sort(sorted);
+    writeLength(out, sorted.length);
+    long previous = 0;
+    for (long id : sorted) {
+      out.writeVarLong(id - previous, true);
+      previous = id;
+    }
+  }
+
+  /** Ids written by {@link #writeIds}: ascending, non-negative. */
+  static long[] readIds(Input in, String what) {
+    int n = readLength(in, MAX_ELEMENTS, what);
+    long[] ids = new long[Math.min(n, 4096)];
+    long previous = 0;
+    for (int k = 0; k < n; k++) {
+      long delta = in.readVarLong(true);
+      if (delta < 0 || (k > 0 && delta == 0) || previous + delta < previous) {
+        throw new KryoException(what + ": ids must be distinct and ascending");
+      }
+      previous += delta;
+      if (k == ids.length) {
+        ids = Arrays.copyOf(ids, Math.min(n, 2 * ids.length));
+      }
+      ids[k] = previous;
+    }
+    return ids;
+  }
+
+  static void writeTimings(Output out, List<Timing> timings) {
+    writeLength(out, timings.size());
+    for (Timing t : timings) {
+      out.writeString(t.name());
+      out.writeDouble(t.millis());
+    }
+  }
+
+  static List<Timing> readTimings(Input in) {
+    int n = readLength(in, WireFormat.MAX_TIMINGS, "timings");
+    List<Timing> timings = new ArrayList<>(n);
+    for (int k = 0; k < n; k++) {
+      String name = in.readString();
+      double millis = in.readDouble();
+      timings.add(validated("timing", () -> new Timing(name, millis)));
+    }
+    return timings;
   }
 }

@@ -17,6 +17,9 @@ public final class ReadyMessageSerializer extends Serializer<ReadyMessage> {
     Limits.writeSession(out, m.session());
     out.writeVarLong(m.step(), true);
     out.writeVarInt(m.taskId(), true);
+    out.writeDouble(m.exchangeMs());
+    out.writeVarLong(m.bytesSent(), true);
+    out.writeBoolean(m.completed());
   }
 
   @Override
@@ -24,6 +27,10 @@ public final class ReadyMessageSerializer extends Serializer<ReadyMessage> {
     String session = Limits.readSession(in);
     long step = in.readVarLong(true);
     int taskId = in.readVarInt(true);
-    return Limits.validated("ready message", () -> new ReadyMessage(session, step, taskId));
+    double exchangeMs = in.readDouble();
+    long bytes = in.readVarLong(true);
+    boolean completed = in.readBoolean();
+    return Limits.validated("ready message",
+        () -> new ReadyMessage(session, step, taskId, exchangeMs, bytes, completed));
   }
 }

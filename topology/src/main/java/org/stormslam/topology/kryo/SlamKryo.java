@@ -2,15 +2,23 @@ package org.stormslam.topology.kryo;
 
 import com.esotericsoftware.kryo.Kryo;
 import com.esotericsoftware.kryo.KryoException;
+import com.esotericsoftware.kryo.Serializer;
 import com.esotericsoftware.kryo.io.Input;
 import com.esotericsoftware.kryo.io.Output;
+import java.util.List;
 import org.stormslam.core.filter.ParticleValue;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.map.Patch;
 import org.stormslam.core.map.PatchedGrid.PlacedPatch;
 import org.stormslam.core.sensor.LaserParams;
 import org.stormslam.core.sensor.LaserReading;
+import org.stormslam.core.wire.MapReply;
+import org.stormslam.core.wire.PoseReply;
+import org.stormslam.core.wire.TrajectoryReply;
 import org.stormslam.topology.messages.AssignmentMessage;
+import org.stormslam.topology.messages.BestPathMessage;
+import org.stormslam.topology.messages.StepOutcome;
+import org.stormslam.topology.messages.TaskStepReport;
 import org.stormslam.topology.messages.MapTransferMessage;
 import org.stormslam.topology.messages.ParticleValuesMessage;
 import org.stormslam.topology.messages.ReadingMessage;
@@ -26,28 +34,47 @@ public final class SlamKryo {
   /** Ids below this are Kryo's own defaults (primitives, String). */
   public static final int FIRST_ID = 100;
   /** The last registered id; ids FIRST_ID … LAST_ID are all taken. */
-  public static final int LAST_ID = 110;
+  public static final int LAST_ID = 116;
 
   /** Largest encoded message: the bound of the output buffer. */
   public static final int MAX_MESSAGE_BYTES = 256 << 20;
 
   private SlamKryo() {}
 
+  /** A registered type, its serializer class and its fixed id. */
+  public record Registration(Class<?> type, Class<? extends Serializer<?>> serializer, int id) {}
+
+  /** Every type that crosses a process boundary, in id order: the one list of the wire types. */
+  public static final List<Registration> REGISTRATIONS = List.of(
+      new Registration(Pose2D.class, Pose2DSerializer.class, 100),
+      new Registration(LaserParams.class, LaserParamsSerializer.class, 101),
+      new Registration(LaserReading.class, LaserReadingSerializer.class, 102),
+      new Registration(ParticleValue.class, ParticleValueSerializer.class, 103),
+      new Registration(Patch.class, PatchSerializer.class, 104),
+      new Registration(PlacedPatch.class, PlacedPatchSerializer.class, 105),
+      new Registration(ReadingMessage.class, ReadingMessageSerializer.class, 106),
+      new Registration(ParticleValuesMessage.class, ParticleValuesMessageSerializer.class, 107),
+      new Registration(AssignmentMessage.class, AssignmentMessageSerializer.class, 108),
+      new Registration(MapTransferMessage.class, MapTransferMessageSerializer.class, 109),
+      new Registration(ReadyMessage.class, ReadyMessageSerializer.class, 110),
+      new Registration(TaskStepReport.class, TaskStepReportSerializer.class, 111),
+      new Registration(StepOutcome.class, StepOutcomeSerializer.class, 112),
+      new Registration(BestPathMessage.class, BestPathMessageSerializer.class, 113),
+      new Registration(PoseReply.class, WireMessageSerializer.class, 114),
+      new Registration(MapReply.class, WireMessageSerializer.class, 115),
+      new Registration(TrajectoryReply.class, WireMessageSerializer.class, 116));
+
   public static Kryo create() {
     Kryo kryo = new Kryo();
     kryo.setRegistrationRequired(true);
     kryo.setReferences(false);
-    kryo.register(Pose2D.class, new Pose2DSerializer(), 100);
-    kryo.register(LaserParams.class, new LaserParamsSerializer(), 101);
-    kryo.register(LaserReading.class, new LaserReadingSerializer(), 102);
-    kryo.register(ParticleValue.class, new ParticleValueSerializer(), 103);
-    kryo.register(Patch.class, new PatchSerializer(), 104);
-    kryo.register(PlacedPatch.class, new PlacedPatchSerializer(), 105);
-    kryo.register(ReadingMessage.class, new ReadingMessageSerializer(), 106);
-    kryo.register(ParticleValuesMessage.class, new ParticleValuesMessageSerializer(), 107);
-    kryo.register(AssignmentMessage.class, new AssignmentMessageSerializer(), 108);
-    kryo.register(MapTransferMessage.class, new MapTransferMessageSerializer(), 109);
-    kryo.register(ReadyMessage.class, new ReadyMessageSerializer(), 110);
+    for (Registration r : REGISTRATIONS) {
+      try {
+        kryo.register(r.type(), r.serializer().getDeclaredConstructor().newInstance(), r.id());
+      } catch (ReflectiveOperationException e) {
+        throw new IllegalStateException("serializer " + r.serializer() + " cannot be created", e);
+      }
+    }
     return kryo;
   }
 

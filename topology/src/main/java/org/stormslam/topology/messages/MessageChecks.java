@@ -36,4 +36,12 @@ public final class MessageChecks {
     }
     return value;
   }
+
+  /** A measured duration in milliseconds: finite and not negative. */
+  public static double duration(double ms, String what) {
+    if (!(ms >= 0) || Double.isInfinite(ms)) {
+      throw new IllegalArgumentException(what + " must be finite and ≥ 0: " + ms);
+    }
+    return ms;
+  }
 }

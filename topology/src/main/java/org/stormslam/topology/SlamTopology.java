@@ -1,0 +1,82 @@
+package org.stormslam.topology;
+
+import org.apache.storm.Config;
+import org.apache.storm.generated.StormTopology;
+import org.apache.storm.topology.TopologyBuilder;
+import org.stormslam.topology.bolts.BestParticleSendBolt;
+import org.stormslam.topology.bolts.DispatcherBolt;
+import org.stormslam.topology.bolts.MapBuildingBolt;
+import org.stormslam.topology.bolts.MapSendBolt;
+import org.stormslam.topology.bolts.ResamplingBolt;
+import org.stormslam.topology.bolts.ScanMatcherBolt;
+import org.stormslam.topology.kryo.SlamKryo;
+import org.stormslam.topology.spout.LaserScanSpout;
+
+/**
+ * The paper's workflow as a Storm topology:
+ *
+ * <pre>
+ * LaserScanSpout → DispatcherBolt ⇉ ScanMatcherBolt ×p → ResamplingBolt
+ *                     ↑   ready ─────────┘   ↑ RabbitMQ: assignment, values, maps ↓
+ *                     └──────── step outcome ─────────────────────────┘
+ * DispatcherBolt → BestParticleSendBolt → gateway      (pose replies)
+ * Dispatcher + ResamplingBolt → MapBuildingBolt → MapSendBolt → gateway   (maps, trajectory)
+ * </pre>
+ *
+ * The dispatcher/ScanMatcher/resampler loop is a cycle: Storm runs it, and no tuple is
+ * anchored, so Storm's acker never tracks it; the step protocol (session, step, timeouts)
+ * replaces Storm's replay.
+ */
+public final class SlamTopology {
+
+  public static final String SPOUT = "LaserScanSpout";
+  public static final String DISPATCHER = "DispatcherBolt";
+  public static final String SCAN_MATCHER = "ScanMatcherBolt";
+  public static final String RESAMPLER = "ResamplingBolt";
+  public static final String MAP_BUILDER = "MapBuildingBolt";
+  public static final String BEST_PARTICLE_SEND = "BestParticleSendBolt";
+  public static final String MAP_SEND = "MapSendBolt";
+
+  private SlamTopology() {}
+
+  public static StormTopology build(TopologySettings settings) {
+    TopologyBuilder b = new TopologyBuilder();
+    b.setSpout(SPOUT, new LaserScanSpout(), 1);
+    b.setBolt(DISPATCHER, new DispatcherBolt(), 1)
+        .globalGrouping(SPOUT)
+        .globalGrouping(SCAN_MATCHER, Streams.READY)
+        .globalGrouping(RESAMPLER, Streams.OUTCOMES);
+    b.setBolt(SCAN_MATCHER, new ScanMatcherBolt(), settings.scanMatchers())
+        .allGrouping(DISPATCHER, Streams.READINGS);
+    b.setBolt(RESAMPLER, new ResamplingBolt(), 1)
+        .globalGrouping(SCAN_MATCHER, Streams.REPORTS);
+    b.setBolt(MAP_BUILDER, new MapBuildingBolt(), 1)
+        .globalGrouping(DISPATCHER, Streams.READINGS)
+        .globalGrouping(DISPATCHER, Streams.ODOMETRY)
+        .globalGrouping(RESAMPLER, Streams.PATHS);
+    b.setBolt(BEST_PARTICLE_SEND, new BestParticleSendBolt(), 1)
+        .globalGrouping(DISPATCHER, Streams.POSES);
+    b.setBolt(MAP_SEND, new MapSendBolt(), 1)
+        .globalGrouping(MAP_BUILDER, Streams.MAPS);
+    return b.createTopology();
+  }
+
+  /**
+   * The Storm configuration of the topology: the settings, Kryo with our serializers for every
+   * type that travels in a tuple, registration required and no Java-serialization fallback.
+   */
+  public static Config config(TopologySettings settings) {
+    Config conf = new Config();
+    conf.putAll(settings.toStormConf());
+    for (SlamKryo.Registration r : SlamKryo.REGISTRATIONS) {
+      conf.registerSerialization(r.type(), r.serializer());
+    }
+    conf.setFallBackOnJavaSerialization(false);
+    conf.setSkipMissingKryoRegistrations(false);
+    // no acking: the gateway's window (lossless) or the dispatcher's dropping (real time)
+    // bounds what is in flight, and the step protocol replaces Storm's replay
+    conf.setNumAckers(0);
+    conf.setNumWorkers(1);
+    return conf;
+  }
+}

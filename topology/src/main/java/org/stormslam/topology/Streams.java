@@ -1,0 +1,27 @@
+package org.stormslam.topology;
+
+/** The topology's stream ids; each carries one message record in a field of the same name. */
+public final class Streams {
+
+  /** Dispatcher → ScanMatchers (all) and MapBuilding: processed readings (ReadingMessage). */
+  public static final String READINGS = "readings";
+  /** Dispatcher → MapBuilding: every reading's odometry (OdometryMessage fields). */
+  public static final String ODOMETRY = "odometry";
+  /** Dispatcher → BestParticleSend: a pose reply per answered scan (PoseReply). */
+  public static final String POSES = "poses";
+  /** ScanMatcher → resampler: TaskStepReport. */
+  public static final String REPORTS = "reports";
+  /** ScanMatcher → dispatcher: ReadyMessage. */
+  public static final String READY = "ready";
+  /** Resampler → dispatcher: StepOutcome. */
+  public static final String OUTCOMES = "outcomes";
+  /** Resampler → MapBuilding: BestPathMessage. */
+  public static final String PATHS = "paths";
+  /** MapBuilding → MapSend: a MapReply and the TrajectoryReply of the same step. */
+  public static final String MAPS = "maps";
+
+  /** The field name of every stream's message. */
+  public static final String MESSAGE = "message";
+
+  private Streams() {}
+}

@@ -1,0 +1,189 @@
+package org.stormslam.topology.bolts;
+
+import java.util.ArrayList;
+import java.util.HashMap;
+import java.util.List;
+import java.util.Map;
+import org.apache.storm.Config;
+import org.apache.storm.task.OutputCollector;
+import org.apache.storm.task.TopologyContext;
+import org.apache.storm.topology.OutputFieldsDeclarer;
+import org.apache.storm.topology.base.BaseRichBolt;
+import org.apache.storm.tuple.Fields;
+import org.apache.storm.tuple.Tuple;
+import org.apache.storm.tuple.Values;
+import org.apache.storm.utils.TupleUtils;
+import org.slf4j.Logger;
+import org.slf4j.LoggerFactory;
+import org.stormslam.core.config.Parameter;
+import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.filter.Trajectories;
+import org.stormslam.core.filter.TrajectoryNode;
+import org.stormslam.core.geometry.Pose2D;
+import org.stormslam.core.geometry.StampedPose;
+import org.stormslam.core.map.MapBuilder;
+import org.stormslam.core.map.OccupancyMap;
+import org.stormslam.core.sensor.LaserReading;
+import org.stormslam.core.wire.MapReply;
+import org.stormslam.core.wire.TrajectoryReply;
+import org.stormslam.topology.Streams;
+import org.stormslam.topology.TopologySettings;
+import org.stormslam.topology.messages.BestPathMessage;
+import org.stormslam.topology.messages.ReadingMessage;
+
+/**
+ * The renderable map and the corrected trajectory, as the serial core makes them at the end
+ * of a run: the processed readings ray-traced along the best particle's path
+ * ({@link MapBuilder}), and a pose for every reading ({@link Trajectories#assemble}).
+ *
+ * <p>Built every {@code map_update_interval} seconds of log time, as GMapping publishes maps,
+ * and once more when the session goes quiet (no new step for a tick, 1 s): so the last map
+ * and trajectory of a replay are those of its last step, equal to the serial core's.
+ */
+public final class MapBuildingBolt extends BaseRichBolt {
+
+  private static final Logger LOG = LoggerFactory.getLogger(MapBuildingBolt.class);
+
+  private transient OutputCollector collector;
+  private transient SlamConfig config;
+  private transient Counters counters;
+  private transient Session session;
+
+  @Override
+  public void prepare(Map<String, Object> conf, TopologyContext context, OutputCollector out) {
+    this.collector = out;
+    this.config = TopologySettings.fromStormConf(conf).slam();
+    this.counters = new Counters(context, "mapbuilder", "stale", "maps", "incomplete");
+  }
+
+  private static final class Session {
+    final String id;
+    final List<StampedPose> odometry = new ArrayList<>();
+    final List<Long> sequences = new ArrayList<>();
+    final Map<Integer, LaserReading> processed = new HashMap<>();
+    final List<TrajectoryNode> path = new ArrayList<>();
+    long pathStep = -1;
+    long builtStep = -1;
+    double lastMapStamp = Double.NEGATIVE_INFINITY;
+    boolean changedSinceTick;
+
+    Session(String id) {
+      this.id = id;
+    }
+  }
+
+  @Override
+  public void execute(Tuple t) {
+    if (TupleUtils.isTick(t)) {
+      if (session != null && session.pathStep > session.builtStep && !session.changedSinceTick) {
+        build();
+      }
+      if (session != null) {
+        session.changedSinceTick = false;
+      }
+      return;
+    }
+    switch (t.getSourceStreamId()) {
+      case Streams.ODOMETRY -> odometry(t.getStringByField("session"),
+          t.getIntegerByField("readingIndex"), t.getLongByField("sequence"),
+          t.getDoubleByField("stamp"), (Pose2D) t.getValueByField("odometry"));
+      case Streams.READINGS -> {
+        ReadingMessage m = (ReadingMessage) t.getValueByField(Streams.MESSAGE);
+        if (current(m.session(), m.readingIndex() == 0)) {
+          session.processed.put(m.readingIndex(), m.reading());
+        }
+      }
+      case Streams.PATHS -> path((BestPathMessage) t.getValueByField(Streams.MESSAGE));
+      default -> counters.inc("stale");
+    }
+  }
+
+  /** Whether a message of {@code id} belongs to the session served; a new one starts at 0. */
+  private boolean current(String id, boolean first) {
+    if (session != null && session.id.equals(id)) {
+      return true;
+    }
+    if (first) {
+      session = new Session(id);
+      return true;
+    }
+    counters.inc("stale");
+    return false;
+  }
+
+  private void odometry(String id, int index, long sequence, double stamp, Pose2D odometry) {
+    if (!current(id, index == 0)) {
+      return;
+    }
+    if (index != session.odometry.size()) {
+      counters.inc("stale");
+      return;
+    }
+    session.odometry.add(new StampedPose(stamp, odometry));
+    session.sequences.add(sequence);
+  }
+
+  private void path(BestPathMessage m) {
+    if (!current(m.session(), m.step() == 0) || m.step() <= session.pathStep
+        || m.keep() > session.path.size()) {
+      counters.inc("stale");
+      return;
+    }
+    List<TrajectoryNode> path = session.path;
+    path.subList(m.keep(), path.size()).clear();
+    int[] indices = m.readingIndices();
+    double[] stamps = m.stamps();
+    Pose2D[] poses = m.poses();
+    for (int k = 0; k < indices.length; k++) {
+      TrajectoryNode parent = path.isEmpty() ? null : path.get(path.size() - 1);
+      path.add(new TrajectoryNode(parent, indices[k], stamps[k], poses[k]));
+    }
+    session.pathStep = m.step();
+    session.changedSinceTick = true;
+    double stamp = path.get(path.size() - 1).stamp();
+    if (stamp - session.lastMapStamp >= config.get(Parameter.map_update_interval)) {
+      build();
+    }
+  }
+
+  private void build() {
+    List<Pose2D> poses = new ArrayList<>(session.path.size());
+    List<LaserReading> readings = new ArrayList<>(session.path.size());
+    for (TrajectoryNode node : session.path) {
+      LaserReading r = session.processed.get(node.readingIndex());
+      if (r == null || node.readingIndex() >= session.odometry.size()) {
+        // its reading is still on the way: the next tick builds it
+        counters.inc("incomplete");
+        return;
+      }
+      poses.add(node.pose());
+      readings.add(r);
+    }
+    OccupancyMap map = MapBuilder.build(poses, readings, config);
+    List<StampedPose> trajectory =
+        Trajectories.assemble(session.odometry, session.path.get(session.path.size() - 1));
+    long[] sequences = new long[trajectory.size()];
+    Pose2D[] corrected = new Pose2D[trajectory.size()];
+    for (int k = 0; k < sequences.length; k++) {
+      sequences[k] = session.sequences.get(k);
+      corrected[k] = trajectory.get(k).pose();
+    }
+    long step = session.pathStep;
+    collector.emit(Streams.MAPS, new Values(new MapReply(session.id, step, map),
+        new TrajectoryReply(session.id, step, sequences, corrected)));
+    counters.inc("maps");
+    session.builtStep = step;
+    session.lastMapStamp = session.path.get(session.path.size() - 1).stamp();
+    LOG.debug("session {}: map of step {} ({}×{})", session.id, step, map.width(), map.height());
+  }
+
+  @Override
+  public Map<String, Object> getComponentConfiguration() {
+    return Map.of(Config.TOPOLOGY_TICK_TUPLE_FREQ_SECS, 1);
+  }
+
+  @Override
+  public void declareOutputFields(OutputFieldsDeclarer d) {
+    d.declareStream(Streams.MAPS, new Fields("map", "trajectory"));
+  }
+}

@@ -1,0 +1,85 @@
+package org.stormslam.topology.broker;
+
+import com.rabbitmq.client.AMQP;
+import com.rabbitmq.client.Channel;
+import com.rabbitmq.client.Connection;
+import com.rabbitmq.client.ConnectionFactory;
+import com.rabbitmq.client.Return;
+import java.time.Duration;
+import java.util.concurrent.atomic.AtomicReference;
+import org.stormslam.topology.messages.MessageChecks;
+
+/**
+ * Publishes wire-format replies on a session's reply queue {@code stormslam.<session>.replies}
+ * (docs/gateway-protocol.md) through the default exchange, mandatory and confirmed within the
+ * timeout: a gateway that is gone (its queue deleted) is an error, not a silent loss. The queue
+ * is declared with the gateway's properties, so either side may come first. One publishing
+ * thread per publisher.
+ */
+public final class ReplyPublisher implements AutoCloseable {
+
+  private final String queue;
+  private final Duration timeout;
+  private final Connection connection;
+  private final Channel channel;
+  private final AtomicReference<Return> returned = new AtomicReference<>();
+
+  private ReplyPublisher(String queue, Duration timeout, Connection connection, Channel channel) {
+    this.queue = queue;
+    this.timeout = timeout;
+    this.connection = connection;
+    this.channel = channel;
+    channel.addReturnListener(returned::set);
+  }
+
+  public static String replyQueue(String session) {
+    return "stormslam." + MessageChecks.session(session) + ".replies";
+  }
+
+  public static ReplyPublisher open(String amqpUrl, String session, Duration timeout)
+      throws TransportException {
+    String queue = replyQueue(session);
+    ConnectionFactory factory = Amqp.factory(amqpUrl, timeout);
+    Connection connection = null;
+    try {
+      connection = factory.newConnection("stormslam-replies-" + session);
+      Channel channel = connection.createChannel();
+      channel.confirmSelect();
+      channel.queueDeclare(queue, false, false, false, null);
+      return new ReplyPublisher(queue, timeout, connection, channel);
+    } catch (Exception e) {
+      if (connection != null) {
+        connection.abort((int) timeout.toMillis());
+      }
+      throw new TransportException("cannot publish replies on " + queue + " at "
+          + factory.getHost() + ":" + factory.getPort() + ": " + Amqp.describe(e), e);
+    }
+  }
+
+  public void publish(byte[] frame) throws TransportException {
+    returned.set(null);
+    boolean acked;
+    try {
+      channel.basicPublish("", queue, true, new AMQP.BasicProperties.Builder()
+          .contentType("application/x-stormslam-wire").build(), frame);
+      acked = channel.waitForConfirms(timeout.toMillis());
+    } catch (Exception e) {
+      throw new TransportException("reply on " + queue + " failed: " + Amqp.describe(e), e);
+    }
+    Return r = returned.get();
+    if (r != null) {
+      throw new TransportException("reply on " + queue + " was not routed (gateway gone?): "
+          + r.getReplyCode() + " " + r.getReplyText());
+    }
+    if (!acked) {
+      throw new TransportException("reply on " + queue + " was refused by the broker");
+    }
+  }
+
+  @Override
+  public void close() {
+    if (connection.isOpen()) {
+      connection.abort((int) timeout.toMillis());
+    }
+  }
+}

@@ -1,0 +1,122 @@
+package org.stormslam.topology.local;
+
+import java.util.HashMap;
+import java.util.List;
+import java.util.Map;
+import org.apache.curator.test.TestingServer;
+import org.apache.storm.Config;
+import org.apache.storm.LocalCluster;
+import org.apache.storm.generated.KillOptions;
+import org.apache.storm.utils.Utils;
+import org.slf4j.Logger;
+import org.slf4j.LoggerFactory;
+import org.stormslam.topology.SlamTopology;
+import org.stormslam.topology.TopologySettings;
+import org.stormslam.topology.broker.EmbeddedBroker;
+
+/**
+ * The embedded default in one JVM: ZooKeeper (Curator's TestingServer, loopback), an AMQP
+ * broker (Qpid Broker-J, loopback) and Storm's LocalCluster using that ZooKeeper — or, for
+ * either service, a real server given by URL / connect string. Closes what it started.
+ */
+public final class LocalStack implements AutoCloseable {
+
+  private static final Logger LOG = LoggerFactory.getLogger(LocalStack.class);
+
+  private final TestingServer zkServer;
+  private final EmbeddedBroker broker;
+  private final String amqpUrl;
+  private final String zkConnect;
+  private final LocalCluster cluster;
+
+  private LocalStack(TestingServer zkServer, EmbeddedBroker broker, String amqpUrl,
+      String zkConnect, LocalCluster cluster) {
+    this.zkServer = zkServer;
+    this.broker = broker;
+    this.amqpUrl = amqpUrl;
+    this.zkConnect = zkConnect;
+    this.cluster = cluster;
+  }
+
+  /**
+   * @param amqpUrl a running broker, or null for the embedded one
+   * @param zkConnect a running ZooKeeper ({@code host:port}), or null for an embedded one
+   */
+  public static LocalStack start(String amqpUrl, String zkConnect) throws Exception {
+    TestingServer zk = null;
+    EmbeddedBroker broker = null;
+    try {
+      if (zkConnect == null) {
+        zk = new TestingServer(true);
+        zkConnect = "127.0.0.1:" + zk.getPort();
+      }
+      if (amqpUrl == null) {
+        broker = EmbeddedBroker.start();
+        amqpUrl = broker.amqpUrl();
+      }
+      String[] hostPort = zkConnect.split(",")[0].split(":");
+      Map<String, Object> daemon = new HashMap<>();
+      daemon.put(Config.STORM_ZOOKEEPER_SERVERS, List.of(hostPort[0]));
+      daemon.put(Config.STORM_ZOOKEEPER_PORT,
+          hostPort.length > 1 ? Integer.parseInt(hostPort[1]) : 2181);
+      daemon.put(Config.SUPERVISOR_WORKER_SHUTDOWN_SLEEP_SECS, 0);
+      LocalCluster cluster = new LocalCluster.Builder().withDaemonConf(daemon).build();
+      return new LocalStack(zk, broker, amqpUrl, zkConnect, cluster);
+    } catch (Exception e) {
+      if (broker != null) {
+        broker.close();
+      }
+      if (zk != null) {
+        zk.close();
+      }
+      throw e;
+    }
+  }
+
+  /** The broker URL (with its credentials: do not log it). */
+  public String amqpUrl() {
+    return amqpUrl;
+  }
+
+  public String zkConnect() {
+    return zkConnect;
+  }
+
+  /** Submits the stormslam topology under {@code name}; {@code extra} goes into its config. */
+  public void submit(String name, TopologySettings settings, Map<String, Object> extra)
+      throws Exception {
+    Config conf = SlamTopology.config(settings);
+    conf.putAll(extra);
+    cluster.submitTopology(name, conf, SlamTopology.build(settings));
+  }
+
+  /** Kills topology {@code name} at once and waits until it is gone. */
+  public void kill(String name) throws Exception {
+    KillOptions now = new KillOptions();
+    now.set_wait_secs(0);
+    cluster.killTopologyWithOpts(name, now);
+    for (int k = 0; k < 100 && cluster.getTopologySummaries().stream()
+        .anyMatch(s -> s.get_name().equals(name)); k++) {
+      Utils.sleep(100);
+    }
+  }
+
+  @Override
+  public void close() {
+    try {
+      cluster.close();
+    } catch (Exception e) {
+      LOG.warn("LocalCluster did not close cleanly: {}", e.toString());
+    }
+    if (broker != null) {
+      broker.close();
+    }
+    if (zkServer != null) {
+      try {
+        zkServer.close();
+      } catch (Exception e) {
+        LOG.warn("ZooKeeper did not close cleanly: {}", e.toString());
+      }
+    }
+  }
+}
