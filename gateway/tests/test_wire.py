@@ -80,3 +80,36 @@ def test_scan_file_round_trip(tmp_path):
     back = wire.read_scan_file(path)
     assert [f.sequence for f in back] == [0, 1, 2]
     assert all(a.reading.same_as(b.reading) for a, b in zip(frames, back))
+
+
+def test_trajectory_round_trip_keeps_every_bit():
+    t = wire.TrajectoryReply.of("s", 9, [(0, (1.0, -0.0, math.pi)), (4, (5e-324, 2.0, -math.pi)),
+                                         (wire.MAX_COUNTER, (0.0, 0.0, 0.0))])
+    data = wire.encode(t)
+    assert len(data) == wire.HEADER_SIZE + 2 + 12 + 3 * 32
+    back = wire.decode(data)
+    assert isinstance(back, wire.TrajectoryReply) and (back.session, back.step) == ("s", 9)
+    assert back.sequences.tolist() == [0, 4, wire.MAX_COUNTER]
+    assert back.poses.tobytes() == t.poses.tobytes()
+    assert list(back.items())[1] == (4, (5e-324, 2.0, -math.pi))
+    assert len(wire.decode(wire.encode(wire.TrajectoryReply.of("s", 0, []))).sequences) == 0
+
+
+@pytest.mark.parametrize("entries,kind", [
+    ([(1, (0.0, 0.0, 0.0)), (1, (0.0, 0.0, 0.0))], ErrorKind.INVALID_VALUE),
+    ([(2, (0.0, 0.0, 0.0)), (1, (0.0, 0.0, 0.0))], ErrorKind.INVALID_VALUE),
+    ([(2**63, (0.0, 0.0, 0.0))], ErrorKind.INVALID_VALUE),
+    ([(0, (0.0, math.inf, 0.0))], ErrorKind.INVALID_VALUE),
+    ([(0, (0.0, 0.0, math.nan))], ErrorKind.INVALID_VALUE),
+])
+def test_invalid_trajectories_are_refused_before_encoding(entries, kind):
+    with pytest.raises(WireFormatError) as e:
+        wire.TrajectoryReply.of("s", 0, entries)
+    assert e.value.kind is kind
+
+
+def test_too_long_trajectory_is_oversized():
+    n = wire.MAX_TRAJECTORY_POSES + 1
+    with pytest.raises(WireFormatError) as e:
+        wire.TrajectoryReply("s", 0, np.arange(n, dtype=np.uint64), np.zeros((n, 3)))
+    assert e.value.kind is ErrorKind.OVERSIZED

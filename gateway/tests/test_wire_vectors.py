@@ -28,6 +28,9 @@ def fields(msg) -> dict:
         return {"session": msg.session, "step": msg.step, "sequence": msg.sequence,
                 "pose": list(msg.pose), "covariance": list(msg.covariance),
                 "timings": [{"name": n, "ms": ms} for n, ms in msg.timings]}
+    if isinstance(msg, wire.TrajectoryReply):
+        return {"session": msg.session, "step": msg.step, "sequences": msg.sequences.tolist(),
+                "poses": msg.poses.tolist()}
     return {"session": msg.session, "step": msg.step, "width": msg.width, "height": msg.height,
             "resolution": msg.resolution, "origin_x": msg.origin_x, "origin_y": msg.origin_y,
             "cells": msg.cells.tolist()}

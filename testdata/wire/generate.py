@@ -6,7 +6,7 @@ tests (slam-core WireGoldenVectorsTest) both check them. Regenerating must not c
 unless the format changes (then bump the version in docs/wire-format.md).
 
 Manifest entries: {"file", "description", "valid": true, "type": scan|pose_reply|map_reply|
-scan_file, "message" (or "frames" for scan_file): decoded fields} or {"file", "description",
+trajectory_reply|scan_file, "message" (or "frames" for scan_file): decoded fields} or {"file", "description",
 "valid": false, "type", "error": kind}. Doubles are JSON numbers (shortest round-trip form);
 float32 ranges are given as their IEEE-754 bit patterns ("ranges_bits") so NaN/inf and
 exact bits compare without ambiguity.
@@ -51,6 +51,11 @@ def map_fields(m: wire.MapReply) -> dict:
             "cells": m.cells.tolist()}
 
 
+def trajectory_fields(t: wire.TrajectoryReply) -> dict:
+    return {"session": t.session, "step": t.step, "sequences": t.sequences.tolist(),
+            "poses": t.poses.tolist()}
+
+
 def header(kind: int, body: bytes, magic=wire.MAGIC, version=wire.VERSION, length=None) -> bytes:
     return struct.pack("<4sHHI", magic, version, kind, len(body) if length is None else length) + body
 
@@ -79,13 +84,21 @@ def raw_map_body(session=b"s", w=2, h=2, res=0.05, cells=(-1, 0, 100, 0)):
     return name(session) + struct.pack("<QIIddd", 1, w, h, res, 0.0, 0.0) + struct.pack(f"<{len(cells)}b", *cells)
 
 
+def raw_trajectory_body(session=b"s", step=4, n=None,
+                        entries=((0, 1.0, 2.0, 0.5), (1, 1.5, 2.0, 0.25)), extra=b""):
+    n = len(entries) if n is None else n
+    return (name(session) + struct.pack("<QI", step, n)
+            + b"".join(struct.pack("<Q3d", *e) for e in entries) + extra)
+
+
 def main() -> None:
     entries = []
 
     def valid(file, description, kind, msg):
         data = wire.encode(msg)
         (HERE / file).write_bytes(data)
-        fields = {"scan": scan_fields, "pose_reply": pose_fields, "map_reply": map_fields}[kind](msg)
+        fields = {"scan": scan_fields, "pose_reply": pose_fields, "map_reply": map_fields,
+                  "trajectory_reply": trajectory_fields}[kind](msg)
         entries.append({"file": file, "description": description, "valid": True, "type": kind,
                         "message": fields})
 
@@ -118,6 +131,15 @@ def main() -> None:
                         np.array([-1, -1, 0, 0, 0, 100, 100, 50, -1, 0, 100, 0], dtype=np.int8)))
     valid("map_reply_empty.bin", "a 0x0 map", "map_reply",
           wire.MapReply("s", 0, 0, 0, 0.1, 0.0, 0.0, np.zeros(0, dtype=np.int8)))
+    valid("trajectory_reply.bin",
+          "a trajectory of five poses: a gap in the sequences, the largest sequence, -0.0 and an "
+          "angle of exactly pi", "trajectory_reply",
+          wire.TrajectoryReply.of("aces-0001", 17, [
+              (0, (-0.000602, 0.012727, -1.570796)), (1, (0.1, -0.0, -1.5707963267948966)),
+              (2, (0.123456789012345, 1e-05, 3.141592653589793)), (40, (-7.25, 12.5, 0.0)),
+              (wire.MAX_COUNTER, (1e300, -1e-300, -3.141592653589793))]))
+    valid("trajectory_reply_empty.bin", "a trajectory without poses", "trajectory_reply",
+          wire.TrajectoryReply.of("s", 0, []))
 
     frames = [basic, special, scan("aces-0001", 1, 70.4104, (0.0, 0.0, 0.0), (0.1, 0.0, 0.0),
                                    -math.pi / 2, math.pi / 180, 0.0, 50.0, [1.0, 2.0])]
@@ -175,10 +197,39 @@ def main() -> None:
             header(3, raw_map_body(cells=(-1, 0, 100, 101))), E.INVALID_VALUE)
     invalid("bad_map_resolution.bin", "resolution 0", "map_reply", header(3, raw_map_body(res=0.0)),
             E.INVALID_VALUE)
+    invalid("bad_trajectory_oversized.bin", "pose count 2097153 (only the count is present)",
+            "trajectory_reply", header(4, raw_trajectory_body(n=wire.MAX_TRAJECTORY_POSES + 1, entries=())),
+            E.OVERSIZED)
+    invalid("bad_trajectory_truncated.bin", "a trajectory body that ends inside the pose count",
+            "trajectory_reply", header(4, raw_trajectory_body()[:11]), E.TRUNCATED)
+    invalid("bad_trajectory_pose_count.bin", "pose count 3 with two poses", "trajectory_reply",
+            header(4, raw_trajectory_body(n=3)), E.INCONSISTENT_POSE_COUNT)
+    invalid("bad_trajectory_trailing.bin", "five bytes after the last pose", "trajectory_reply",
+            header(4, raw_trajectory_body(extra=b"\x00" * 5)), E.INCONSISTENT_POSE_COUNT)
+    invalid("bad_trajectory_repeated_sequence.bin", "sequence 1 twice", "trajectory_reply",
+            header(4, raw_trajectory_body(entries=((1, 0.0, 0.0, 0.0), (1, 1.0, 0.0, 0.0)))),
+            E.INVALID_VALUE)
+    invalid("bad_trajectory_decreasing_sequence.bin", "sequence 5 then 4", "trajectory_reply",
+            header(4, raw_trajectory_body(entries=((5, 0.0, 0.0, 0.0), (4, 1.0, 0.0, 0.0)))),
+            E.INVALID_VALUE)
+    invalid("bad_trajectory_large_sequence.bin", "sequence 2^63", "trajectory_reply",
+            header(4, raw_trajectory_body(entries=((2**63, 0.0, 0.0, 0.0),))), E.INVALID_VALUE)
+    invalid("bad_trajectory_nan_pose.bin", "theta NaN", "trajectory_reply",
+            header(4, raw_trajectory_body(entries=((0, 1.0, 2.0, float("nan")),))), E.INVALID_VALUE)
+    invalid("bad_trajectory_inf_pose.bin", "x -inf", "trajectory_reply",
+            header(4, raw_trajectory_body(entries=((0, float("-inf"), 2.0, 0.0),))), E.INVALID_VALUE)
+    invalid("bad_trajectory_step.bin", "step 2^63", "trajectory_reply",
+            header(4, raw_trajectory_body(step=2**63)), E.INVALID_VALUE)
+    invalid("bad_trajectory_empty_session.bin", "an empty session id", "trajectory_reply",
+            header(4, raw_trajectory_body(session=b"")), E.INVALID_VALUE)
+    invalid("bad_trajectory_oversized_session.bin", "a 65-byte session id", "trajectory_reply",
+            header(4, raw_trajectory_body(session=b"x" * 65)), E.OVERSIZED)
     invalid("bad_scan_file_truncated.bin", "a scan file whose last frame is cut short", "scan_file",
             wire.encode(basic) + good[:-1], E.TRUNCATED)
     invalid("bad_scan_file_pose.bin", "a scan file holding a pose reply", "scan_file",
             wire.encode(basic) + wire.encode(pose), E.UNKNOWN_TYPE)
+    invalid("bad_scan_file_trajectory.bin", "a scan file holding a trajectory reply", "scan_file",
+            wire.encode(basic) + wire.encode(wire.TrajectoryReply.of("s", 0, [])), E.UNKNOWN_TYPE)
 
     manifest = {"wire_version": wire.VERSION, "spec": "docs/wire-format.md", "vectors": entries}
     (HERE / "vectors.json").write_text(json.dumps(manifest, indent=1, ensure_ascii=False) + "\n")

@@ -22,11 +22,13 @@ VERSION = 1
 TYPE_SCAN = 1
 TYPE_POSE_REPLY = 2
 TYPE_MAP_REPLY = 3
+TYPE_TRAJECTORY_REPLY = 4
 HEADER = struct.Struct("<4sHHI")
 HEADER_SIZE = HEADER.size  # 12
 
 MAX_BEAMS = 8192  # = slam-core LaserParams.MAX_BEAMS
 MAX_CELLS = 64 * 1024 * 1024
+MAX_TRAJECTORY_POSES = 2 * 1024 * 1024
 MAX_SESSION_BYTES = 64
 MAX_TIMINGS = 64
 MAX_TIMING_NAME_BYTES = 64
@@ -36,6 +38,8 @@ MAX_COUNTER = 2**63 - 1  # step and sequence: u64 on the wire, below 2^63 (a Jav
 _SCAN_FIXED = struct.Struct("<Qd3d3d4dI")  # sequence, stamp, odometry, mounting, limits, n
 _POSE_FIXED = struct.Struct("<QQ3d9dH")  # step, sequence, pose, covariance, timing count
 _MAP_FIXED = struct.Struct("<QIIddd")  # step, width, height, resolution, origin x, y
+_TRAJECTORY_FIXED = struct.Struct("<QI")  # step, pose count
+_TRAJECTORY_ENTRY = np.dtype([("sequence", "<u8"), ("x", "<f8"), ("y", "<f8"), ("theta", "<f8")])  # 32 bytes
 
 
 class ErrorKind(enum.Enum):
@@ -46,6 +50,7 @@ class ErrorKind(enum.Enum):
     UNKNOWN_TYPE = "unknown_type"
     INCONSISTENT_BEAM_COUNT = "inconsistent_beam_count"
     INCONSISTENT_CELL_COUNT = "inconsistent_cell_count"
+    INCONSISTENT_POSE_COUNT = "inconsistent_pose_count"
     BAD_UTF8 = "bad_utf8"
     TRAILING_BYTES = "trailing_bytes"
     INVALID_VALUE = "invalid_value"
@@ -158,7 +163,43 @@ def _check_map_size(width: int, height: int) -> None:
         raise WireFormatError(ErrorKind.OVERSIZED, f"map {width}x{height} exceeds {MAX_CELLS} cells")
 
 
-Message = ScanFrame | PoseReply | MapReply
+@dataclass(frozen=True, eq=False)
+class TrajectoryReply:
+    """The best particle's smoothed trajectory after filter step `step`: its corrected pose for
+    the scan of each sequence (what the serial core writes as trajectory.tum)."""
+    session: str
+    step: int
+    sequences: np.ndarray  # uint64, shape (n,), strictly increasing, each below 2^63
+    poses: np.ndarray  # float64, shape (n, 3): x, y, theta in the map frame
+
+    def __post_init__(self):
+        _check_name("session", self.session, MAX_SESSION_BYTES)
+        _check_counter("step", self.step)
+        n = len(self.sequences)
+        if n > MAX_TRAJECTORY_POSES:
+            raise WireFormatError(ErrorKind.OVERSIZED, f"{n} trajectory poses, limit {MAX_TRAJECTORY_POSES}")
+        _invalid(self.sequences.dtype == np.uint64 and self.sequences.shape == (n,),
+                 "sequences must be n uint64 values")
+        _invalid(self.poses.dtype == np.float64 and self.poses.shape == (n, 3),
+                 "poses must be n×3 float64 values")
+        _invalid(bool(np.all(self.sequences <= MAX_COUNTER)), "a sequence is at least 2^63")
+        _invalid(bool(np.all(self.sequences[1:] > self.sequences[:-1])), "sequences must increase strictly")
+        _invalid(bool(np.all(np.isfinite(self.poses))), "a trajectory pose is not finite")
+
+    @classmethod
+    def of(cls, session: str, step: int, entries) -> "TrajectoryReply":
+        """From (sequence, pose) pairs."""
+        entries = list(entries)
+        sequences = np.array([s for s, _ in entries], dtype=np.uint64)
+        poses = np.array([p for _, p in entries], dtype=np.float64).reshape(len(entries), 3)
+        return cls(session, step, sequences, poses)
+
+    def items(self) -> Iterator[tuple[int, Pose]]:
+        """(sequence, pose) pairs, as Python ints and floats."""
+        return zip(self.sequences.tolist(), map(tuple, self.poses.tolist()))
+
+
+Message = ScanFrame | PoseReply | MapReply | TrajectoryReply
 
 
 # ---------------------------------------------------------------- encoding
@@ -195,6 +236,13 @@ def encode(msg: Message) -> bytes:
             msg.cells.tobytes(),
         ])
         kind = TYPE_MAP_REPLY
+    elif isinstance(msg, TrajectoryReply):
+        entries = np.empty(len(msg.sequences), dtype=_TRAJECTORY_ENTRY)
+        entries["sequence"] = msg.sequences
+        entries["x"], entries["y"], entries["theta"] = msg.poses.T
+        body = b"".join([_name_bytes(msg.session),
+                         _TRAJECTORY_FIXED.pack(msg.step, len(msg.sequences)), entries.tobytes()])
+        kind = TYPE_TRAJECTORY_REPLY
     else:
         raise TypeError(f"not a wire message: {type(msg).__name__}")
     return HEADER.pack(MAGIC, VERSION, kind, len(body)) + body
@@ -244,7 +292,7 @@ def read_header(buf: bytes | memoryview) -> tuple[int, int]:
         raise WireFormatError(ErrorKind.BAD_MAGIC, f"magic {bytes(magic)!r}, expected {MAGIC!r}")
     if version != VERSION:
         raise WireFormatError(ErrorKind.UNKNOWN_VERSION, f"version {version}, this reader knows {VERSION}")
-    if kind not in (TYPE_SCAN, TYPE_POSE_REPLY, TYPE_MAP_REPLY):
+    if kind not in (TYPE_SCAN, TYPE_POSE_REPLY, TYPE_MAP_REPLY, TYPE_TRAJECTORY_REPLY):
         raise WireFormatError(ErrorKind.UNKNOWN_TYPE, f"message type {kind}")
     if HEADER_SIZE + length > MAX_FRAME_BYTES:
         raise WireFormatError(ErrorKind.OVERSIZED,
@@ -267,7 +315,9 @@ def decode(buf: bytes | memoryview) -> Message:
         return _decode_scan(cur, session)
     if kind == TYPE_POSE_REPLY:
         return _decode_pose(cur, session)
-    return _decode_map(cur, session)
+    if kind == TYPE_MAP_REPLY:
+        return _decode_map(cur, session)
+    return _decode_trajectory(cur, session)
 
 
 def _decode_scan(cur: _Cursor, session: str) -> ScanFrame:
@@ -308,6 +358,19 @@ def _decode_map(cur: _Cursor, session: str) -> MapReply:
                               f"map {width}x{height} needs {width * height} cell bytes, body has {cur.remaining}")
     cells = np.frombuffer(cur.take(width * height, "cells"), dtype=np.int8).copy()
     return MapReply(session, step, width, height, resolution, ox, oy, cells)
+
+
+def _decode_trajectory(cur: _Cursor, session: str) -> TrajectoryReply:
+    step, n = cur.unpack(_TRAJECTORY_FIXED, "trajectory fields")
+    if n > MAX_TRAJECTORY_POSES:
+        raise WireFormatError(ErrorKind.OVERSIZED, f"{n} trajectory poses, limit {MAX_TRAJECTORY_POSES}")
+    size = _TRAJECTORY_ENTRY.itemsize * n
+    if cur.remaining != size:
+        raise WireFormatError(ErrorKind.INCONSISTENT_POSE_COUNT,
+                              f"pose count {n} needs {size} bytes of poses, body has {cur.remaining}")
+    entries = np.frombuffer(cur.take(size, "poses"), dtype=_TRAJECTORY_ENTRY)
+    poses = np.stack([entries["x"], entries["y"], entries["theta"]], axis=1).astype(np.float64)
+    return TrajectoryReply(session, step, entries["sequence"].astype(np.uint64), poses.reshape(n, 3))
 
 
 # ---------------------------------------------------------------- scan files

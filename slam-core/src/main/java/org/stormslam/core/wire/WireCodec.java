@@ -31,7 +31,10 @@ public final class WireCodec {
     if (message instanceof PoseReply p) {
       return encodePose(p);
     }
-    return encodeMap((MapReply) message);
+    if (message instanceof MapReply m) {
+      return encodeMap(m);
+    }
+    return encodeTrajectory((TrajectoryReply) message);
   }
 
   private static byte[] encodeScan(ScanFrame s) {
@@ -85,6 +88,21 @@ public final class WireCodec {
     b.putLong(m.step()).putInt(map.width()).putInt(map.height());
     b.putDouble(map.resolution()).putDouble(map.originX()).putDouble(map.originY());
     b.put(map.cells());
+    return b.array();
+  }
+
+  private static byte[] encodeTrajectory(TrajectoryReply t) {
+    byte[] session = utf8(t.session());
+    int n = t.size();
+    ByteBuffer b =
+        frame(WireFormat.TYPE_TRAJECTORY_REPLY,
+            1 + session.length + 8 + 4 + WireFormat.TRAJECTORY_POSE_BYTES * n);
+    putName(b, session);
+    b.putLong(t.step()).putInt(n);
+    for (int i = 0; i < n; i++) {
+      b.putLong(t.sequence(i));
+      putPose(b, t.pose(i));
+    }
     return b.array();
   }
 
@@ -142,7 +160,8 @@ public final class WireCodec {
       return switch (type) {
         case WireFormat.TYPE_SCAN -> decodeScanBody(in, session);
         case WireFormat.TYPE_POSE_REPLY -> decodePoseBody(in, session);
-        default -> decodeMapBody(in, session);
+        case WireFormat.TYPE_MAP_REPLY -> decodeMapBody(in, session);
+        default -> decodeTrajectoryBody(in, session);
       };
     } catch (IllegalArgumentException e) {
       throw new WireFormatException(Kind.INVALID_VALUE, e.getMessage());
@@ -171,7 +190,7 @@ public final class WireCodec {
           Kind.UNKNOWN_VERSION, "version " + version + ", this reader knows " + WireFormat.VERSION);
     }
     int type = b.getShort(p + 6) & 0xFFFF;
-    if (type != WireFormat.TYPE_SCAN && type != WireFormat.TYPE_POSE_REPLY && type != WireFormat.TYPE_MAP_REPLY) {
+    if (type < WireFormat.TYPE_SCAN || type > WireFormat.TYPE_TRAJECTORY_REPLY) {
       throw new WireFormatException(Kind.UNKNOWN_TYPE, "message type " + type);
     }
     long length = b.getInt(p + 8) & 0xFFFFFFFFL;
@@ -257,6 +276,29 @@ public final class WireCodec {
     in.b.get(cells);
     OccupancyMap map = new OccupancyMap((int) width, (int) height, resolution, originX, originY, cells);
     return new MapReply(session, step, map);
+  }
+
+  private static TrajectoryReply decodeTrajectoryBody(Body in, String session)
+      throws WireFormatException {
+    long step = in.buf(8 + 4, "trajectory fields").getLong();
+    long n = in.b.getInt() & 0xFFFFFFFFL;
+    if (n > WireFormat.MAX_TRAJECTORY_POSES) {
+      throw new WireFormatException(
+          Kind.OVERSIZED, n + " trajectory poses, limit " + WireFormat.MAX_TRAJECTORY_POSES);
+    }
+    if (in.b.remaining() != WireFormat.TRAJECTORY_POSE_BYTES * n) {
+      throw new WireFormatException(
+          Kind.INCONSISTENT_POSE_COUNT,
+          "pose count " + n + " needs " + WireFormat.TRAJECTORY_POSE_BYTES * n
+              + " bytes of poses, body has " + in.b.remaining());
+    }
+    long[] sequences = new long[(int) n];
+    Pose2D[] poses = new Pose2D[(int) n];
+    for (int i = 0; i < n; i++) {
+      sequences[i] = in.b.getLong();
+      poses[i] = in.pose();
+    }
+    return new TrajectoryReply(session, step, sequences, poses);
   }
 
   /** A body being read field by field; a field past its end is {@code truncated}. */

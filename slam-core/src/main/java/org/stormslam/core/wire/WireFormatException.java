@@ -14,6 +14,7 @@ public final class WireFormatException extends IOException {
     UNKNOWN_TYPE,
     INCONSISTENT_BEAM_COUNT,
     INCONSISTENT_CELL_COUNT,
+    INCONSISTENT_POSE_COUNT,
     BAD_UTF8,
     TRAILING_BYTES,
     INVALID_VALUE;

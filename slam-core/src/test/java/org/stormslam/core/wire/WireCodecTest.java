@@ -2,6 +2,7 @@ package org.stormslam.core.wire;
 
 import static org.junit.jupiter.api.Assertions.assertArrayEquals;
 import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertNotSame;
 import static org.junit.jupiter.api.Assertions.assertThrows;
 
 import java.util.Arrays;
@@ -43,13 +44,60 @@ class WireCodecTest {
     assertEquals(-1.0, n.map().originX());
   }
 
+  private static TrajectoryReply trajectory(long[] sequences, Pose2D... poses) {
+    return new TrajectoryReply("s", 7, sequences, poses);
+  }
+
+  @Test
+  void trajectoryRoundTripKeepsEveryBit() throws Exception {
+    TrajectoryReply t =
+        trajectory(new long[] {0, 3, Long.MAX_VALUE},
+            new Pose2D(1, -0.0, Math.PI), new Pose2D(Double.MIN_VALUE, 2, -Math.PI), Pose2D.ZERO);
+    byte[] frame = WireCodec.encode(t);
+    assertEquals(WireFormat.HEADER_SIZE + 2 + 8 + 4 + 3 * WireFormat.TRAJECTORY_POSE_BYTES, frame.length);
+    TrajectoryReply back = (TrajectoryReply) WireCodec.decode(frame);
+    assertEquals(t, back);
+    assertEquals(Double.doubleToRawLongBits(-0.0), Double.doubleToRawLongBits(back.pose(0).y()));
+    assertEquals(Long.MAX_VALUE, back.sequence(2));
+    assertEquals(0, ((TrajectoryReply) WireCodec.decode(WireCodec.encode(trajectory(new long[0])))).size());
+  }
+
+  @Test
+  void trajectoryKeepsItsOwnCopies() {
+    long[] sequences = {1, 2};
+    Pose2D[] poses = {Pose2D.ZERO, new Pose2D(1, 0, 0)};
+    TrajectoryReply t = trajectory(sequences, poses);
+    sequences[0] = 5;
+    poses[0] = new Pose2D(9, 9, 9);
+    t.sequences()[1] = 7;
+    t.poses()[1] = null;
+    assertArrayEquals(new long[] {1, 2}, t.sequences());
+    assertArrayEquals(new Pose2D[] {Pose2D.ZERO, new Pose2D(1, 0, 0)}, t.poses());
+    assertNotSame(t.poses(), t.poses());
+  }
+
+  @Test
+  void invalidTrajectoriesAreRefusedBeforeEncoding() {
+    Pose2D p = Pose2D.ZERO;
+    assertThrows(IllegalArgumentException.class, () -> trajectory(new long[] {1, 1}, p, p));
+    assertThrows(IllegalArgumentException.class, () -> trajectory(new long[] {2, 1}, p, p));
+    assertThrows(IllegalArgumentException.class, () -> trajectory(new long[] {-1}, p));
+    assertThrows(IllegalArgumentException.class, () -> trajectory(new long[] {1, 2}, p));
+    assertThrows(IllegalArgumentException.class, () -> trajectory(new long[] {1}, new Pose2D(0, Double.NaN, 0)));
+    assertThrows(IllegalArgumentException.class, () -> trajectory(new long[] {1}, (Pose2D) null));
+    assertThrows(IllegalArgumentException.class, () -> new TrajectoryReply("", 0, new long[0], new Pose2D[0]));
+    assertThrows(IllegalArgumentException.class, () -> new TrajectoryReply("s", -1, new long[0], new Pose2D[0]));
+  }
+
   @Test
   void everyTruncationIsRefused() {
-    byte[] frame = WireCodec.encode(scan(1f, 2f));
-    for (int cut = 0; cut < frame.length; cut++) {
-      byte[] part = Arrays.copyOf(frame, cut);
-      WireFormatException e = assertThrows(WireFormatException.class, () -> WireCodec.decode(part));
-      assertEquals(WireFormatException.Kind.TRUNCATED, e.kind());
+    for (WireMessage m : List.of(scan(1f, 2f), trajectory(new long[] {4}, Pose2D.ZERO))) {
+      byte[] frame = WireCodec.encode(m);
+      for (int cut = 0; cut < frame.length; cut++) {
+        byte[] part = Arrays.copyOf(frame, cut);
+        WireFormatException e = assertThrows(WireFormatException.class, () -> WireCodec.decode(part));
+        assertEquals(WireFormatException.Kind.TRUNCATED, e.kind());
+      }
     }
   }
 

@@ -91,6 +91,7 @@ class WireGoldenVectorsTest {
       case "scan" -> checkScan(fields, assertInstanceOf(ScanFrame.class, m));
       case "pose_reply" -> checkPose(fields, assertInstanceOf(PoseReply.class, m));
       case "map_reply" -> checkMap(fields, assertInstanceOf(MapReply.class, m));
+      case "trajectory_reply" -> checkTrajectory(fields, assertInstanceOf(TrajectoryReply.class, m));
       default -> throw new AssertionError("unknown vector type " + type);
     }
     assertArrayEquals(bytes, WireCodec.encode(m), "re-encoding differs");
@@ -146,6 +147,19 @@ class WireGoldenVectorsTest {
     assertEquals(cells.size(), map.cells().length);
     for (int i = 0; i < cells.size(); i++) {
       assertEquals(num(cells.get(i)).byteValue(), map.cells()[i], "cell " + i);
+    }
+  }
+
+  private static void checkTrajectory(Map<String, Object> f, TrajectoryReply t) {
+    assertEquals(f.get("session"), t.session());
+    assertEquals(num(f.get("step")).longValue(), t.step());
+    List<?> sequences = (List<?>) f.get("sequences");
+    List<?> poses = (List<?>) f.get("poses");
+    assertEquals(sequences.size(), t.size());
+    assertEquals(poses.size(), t.size());
+    for (int i = 0; i < t.size(); i++) {
+      assertEquals(num(sequences.get(i)).longValue(), t.sequence(i), "sequence " + i);
+      assertPose(poses.get(i), t.pose(i).x(), t.pose(i).y(), t.pose(i).theta());
     }
   }
 
