@@ -1,13 +1,18 @@
 """TEST FIXTURE — a stand-in for the SLAM cloud, not part of the gateway.
 
 Consumes a session's scan queue and answers each scan with a pose reply carrying the scan's
-odometry (and a small timing trace), plus a map reply every `map_every` scans. Knobs make it
-misbehave the ways a real cloud can: skip scans (`drop`), send garbage replies (`malformed`),
-stop answering after a number of scans (`stop_after`), or be slow (`delay`). The session is
-given, or discovered in ZooKeeper like the topology's spout does.
+odometry (and a small timing trace), plus, every `map_every` scans, a map reply and a trajectory
+reply of the same step covering every scan received so far with `smoothed(odometry)`. Knobs make
+it misbehave the ways a real cloud can: skip scans (`drop`), send garbage replies (`malformed`),
+stop answering after a number of scans (`stop_after`), be slow (`delay`), send no trajectories
+(`trajectories=False`) or send them broken (`trajectory_fault`: "malformed" = a NaN pose,
+"foreign" = another session's, "unsent" = covering a scan not sent, each instead of the real
+one). The session is given, or discovered in ZooKeeper like the topology's spout does.
 """
 
 import json
+import math
+import struct
 import threading
 import time
 
@@ -18,13 +23,22 @@ from stormslam_gateway import wire
 from stormslam_gateway.session import ZK_ROOT
 
 
+def smoothed(odometry):
+    """The fake cloud's "smoothed" pose of a scan: its odometry moved by (0.5, -0.25, 0.125)."""
+    x, y, theta = odometry
+    return (x + 0.5, y - 0.25, theta + 0.125)
+
+
 class FakeCloud(threading.Thread):
     def __init__(self, broker_url, session=None, zk=None, map_every=10, drop=lambda seq: False,
-                 malformed_every=0, stop_after=None, delay=0.0):
+                 malformed_every=0, stop_after=None, delay=0.0, trajectories=True,
+                 trajectory_fault=None):
         super().__init__(daemon=True)
         self.url, self.session, self.zk = broker_url, session, zk
         self.map_every, self.drop, self.malformed_every = map_every, drop, malformed_every
         self.stop_after, self.delay = stop_after, delay
+        self.trajectories, self.trajectory_fault = trajectories, trajectory_fault
+        self.odometry: dict[int, tuple] = {}  # of every scan received
         self.discovered: dict | None = None
         self.received = 0
         self.stopping = threading.Event()
@@ -78,6 +92,7 @@ class FakeCloud(threading.Thread):
     def _answer(self, ch, replies: str, body: bytes) -> None:
         frame = wire.decode(body)
         self.received += 1
+        self.odometry[frame.sequence] = frame.reading.odometry
         if self.stop_after is not None and self.received > self.stop_after:
             return
         if self.delay:
@@ -98,6 +113,19 @@ class FakeCloud(threading.Thread):
             cells[0] = 100
             ch.basic_publish("", replies, wire.encode(
                 wire.MapReply(frame.session, step, 4, 3, 0.05, -0.1, -0.05, cells)))
+            if self.trajectories:
+                ch.basic_publish("", replies, self._trajectory(frame.session, step))
+
+    def _trajectory(self, session: str, step: int) -> bytes:
+        entries = [(seq, smoothed(odom)) for seq, odom in sorted(self.odometry.items())]
+        if self.trajectory_fault == "foreign":
+            session = "someone-else"
+        elif self.trajectory_fault == "unsent":
+            entries.append((entries[-1][0] + 1000, (0.0, 0.0, 0.0)))
+        data = wire.encode(wire.TrajectoryReply.of(session, step, entries))
+        if self.trajectory_fault == "malformed":
+            data = data[:-8] + struct.pack("<d", math.nan)  # the last theta
+        return data
 
     def stop(self):
         self.stopping.set()

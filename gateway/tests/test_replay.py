@@ -1,6 +1,7 @@
 """Replay against a real RabbitMQ (and ZooKeeper), answered by the FakeCloud test fixture."""
 
 import csv
+import logging
 import subprocess
 import sys
 import time
@@ -8,11 +9,14 @@ import time
 import pytest
 
 from conftest import ACES_300
-from fake_cloud import FakeCloud
+from fake_cloud import FakeCloud, smoothed
+from stormslam_gateway import wire
 from stormslam_gateway.carmen import read_carmen
 from stormslam_gateway.errors import GatewayError
 from stormslam_gateway.geometry import ominus, oplus
-from stormslam_gateway.replay import ReplayOptions, replay, trajectory, write_outputs
+from stormslam_gateway.outputs import write_tum
+from stormslam_gateway.replay import (ReplayOptions, replay, smoothed_trajectory, trajectory,
+                                      write_outputs)
 
 READINGS = read_carmen(ACES_300)[:60]
 
@@ -49,10 +53,11 @@ def test_lossless_replay_with_zookeeper_discovery(broker_url, zk_connect, cloud_
     assert (result.sent, result.answered, result.dropped(final=True)) == (60, 60, 0)
     assert result.malformed == 60 // 7
     assert result.map is not None and result.map.step == 60
+    assert result.trajectory is not None and result.trajectory.step == 60
     write_outputs(tmp_path, READINGS, result)
     tum = (tmp_path / "trajectory.tum").read_text().splitlines()
     assert len(tum) == 60 and all(len(line.split(" ")) == 8 for line in tum)
-    first = [float(v) for v in tum[0].split()]
+    first = [float(v) for v in (tmp_path / "trajectory_online.tum").read_text().split("\n")[0].split()]
     assert first[:3] == pytest.approx([READINGS[0].stamp, *READINGS[0].odometry[:2]])
     rows = list(csv.DictReader(open(tmp_path / "timings.csv")))
     assert len(rows) == 60 and set(rows[0]) == {"reading", "stamp", "latency_ms", "compute", "io"}
@@ -133,11 +138,101 @@ def test_output_ros_bag(broker_url, cloud_factory, tmp_path):
     with AnyReader([bag]) as reader:
         counts = {c.topic: c.msgcount for c in reader.connections}
         assert counts == {"/scan": 20, "/pose": 20, "/tf": 20, "/tf_static": 1, "/map": 1}
+        map_odom = []
         for conn, _, raw in reader.messages([c for c in reader.connections if c.topic in ("/map", "/tf")]):
             msg = reader.deserialize(raw, conn.msgtype)
             if conn.topic == "/map":
                 assert (msg.info.width, msg.info.height) == (4, 3) and msg.data.tolist() == result.map.cells.tolist()
             else:
-                # the fake cloud answers with the odometry pose: map→odom is the identity
-                map_odom = msg.transforms[0].transform
-                assert (map_odom.translation.x, map_odom.translation.y) == pytest.approx((0.0, 0.0), abs=1e-9)
+                t = msg.transforms[0].transform.translation
+                map_odom += [t.x, t.y]
+    # the bag follows trajectory.tum: the fake cloud's smoothed pose, odometry ⊕ (0.5, -0.25, 0.125),
+    # so map→odom = smoothed ⊕ odometry⁻¹
+    want = [v for r in readings for v in oplus(smoothed(r.odometry), ominus((0.0, 0.0, 0.0), r.odometry))[:2]]
+    assert map_odom == pytest.approx(want, abs=1e-9)
+
+
+def tum_lines(tmp_path, readings, poses) -> list[str]:
+    path = tmp_path / "expected.tum"
+    write_tum(path, [r.stamp for r in readings], poses)
+    return path.read_text().splitlines()
+
+
+def test_trajectory_tum_is_the_trajectory_reply_covering_all(broker_url, cloud_factory, tmp_path):
+    session = f"t-traj-all-{time.time_ns()}"
+    cloud_factory(session=session, map_every=10)
+    readings = READINGS[:30]
+    result = replay(readings, options(broker_url, session, linger=10.0))
+    assert result.trajectory.step == 30 and result.trajectory.sequences.tolist() == list(range(30))
+    written = write_outputs(tmp_path / "out", readings, result)
+    assert "trajectory_online.tum" in written
+    out = tmp_path / "out"
+    assert (out / "trajectory.tum").read_text().splitlines() == \
+        tum_lines(tmp_path, readings, [smoothed(r.odometry) for r in readings])
+    assert (out / "trajectory_online.tum").read_text().splitlines() == \
+        tum_lines(tmp_path, readings, [r.odometry for r in readings])
+
+
+def test_trajectory_reply_covering_a_prefix(broker_url, cloud_factory, tmp_path, caplog):
+    session = f"t-traj-prefix-{time.time_ns()}"
+    cloud_factory(session=session, map_every=10)
+    readings = READINGS[:25]
+    with caplog.at_level(logging.WARNING, logger="stormslam_gateway"):
+        result = replay(readings, options(broker_url, session, linger=0.5))
+    assert result.trajectory.step == 20 and result.trajectory.sequences.tolist() == list(range(20))
+    write_outputs(tmp_path / "out", readings, result)
+    want = [smoothed(r.odometry) for r in readings[:20]] + [r.odometry for r in readings[20:]]
+    assert (tmp_path / "out" / "trajectory.tum").read_text().splitlines() == tum_lines(tmp_path, readings, want)
+    # after the last pose (step 25) neither the map nor the trajectory of step 25 came
+    warnings = [r.getMessage() for r in caplog.records if r.levelno == logging.WARNING]
+    assert warnings == ["no map and no trajectory reply of step >= 25 (the last pose's) within --linger 0.5 s; "
+                        "writing what arrived"]
+
+
+def test_linger_returns_as_soon_as_map_and_trajectory_arrived(broker_url, cloud_factory, caplog):
+    session = f"t-linger-{time.time_ns()}"
+    cloud_factory(session=session, map_every=10)
+    start = time.monotonic()
+    with caplog.at_level(logging.WARNING, logger="stormslam_gateway"):
+        result = replay(READINGS[:20], options(broker_url, session, linger=30.0))
+    assert time.monotonic() - start < 5
+    assert (result.map.step, result.trajectory.step, result.last_step) == (20, 20, 20)
+    assert not [r for r in caplog.records if r.levelno >= logging.WARNING]
+
+
+def test_linger_warns_about_a_missing_trajectory(broker_url, cloud_factory, tmp_path, caplog):
+    session = f"t-no-traj-{time.time_ns()}"
+    cloud_factory(session=session, map_every=10, trajectories=False)
+    readings = READINGS[:20]
+    start = time.monotonic()
+    with caplog.at_level(logging.WARNING, logger="stormslam_gateway"):
+        result = replay(readings, options(broker_url, session, linger=1.0))
+    assert time.monotonic() - start >= 1.0
+    assert result.map.step == 20 and result.trajectory is None
+    assert [r.getMessage() for r in caplog.records if r.levelno == logging.WARNING] == [
+        "no trajectory reply of step >= 20 (the last pose's) within --linger 1 s; writing what arrived"]
+    write_outputs(tmp_path / "out", readings, result)
+    out = tmp_path / "out"
+    assert (out / "trajectory.tum").read_text() == (out / "trajectory_online.tum").read_text()
+
+
+@pytest.mark.parametrize("fault,counter", [("malformed", "malformed"), ("foreign", "ignored"),
+                                           ("unsent", "ignored")])
+def test_bad_trajectory_replies_are_counted(broker_url, cloud_factory, fault, counter):
+    session = f"t-bad-traj-{fault}-{time.time_ns()}"
+    cloud_factory(session=session, map_every=5, trajectory_fault=fault)
+    result = replay(READINGS[:20], options(broker_url, session, linger=0.3))
+    assert result.trajectory is None and result.map.step == 20
+    assert (result.malformed, result.ignored) == ((4, 0) if counter == "malformed" else (0, 4))
+
+
+def test_smoothed_trajectory_fills_gaps_like_the_serial_core():
+    readings = READINGS[:8]
+    online = [r.odometry for r in readings]
+    reply = wire.TrajectoryReply.of("s", 3, [(2, (1.0, 2.0, 0.5)), (5, (3.0, 1.0, -0.5))])
+    poses = smoothed_trajectory(readings, online, reply)
+    assert poses[:2] == online[:2] and poses[6:] == online[6:]  # outside the reply: online
+    assert poses[2] == (1.0, 2.0, 0.5) and poses[5] == (3.0, 1.0, -0.5)
+    for k in (3, 4):  # between covered readings: previous covered pose ⊕ odometry motion
+        assert poses[k] == oplus((1.0, 2.0, 0.5), ominus(readings[k].odometry, readings[2].odometry))
+    assert smoothed_trajectory(readings, online, None) == online

@@ -96,7 +96,9 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("--rate", choices=RATES, default="lossless")
     r.add_argument("--window", type=int, default=2, help="lossless: scans in flight at most (default 2)")
     r.add_argument("--timeout", type=float, default=30.0, help="seconds without a reply before giving up (default 30)")
-    r.add_argument("--linger", type=float, default=1.0, help="seconds to wait for a last map after the last pose")
+    r.add_argument("--linger", type=float, default=10.0,
+                   help="after the last pose, at most this many seconds to wait for the final map and "
+                        "trajectory replies (default 10)")
     r.add_argument("--session", help="session id (default: <input>-<UTC time>-<pid>)")
     r.add_argument("--out", type=Path, default=Path("out"), help="output directory (default ./out)")
     r.add_argument("--ros-bag", type=Path, help="also write a ROS2 (mcap) bag: /map, /pose, /scan, tf map→odom→base_link→laser")

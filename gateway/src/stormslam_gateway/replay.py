@@ -4,7 +4,8 @@ Rates: "lossless" keeps at most `window` scans unanswered (a pose reply for sequ
 every scan up to s) and fails with a clear error when no reply comes for `timeout` seconds;
 "realtime" sends at the recording's pace and the cloud drops what it cannot keep up with;
 "max" sends as fast as the broker confirms. Replies that do not decode, belong to another
-session or answer nothing outstanding are ignored and counted.
+session or answer nothing outstanding are ignored and counted. After the last pose the replay
+lingers until a map reply and a trajectory reply at least as new as that pose have arrived.
 """
 
 import logging
@@ -37,7 +38,7 @@ class ReplayOptions:
     window: int = 2
     timeout: float = 30.0  # longest wait for a reply before giving up
     connect_timeout: float = 5.0
-    linger: float = 1.0  # after the last pose, how long to wait for a last map
+    linger: float = 10.0  # after the last pose, longest wait for the final map and trajectory
     progress: bool = True
 
 
@@ -48,6 +49,8 @@ class ReplayResult:
     covariances: dict[int, tuple[float, ...]] = field(default_factory=dict)
     timings: list[dict] = field(default_factory=list)
     map: wire.MapReply | None = None
+    trajectory: wire.TrajectoryReply | None = None  # the smoothed path of the highest step
+    last_step: int = -1  # highest filter step among the accepted pose replies
     malformed: int = 0
     ignored: int = 0
     elapsed: float = 0.0
@@ -108,6 +111,7 @@ class _Session:
                 res.ignored += 1
                 return
             res.poses[msg.sequence] = msg.pose
+            res.last_step = max(res.last_step, msg.step)
             res.covariances[msg.sequence] = msg.covariance
             res.timings.append({"sequence": msg.sequence, "stamp": self.readings[msg.sequence].stamp,
                                 "latency_ms": (now - self.sent_at[msg.sequence]) * 1e3,
@@ -116,8 +120,19 @@ class _Session:
         elif isinstance(msg, wire.MapReply):
             if res.map is None or msg.step >= res.map.step:
                 res.map = msg
+        elif isinstance(msg, wire.TrajectoryReply):
+            if len(msg.sequences) and int(msg.sequences[-1]) >= res.sent:
+                res.ignored += 1  # covers a scan that was not sent
+            elif res.trajectory is None or msg.step >= res.trajectory.step:
+                res.trajectory = msg
         else:
             res.ignored += 1  # a scan frame on the reply queue
+
+    def missing_final(self) -> list[str]:
+        """What has not yet arrived at least as new as the last pose: "map", "trajectory"."""
+        res = self.result
+        return [what for what, reply in (("map", res.map), ("trajectory", res.trajectory))
+                if reply is None or reply.step < res.last_step]
 
     def in_flight(self) -> int:
         return self.result.sent - 1 - self.result.last_answered
@@ -185,12 +200,15 @@ def _stream(s: _Session) -> None:
         raise GatewayError(f"the cloud answered none of the {n} scans within {opt.timeout:g} s; "
                            f"is the topology consuming {scan_queue(opt.session)}?")
     end = time.monotonic() + opt.linger
-    while (left := end - time.monotonic()) > 0:
+    while s.missing_final() and (left := end - time.monotonic()) > 0:
         s.absorb(min(left, 0.1))
+    if missing := s.missing_final():
+        log.warning("no %s reply of step >= %d (the last pose's) within --linger %g s; writing what "
+                    "arrived", " and no ".join(missing), s.result.last_step, opt.linger)
 
 
 def trajectory(readings: list[LaserReading], poses: dict[int, Pose]) -> list[Pose]:
-    """A pose for every reading: the reply's pose where answered; elsewhere the nearest earlier
+    """The online (filtered) trajectory, a pose for every reading: the reply's pose where answered; elsewhere the nearest earlier
     answered pose composed with the odometry motion since, `last ⊕ (odom_i ⊖ odom_last)` (before
     the first answer: the first answered pose composed with the motion back to it)."""
     if not poses:
@@ -206,13 +224,37 @@ def trajectory(readings: list[LaserReading], poses: dict[int, Pose]) -> list[Pos
     return out
 
 
+def smoothed_trajectory(readings: list[LaserReading], online: list[Pose],
+                        reply: wire.TrajectoryReply | None) -> list[Pose]:
+    """The cloud's smoothed trajectory where it reaches, the online one elsewhere: a reading the
+    reply covers gets the reply's pose; one it skips between covered ones the previous covered
+    pose ⊕ (odom_i ⊖ odom_previous); before its first and after its last covered sequence, the
+    online pose."""
+    out = list(online)
+    if reply is None or len(reply.sequences) == 0:
+        return out
+    covered = dict(reply.items())
+    first, last = int(reply.sequences[0]), min(int(reply.sequences[-1]), len(readings) - 1)
+    anchor = first
+    for i in range(first, last + 1):
+        if i in covered:
+            anchor = i
+            out[i] = covered[i]
+        else:
+            out[i] = oplus(covered[anchor], ominus(readings[i].odometry, readings[anchor].odometry))
+    return out
+
+
 def write_outputs(directory: Path, readings: list[LaserReading], result: ReplayResult,
                   ros_bag: Path | None = None) -> list[str]:
     directory.mkdir(parents=True, exist_ok=True)
-    poses = trajectory(readings, result.poses)
-    write_tum(directory / "trajectory.tum", [r.stamp for r in readings], poses)
+    online = trajectory(readings, result.poses)
+    poses = smoothed_trajectory(readings, online, result.trajectory)
+    stamps = [r.stamp for r in readings]
+    write_tum(directory / "trajectory.tum", stamps, poses)
+    write_tum(directory / "trajectory_online.tum", stamps, online)
     write_timings(directory / "timings.csv", sorted(result.timings, key=lambda row: row["sequence"]))
-    written = ["trajectory.tum", "timings.csv"]
+    written = ["trajectory.tum", "trajectory_online.tum", "timings.csv"]
     if result.map is not None and write_map(directory, result.map):
         written += ["map.pgm", "map.yaml", "map.png"]
     else:
