@@ -208,9 +208,10 @@ def _stream(s: _Session) -> None:
 
 
 def trajectory(readings: list[LaserReading], poses: dict[int, Pose]) -> list[Pose]:
-    """The online (filtered) trajectory, a pose for every reading: the reply's pose where answered; elsewhere the nearest earlier
-    answered pose composed with the odometry motion since, `last ⊕ (odom_i ⊖ odom_last)` (before
-    the first answer: the first answered pose composed with the motion back to it)."""
+    """The online (filtered) trajectory, a pose for every reading: the reply's pose where
+    answered; elsewhere the nearest earlier answered pose composed with the odometry motion since,
+    `last ⊕ (odom_i ⊖ odom_last)` (before the first answer: the first answered pose composed with
+    the motion back to it)."""
     if not poses:
         raise GatewayError("no pose replies: no trajectory")
     anchor = min(poses)
