@@ -50,6 +50,16 @@
   <build>
     <plugins>
       <plugin>
+        <!-- the topology's tests reuse TestData and friends -->
+        <groupId>org.apache.maven.plugins</groupId>
+        <artifactId>maven-jar-plugin</artifactId>
+        <executions>
+          <execution>
+            <goals><goal>test-jar</goal></goals>
+          </execution>
+        </executions>
+      </plugin>
+      <plugin>
         <!-- JMH benchmarks live in their own source set, compiled with the tests -->
         <groupId>org.codehaus.mojo</groupId>
         <artifactId>build-helper-maven-plugin</artifactId>

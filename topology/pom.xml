@@ -73,6 +73,13 @@
       <artifactId>curator-test</artifactId>
     </dependency>
     <dependency>
+      <groupId>org.stormslam</groupId>
+      <artifactId>slam-core</artifactId>
+      <version>${project.version}</version>
+      <type>test-jar</type>
+      <scope>test</scope>
+    </dependency>
+    <dependency>
       <groupId>org.junit.jupiter</groupId>
       <artifactId>junit-jupiter</artifactId>
       <scope>test</scope>
@@ -92,6 +99,15 @@
   <build>
     <plugins>
       <plugin>
+        <groupId>org.apache.maven.plugins</groupId>
+        <artifactId>maven-surefire-plugin</artifactId>
+        <configuration>
+          <systemPropertyVariables>
+            <log4j2.configurationFile>${project.basedir}/config/log4j2-local.xml</log4j2.configurationFile>
+          </systemPropertyVariables>
+        </configuration>
+      </plugin>
+      <plugin>
         <!-- JMH benchmarks live in their own source set, compiled with the tests -->
         <groupId>org.codehaus.mojo</groupId>
         <artifactId>build-helper-maven-plugin</artifactId>
@@ -110,6 +126,16 @@
         <groupId>org.apache.maven.plugins</groupId>
         <artifactId>maven-dependency-plugin</artifactId>
         <executions>
+          <execution>
+            <!-- the local runner's classpath: compile and provided (Storm, LocalCluster) -->
+            <id>runner-classpath</id>
+            <phase>package</phase>
+            <goals><goal>build-classpath</goal></goals>
+            <configuration>
+              <outputFile>${project.build.directory}/runner-classpath.txt</outputFile>
+              <includeScope>compile</includeScope>
+            </configuration>
+          </execution>
           <execution>
             <id>bench-classpath</id>
             <phase>package</phase>

@@ -4,23 +4,20 @@ import java.io.IOException;
 import java.io.PrintWriter;
 import java.nio.file.Files;
 import java.nio.file.Path;
-import java.util.LinkedHashMap;
 import java.util.List;
-import java.util.Map;
 import java.util.Locale;
 import java.util.Optional;
 import java.util.concurrent.Callable;
 import me.tongfei.progressbar.ProgressBar;
 import me.tongfei.progressbar.ProgressBarBuilder;
 import me.tongfei.progressbar.ProgressBarStyle;
-import org.stormslam.core.config.Parameter;
 import org.stormslam.core.config.SlamConfig;
-import org.stormslam.core.config.SlamConfigLoader;
 import org.stormslam.core.filter.SlamProcessor;
 import org.stormslam.core.filter.SlamProcessor.StepResult;
 import org.stormslam.core.io.LogReaders;
 import org.stormslam.core.sensor.LaserReading;
 import picocli.CommandLine.Command;
+import picocli.CommandLine.Mixin;
 import picocli.CommandLine.Model.CommandSpec;
 import picocli.CommandLine.Option;
 import picocli.CommandLine.Parameters;
@@ -41,20 +38,7 @@ final class MapCommand implements Callable<Integer> {
   @Option(names = "--serial", description = "run the serial core (the only mode of this build)")
   boolean serial;
 
-  @Option(names = "--config", paramLabel = "FILE", description = "YAML of GMapping parameters")
-  Path config;
-
-  @Option(names = "--particles", paramLabel = "N", description = "overrides the config")
-  Integer particles;
-
-  @Option(names = "--seed", paramLabel = "S", description = "overrides the config")
-  Long seed;
-
-  @Option(
-      names = "--set",
-      paramLabel = "KEY=VALUE",
-      description = "any parameter, e.g. --set maxUrange=30 (repeatable; wins over the file)")
-  List<String> overrides = List.of();
+  @Mixin ConfigOptions configOptions;
 
   @Option(names = "--out", paramLabel = "DIR", defaultValue = "out",
       description = "output folder (default: ${DEFAULT-VALUE})")
@@ -70,7 +54,7 @@ final class MapCommand implements Callable<Integer> {
           "stormslam: this build has the serial core only; add --serial");
       return 2;
     }
-    SlamConfig cfg = effectiveConfig();
+    SlamConfig cfg = configOptions.effective();
     List<LaserReading> readings = LogReaders.read(input);
     if (readings.isEmpty()) {
       throw new IOException(input + ": no laser readings in the file");
@@ -101,30 +85,6 @@ final class MapCommand implements Callable<Integer> {
     o.printf(Locale.ROOT, "%d readings, %d processed, %d particles, %.1f s; outputs in %s%n",
         readings.size(), processor.steps(), cfg.particles(), seconds, out);
     return 0;
-  }
-
-  private SlamConfig effectiveConfig() {
-    SlamConfig cfg = config == null ? SlamConfig.defaults() : SlamConfigLoader.load(config);
-    Map<String, Object> flags = new LinkedHashMap<>();
-    for (String kv : overrides) {
-      int eq = kv.indexOf('=');
-      if (eq <= 0) {
-        throw new IllegalArgumentException("--set " + kv + ": expected KEY=VALUE");
-      }
-      String value = kv.substring(eq + 1).trim();
-      try {
-        flags.put(kv.substring(0, eq).trim(), Double.valueOf(value));
-      } catch (NumberFormatException e) {
-        throw new IllegalArgumentException("--set " + kv + ": '" + value + "' is not a number");
-      }
-    }
-    if (particles != null) {
-      flags.put(Parameter.particles.name(), particles);
-    }
-    if (seed != null) {
-      flags.put(Parameter.seed.name(), seed);
-    }
-    return SlamConfigLoader.apply(cfg, flags, "command line");
   }
 
   private ProgressBar progressBar(int total) {

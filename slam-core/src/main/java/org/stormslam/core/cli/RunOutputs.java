@@ -26,7 +26,7 @@ import org.stormslam.core.sensor.LaserReading;
  * CARMEN log, when the input's laser can be written as FLASER) and {@code config.yaml} (the
  * parameters the run used).
  */
-final class RunOutputs {
+public final class RunOutputs {
 
   private final Path dir;
   private final List<LaserReading> readings;
@@ -52,16 +52,31 @@ final class RunOutputs {
     timings.close();
     MapWriter.write(map, dir, "map");
     TrajectoryWriter.writeTum(trajectory, dir.resolve("trajectory.tum"));
-    // e.g. Simbad's 640 beams: FLASER cannot express the beam angles; the TUM file remains.
+    Optional<String> notFlaser = writeCorrectedLog(readings, trajectory, dir);
+    writeConfig(config, dir);
+    return notFlaser;
+  }
+
+  /**
+   * {@code trajectory.clf}: the input as a CARMEN log with corrected poses; returns why it was
+   * not written when the input's laser cannot be expressed as FLASER (e.g. Simbad's 640 beams;
+   * the TUM file remains).
+   */
+  public static Optional<String> writeCorrectedLog(List<LaserReading> readings,
+      List<StampedPose> trajectory, Path dir) throws IOException {
     Optional<String> notFlaser = CarmenLogWriter.whyNotFlaser(readings);
     if (notFlaser.isEmpty()) {
       CarmenLogWriter.writeCorrected(readings, trajectory, dir.resolve("trajectory.clf"));
     }
+    return notFlaser;
+  }
+
+  /** {@code config.yaml}: the parameters a run used. */
+  public static void writeConfig(SlamConfig config, Path dir) throws IOException {
     StringJoiner yaml = new StringJoiner("\n", "", "\n");
     yaml.add("# parameters of this run");
     config.asMap().forEach((p, v) -> yaml.add(p.name() + ": " + format(p, v)));
     Files.writeString(dir.resolve("config.yaml"), yaml.toString());
-    return notFlaser;
   }
 
   private static String format(Parameter p, double v) {

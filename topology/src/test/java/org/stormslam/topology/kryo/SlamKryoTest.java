@@ -25,7 +25,15 @@ import org.stormslam.core.map.PatchedGrid;
 import org.stormslam.core.map.PatchedGrid.PlacedPatch;
 import org.stormslam.core.sensor.LaserParams;
 import org.stormslam.core.sensor.LaserReading;
+import org.stormslam.core.map.OccupancyMap;
+import org.stormslam.core.wire.MapReply;
+import org.stormslam.core.wire.PoseReply;
+import org.stormslam.core.wire.PoseReply.Timing;
+import org.stormslam.core.wire.TrajectoryReply;
 import org.stormslam.topology.messages.AssignmentMessage;
+import org.stormslam.topology.messages.BestPathMessage;
+import org.stormslam.topology.messages.StepOutcome;
+import org.stormslam.topology.messages.TaskStepReport;
 import org.stormslam.topology.messages.MapTransferMessage;
 import org.stormslam.topology.messages.ParticleValuesMessage;
 import org.stormslam.topology.messages.ReadingMessage;
@@ -126,14 +134,67 @@ class SlamKryoTest {
     assertEquals(values, roundTrip(values, ParticleValuesMessage.class));
     covered.add(ParticleValuesMessage.class);
 
-    AssignmentMessage assignment =
-        new AssignmentMessage("s_2", 18, new int[] {0, 3, 3, 1}, new int[] {2, 2, 0, 1});
+    AssignmentMessage assignment = new AssignmentMessage("s_2", 18, new int[] {0, 3, 3, 1},
+        new int[] {2, 2, 0, 1}, List.of(new long[0], new long[] {9, 1L << 48, 5}, new long[0],
+            new long[] {4}));
     AssignmentMessage assignmentBack = roundTrip(assignment, AssignmentMessage.class);
     assertEquals("s_2", assignmentBack.session());
     assertEquals(18, assignmentBack.step());
     assertArrayEquals(assignment.taskOfParticle(), assignmentBack.taskOfParticle());
     assertArrayEquals(assignment.parentOfParticle(), assignmentBack.parentOfParticle());
+    assertArrayEquals(new long[] {5, 9, 1L << 48}, assignmentBack.missingPatches(1),
+        "patch ids travel as a set, sorted");
+    assertArrayEquals(new long[] {4}, assignmentBack.missingPatches(3));
+    AssignmentMessage unchanged = roundTrip(AssignmentMessage.unchanged("s", 3),
+        AssignmentMessage.class);
+    assertEquals(false, unchanged.resampled());
     covered.add(AssignmentMessage.class);
+
+    TaskStepReport report = new TaskStepReport("s-1", 17, 2, List.of(rooted, noNode),
+        List.of(new long[] {3, 1}, new long[0]), 1234, 5.5, 1.25, 7.0, 0.5);
+    TaskStepReport reportBack = roundTrip(report, TaskStepReport.class);
+    assertEquals(report.values(), reportBack.values());
+    assertArrayEquals(new long[] {1, 3}, reportBack.patchIds().get(0));
+    assertArrayEquals(new long[0], reportBack.patchIds().get(1));
+    assertEquals(List.of(1234L, 5.5, 1.25, 7.0, 0.5), List.of(reportBack.scoreEvaluations(),
+        reportBack.scanMatchMs(), reportBack.mapUpdateMs(), reportBack.computeMs(),
+        reportBack.gcMs()));
+    covered.add(TaskStepReport.class);
+
+    StepOutcome outcome = new StepOutcome("s-1", 17, pose,
+        new double[] {1, 0.5, 0, 0.5, 2, 0, 0, 0, 0.01}, List.of(new Timing("neff", 12.5)));
+    StepOutcome outcomeBack = roundTrip(outcome, StepOutcome.class);
+    assertEquals(outcome.bestPose(), outcomeBack.bestPose());
+    assertArrayEquals(outcome.covariance(), outcomeBack.covariance());
+    assertEquals(outcome.timings(), outcomeBack.timings());
+    covered.add(StepOutcome.class);
+
+    BestPathMessage path = new BestPathMessage("s-1", 17, 4, new int[] {40, 42},
+        new double[] {10.5, 11}, new Pose2D[] {pose, Pose2D.ZERO});
+    BestPathMessage pathBack = roundTrip(path, BestPathMessage.class);
+    assertEquals(4, pathBack.keep());
+    assertArrayEquals(path.readingIndices(), pathBack.readingIndices());
+    assertArrayEquals(path.stamps(), pathBack.stamps());
+    assertArrayEquals(path.poses(), pathBack.poses());
+    covered.add(BestPathMessage.class);
+
+    PoseReply poseReply = new PoseReply("s-1", 17, 230, pose, new double[9],
+        List.of(new Timing("total_ms", 3.25)));
+    PoseReply poseBack = roundTrip(poseReply, PoseReply.class);
+    assertEquals(poseReply.pose(), poseBack.pose());
+    assertEquals(poseReply.timings(), poseBack.timings());
+    covered.add(PoseReply.class);
+
+    OccupancyMap grid = new OccupancyMap(2, 1, 0.05, -1, 2, new byte[] {OccupancyMap.FREE,
+        OccupancyMap.OCCUPIED});
+    MapReply mapBack = roundTrip(new MapReply("s-1", 17, grid), MapReply.class);
+    assertArrayEquals(grid.cells(), mapBack.map().cells());
+    covered.add(MapReply.class);
+
+    TrajectoryReply trajectory = new TrajectoryReply("s-1", 17, new long[] {0, 1},
+        new Pose2D[] {Pose2D.ZERO, pose});
+    assertEquals(trajectory, roundTrip(trajectory, TrajectoryReply.class));
+    covered.add(TrajectoryReply.class);
 
     long[] allIds = placed.stream().mapToLong(p -> p.patch().id()).toArray();
     MapTransferMessage transfer =
@@ -145,7 +206,7 @@ class SlamKryoTest {
     assertArrayEquals(allIds, transferBack.allPatchIds());
     covered.add(MapTransferMessage.class);
 
-    ReadyMessage ready = new ReadyMessage("s-1", 18, 3);
+    ReadyMessage ready = new ReadyMessage("s-1", 18, 3, 4.5, 123_456, true);
     assertEquals(ready, roundTrip(ready, ReadyMessage.class));
     covered.add(ReadyMessage.class);
 
@@ -229,7 +290,7 @@ class SlamKryoTest {
 
   @Test
   void invalidContentIsAClearError() {
-    byte[] bytes = SlamKryo.encode(kryo, new ReadyMessage("ok", 1, 2));
+    byte[] bytes = SlamKryo.encode(kryo, new ReadyMessage("ok", 1, 2, 0, 0, true));
     bytes[2] = (byte) '.'; // the session's first character: not in the allowed alphabet
     KryoException e = assertThrows(KryoException.class,
         () -> SlamKryo.decode(kryo, bytes, ReadyMessage.class));

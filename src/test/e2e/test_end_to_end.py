@@ -1,0 +1,63 @@
+"""End to end across the modules: the Python gateway replays the shipped ACES bag excerpt into
+the Storm topology (local mode: embedded ZooKeeper, Qpid broker and LocalCluster, launched by
+`./stormslam map`), and the outputs equal the serial core's on the same readings, byte for
+byte. This is the README's main job."""
+
+import os
+import subprocess
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[3]
+LAUNCHER = ROOT / "stormslam"
+
+
+def run(*args: str, timeout: float) -> subprocess.CompletedProcess:
+    env = dict(os.environ)
+    env.pop("STORMSLAM_BROKER_URL", None)  # the embedded default, whatever the caller has
+    return subprocess.run([str(LAUNCHER), *args], cwd=ROOT, env=env, timeout=timeout,
+                          capture_output=True, text=True)
+
+
+@pytest.fixture(scope="module")
+def distributed(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("distributed")
+    r = run("map", "data/aces.orig.bag", "--parallelism", "2", "--particles", "20",
+            "--set", "linearUpdate=0.25", "--set", "angularUpdate=0.25",
+            "--no-progress", "--out", str(out), timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr
+    return out
+
+
+@pytest.fixture(scope="module")
+def serial(distributed, tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("serial")
+    # the readings the topology saw: the runner converted the bag once (input.bin)
+    r = run("map", str(distributed / "input.bin"), "--serial", "--particles", "20",
+            "--set", "linearUpdate=0.25", "--set", "angularUpdate=0.25",
+            "--no-progress", "--out", str(out), timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr
+    return out
+
+
+@pytest.mark.parametrize("name", ["trajectory.tum", "map.pgm", "map.yaml", "config.yaml"])
+def test_outputs_equal_the_serial_core(distributed, serial, name):
+    assert (distributed / name).read_bytes() == (serial / name).read_bytes()
+
+
+def test_every_reading_has_a_pose_and_a_timing_trace(distributed):
+    poses = (distributed / "trajectory.tum").read_text().splitlines()
+    assert len(poses) == 336  # the excerpt's scans
+    header, *rows = (distributed / "timings.csv").read_text().splitlines()
+    for column in ("latency_ms", "total_ms", "compute_max_ms", "imbalance_ms", "resample_ms",
+                   "transfer_ms", "bytes_moved", "io_ms", "gc_ms"):
+        assert column in header.split(","), column
+    assert len(rows) == 336
+
+
+def test_the_map_is_a_map(distributed):
+    pgm = (distributed / "map.pgm").read_bytes()
+    assert pgm.startswith(b"P5")
+    occupied = pgm.count(0)
+    assert occupied > 100, "walls were mapped"

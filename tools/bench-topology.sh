@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The topology's speed-up benchmark in local mode (embedded broker, ZooKeeper, LocalCluster):
+# the serial core, then p = 1..4 ScanMatcher tasks, on the same readings in one JVM.
+#   tools/bench-topology.sh [DATA_FILE [CONFIG [PARTICLES [READINGS [P...]]]]]
+# Default: the paper's Simbad run (640 beams), its config (every reading processed),
+# 100 particles, the first 100 readings, p = 1 2 3 4. Prints CSV (see TopologyBenchmark).
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+DATA_DIR="${STORMSLAM_DATA:-$ROOT/../shared/data}"
+DATA="${1:-$DATA_DIR/simbad/simbad_1.txt}"
+CONFIG="${2:-config/paper-simbad.yaml}"
+PARTICLES="${3:-100}"
+READINGS="${4:-100}"
+shift $(( $# < 4 ? $# : 4 ))
+PS=("${@:-1 2 3 4}")
+echo "bench: building slam-core and the topology with its benchmarks..." >&2
+mvn -q -B -pl slam-core,topology -am -DskipTests install >&2
+CP="topology/target/test-classes:topology/target/classes:$(cat topology/target/bench-classpath.txt)"
+# shellcheck disable=SC2068
+exec java -Xmx4g -cp "$CP" -Dlog4j2.configurationFile="$ROOT/topology/config/log4j2-local.xml" \
+  org.stormslam.topology.bench.TopologyBenchmark "$DATA" "$CONFIG" "$PARTICLES" "$READINGS" ${PS[@]}

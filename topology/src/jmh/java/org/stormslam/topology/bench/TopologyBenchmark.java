@@ -1,0 +1,113 @@
+package org.stormslam.topology.bench;
+
+import java.nio.file.Path;
+import java.time.Duration;
+import java.util.ArrayList;
+import java.util.Arrays;
+import java.util.List;
+import java.util.Locale;
+import java.util.Map;
+import org.apache.curator.framework.CuratorFramework;
+import org.apache.curator.framework.CuratorFrameworkFactory;
+import org.apache.curator.retry.RetryNTimes;
+import org.stormslam.core.config.Parameter;
+import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.config.SlamConfigLoader;
+import org.stormslam.core.filter.SlamProcessor;
+import org.stormslam.core.io.LogReaders;
+import org.stormslam.core.sensor.LaserReading;
+import org.stormslam.core.wire.PoseReply;
+import org.stormslam.core.wire.PoseReply.Timing;
+import org.stormslam.topology.TopologySettings;
+import org.stormslam.topology.local.LocalStack;
+import org.stormslam.topology.testing.WireGateway;
+import org.stormslam.topology.testing.WireGateway.Replies;
+
+/**
+ * The paper's speed-up experiment in local mode: the serial core and then the topology at
+ * p = 1 … 4 ScanMatcher tasks on the same readings, in one JVM, every reading processed (the
+ * paper's Simbad setting by default). Prints, per run, the median and mean time per processed
+ * reading, the speed-up over the serial core, the median I/O overhead (total − max task
+ * compute − resampling compute), the median imbalance and the map bytes moved per resampling.
+ *
+ * <p>Arguments: {@code DATA_FILE CONFIG_YAML PARTICLES READINGS P...}; see tools/bench-topology.sh.
+ */
+public final class TopologyBenchmark {
+
+  public static void main(String[] args) throws Exception {
+    Path data = Path.of(args[0]);
+    SlamConfig config = SlamConfigLoader.load(Path.of(args[1]))
+        .with(Parameter.particles, Integer.parseInt(args[2]));
+    int count = Integer.parseInt(args[3]);
+    int[] ps = Arrays.stream(args, 4, args.length).mapToInt(Integer::parseInt).toArray();
+    List<LaserReading> all = LogReaders.read(data);
+    List<LaserReading> readings = all.subList(0, Math.min(count, all.size()));
+    System.out.printf(Locale.ROOT, "# %s: %d readings, %d particles, %d beams; %d cores%n",
+        data.getFileName(), readings.size(), config.particles(),
+        readings.get(0).laser().beamCount(), Runtime.getRuntime().availableProcessors());
+
+    SlamProcessor serial = new SlamProcessor(config);
+    List<Double> serialMs = new ArrayList<>();
+    for (LaserReading r : readings) {
+      serial.process(r).ifPresent(s -> serialMs.add(s.report().totalMs()));
+    }
+    double serialMedian = median(serialMs);
+    System.out.println("run,steps,median_ms,mean_ms,speedup_median,io_median_ms,"
+        + "imbalance_median_ms,resamplings,bytes_per_resampling");
+    System.out.printf(Locale.ROOT, "serial,%d,%.1f,%.1f,1.00,0,0,,%n", serialMs.size(),
+        serialMedian, mean(serialMs));
+    try (LocalStack stack = LocalStack.start(null, null);
+        CuratorFramework zk = CuratorFrameworkFactory.newClient(stack.zkConnect(),
+            new RetryNTimes(3, 200))) {
+      zk.start();
+      for (int p : ps) {
+        String name = "bench-p" + p;
+        stack.submit(name, new TopologySettings(stack.amqpUrl(), stack.zkConnect(), null, p,
+            config, Duration.ofSeconds(120)), Map.of());
+        Replies replies = WireGateway.replay(stack.amqpUrl(), zk, name + "-" + System.nanoTime(),
+            readings, 2, Duration.ofSeconds(600));
+        stack.kill(name);
+        List<Double> total = new ArrayList<>();
+        List<Double> io = new ArrayList<>();
+        List<Double> imbalance = new ArrayList<>();
+        double bytes = 0;
+        int resamplings = 0;
+        for (PoseReply r : replies.poses().values()) {
+          if (r.timings().isEmpty()) {
+            continue; // a gated reading
+          }
+          total.add(timing(r, "total_ms"));
+          io.add(timing(r, "io_ms"));
+          imbalance.add(timing(r, "imbalance_ms"));
+          if (timing(r, "resampled") == 1) {
+            resamplings++;
+            bytes += timing(r, "bytes_moved");
+          }
+        }
+        double m = median(total);
+        System.out.printf(Locale.ROOT, "p=%d,%d,%.1f,%.1f,%.2f,%.2f,%.2f,%d,%.0f%n", p,
+            total.size(), m, mean(total), serialMedian / m, median(io), median(imbalance),
+            resamplings, resamplings == 0 ? 0 : bytes / resamplings);
+      }
+    }
+    System.exit(0);
+  }
+
+  private static double timing(PoseReply r, String name) {
+    for (Timing t : r.timings()) {
+      if (t.name().equals(name)) {
+        return t.millis();
+      }
+    }
+    return Double.NaN;
+  }
+
+  private static double median(List<Double> xs) {
+    double[] a = xs.stream().mapToDouble(Double::doubleValue).sorted().toArray();
+    return a.length == 0 ? Double.NaN : a[a.length / 2];
+  }
+
+  private static double mean(List<Double> xs) {
+    return xs.stream().mapToDouble(Double::doubleValue).average().orElse(Double.NaN);
+  }
+}

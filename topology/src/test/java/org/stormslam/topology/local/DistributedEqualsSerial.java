@@ -1,0 +1,185 @@
+package org.stormslam.topology.local;
+
+import static org.junit.jupiter.api.Assertions.assertArrayEquals;
+import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertNotNull;
+import static org.junit.jupiter.api.Assertions.assertTrue;
+
+import java.nio.file.Path;
+import java.time.Duration;
+import java.util.ArrayList;
+import java.util.List;
+import java.util.Map;
+import java.util.Optional;
+import org.apache.curator.framework.CuratorFramework;
+import org.apache.curator.framework.CuratorFrameworkFactory;
+import org.apache.curator.retry.RetryNTimes;
+import org.apache.storm.Config;
+import org.junit.jupiter.api.AfterAll;
+import org.junit.jupiter.params.ParameterizedTest;
+import org.junit.jupiter.params.provider.ValueSource;
+import org.stormslam.core.config.Parameter;
+import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.config.SlamConfigLoader;
+import org.stormslam.core.filter.SlamProcessor;
+import org.stormslam.core.filter.SlamProcessor.StepResult;
+import org.stormslam.core.geometry.StampedPose;
+import org.stormslam.core.io.LogReaders;
+import org.stormslam.core.map.OccupancyMap;
+import org.stormslam.core.sensor.LaserReading;
+import org.stormslam.core.testing.TestData;
+import org.stormslam.core.wire.PoseReply;
+import org.stormslam.core.wire.PoseReply.Timing;
+import org.stormslam.topology.TopologySettings;
+import org.stormslam.topology.testing.WireGateway;
+import org.stormslam.topology.testing.WireGateway.Replies;
+
+/**
+ * The invariant that proves the topology: for a lossless replay with the same seed and
+ * configuration, the topology at p = 1 … 4 ScanMatcher tasks answers exactly what the serial
+ * core computes — every processed reading's best pose, the final corrected trajectory and the
+ * final map, bit for bit — on the ACES excerpt and the Simbad run, with several resamplings
+ * (so particles and maps really move between tasks). Subclasses choose the broker.
+ *
+ * <p>Tuples are serialized even inside the one worker (Storm's testing option), so every
+ * message really goes through our Kryo serializers.
+ */
+abstract class DistributedEqualsSerial {
+
+  private static LocalStack stack;
+  private static CuratorFramework zk;
+  private static String brokerOfStack;
+
+  /** The AMQP URL to test against, or null for the embedded broker. */
+  abstract String brokerUrl();
+
+  /** A short name for sessions and topologies. */
+  abstract String brokerName();
+
+  private LocalStack stack() throws Exception {
+    if (stack == null || !String.valueOf(brokerUrl()).equals(brokerOfStack)) {
+      closeStack();
+      stack = LocalStack.start(brokerUrl(), null);
+      brokerOfStack = String.valueOf(brokerUrl());
+      zk = CuratorFrameworkFactory.newClient(stack.zkConnect(), 10_000, 5_000,
+          new RetryNTimes(3, 200));
+      zk.start();
+    }
+    return stack;
+  }
+
+  @AfterAll
+  static void closeStack() {
+    if (zk != null) {
+      zk.close();
+      zk = null;
+    }
+    if (stack != null) {
+      stack.close();
+      stack = null;
+    }
+  }
+
+  /** The ACES excerpt, processed often enough to resample several times. */
+  static SlamConfig acesConfig() {
+    return SlamConfig.defaults()
+        .with(Parameter.particles, 20)
+        .with(Parameter.linearUpdate, 0.2)
+        .with(Parameter.angularUpdate, 0.2)
+        .with(Parameter.resampleThreshold, 0.6)
+        .with(Parameter.seed, 7);
+  }
+
+  static SlamConfig simbadConfig() {
+    Path yaml = TestData.repoRoot().resolve("config/paper-simbad.yaml");
+    return SlamConfigLoader.load(yaml).with(Parameter.particles, 20);
+  }
+
+  @ParameterizedTest(name = "ACES excerpt, p = {0}")
+  @ValueSource(ints = {1, 2, 3, 4})
+  void acesExcerptEqualsSerial(int p) throws Exception {
+    List<LaserReading> readings = LogReaders.read(TestData.shipped("aces_300.clf"));
+    check("aces", p, acesConfig(), readings);
+  }
+
+  @ParameterizedTest(name = "Simbad 640 beams, p = {0}")
+  @ValueSource(ints = {1, 2, 3, 4})
+  void simbadEqualsSerial(int p) throws Exception {
+    List<LaserReading> readings =
+        LogReaders.read(TestData.sharedOrSkip("simbad/simbad_1.txt")).subList(0, 160);
+    check("simbad", p, simbadConfig(), readings);
+  }
+
+  private void check(String data, int p, SlamConfig config, List<LaserReading> readings)
+      throws Exception {
+    Serial serial = Serial.run(config, readings);
+    assertTrue(serial.resamplings >= 3, "the run must resample several times, did "
+        + serial.resamplings);
+    String name = data + "-" + brokerName() + "-p" + p;
+    TopologySettings settings = new TopologySettings(stack().amqpUrl(), stack.zkConnect(), null,
+        p, config, Duration.ofSeconds(60));
+    stack.submit(name, settings, Map.of(Config.TOPOLOGY_TESTING_ALWAYS_TRY_SERIALIZE, true));
+    Replies replies;
+    try {
+      replies = WireGateway.replay(stack.amqpUrl(), zk, name + "-" + System.nanoTime(),
+          readings, 2, Duration.ofSeconds(120));
+    } finally {
+      stack.kill(name);
+    }
+    assertEquals(readings.size(), replies.poses().size(), "a pose reply for every scan");
+    int resampled = 0;
+    for (int i = 0; i < readings.size(); i++) {
+      PoseReply reply = replies.poses().get((long) i);
+      assertNotNull(reply, "reply to scan " + i);
+      StepResult step = serial.steps.get(i);
+      if (step != null) {
+        assertEquals(step.bestPose(), reply.pose(), "best pose of scan " + i);
+        assertArrayEquals(step.estimate().covariance(), reply.covariance(), "covariance " + i);
+        boolean r = timing(reply, "resampled") == 1;
+        assertEquals(step.report().resampled(), r, "resampled at scan " + i);
+        resampled += r ? 1 : 0;
+      }
+    }
+    assertEquals(serial.resamplings, resampled);
+    List<StampedPose> expected = serial.trajectory;
+    assertEquals(expected.size(), replies.trajectory().size(), "trajectory length");
+    for (int i = 0; i < expected.size(); i++) {
+      assertEquals(i, replies.trajectory().sequence(i));
+      assertEquals(expected.get(i).pose(), replies.trajectory().pose(i), "corrected pose " + i);
+    }
+    OccupancyMap want = serial.map;
+    OccupancyMap got = replies.map().map();
+    assertEquals(List.of(want.width(), want.height(), want.resolution(), want.originX(),
+        want.originY()), List.of(got.width(), got.height(), got.resolution(), got.originX(),
+        got.originY()), "map geometry");
+    assertArrayEquals(want.cells(), got.cells(), "map cells");
+  }
+
+  private static double timing(PoseReply reply, String name) {
+    for (Timing t : reply.timings()) {
+      if (t.name().equals(name)) {
+        return t.millis();
+      }
+    }
+    throw new AssertionError("no " + name + " in the trace of scan " + reply.sequence());
+  }
+
+  /** The serial core's answers for the same input. */
+  private record Serial(List<StepResult> steps, int resamplings, List<StampedPose> trajectory,
+      OccupancyMap map) {
+
+    static Serial run(SlamConfig config, List<LaserReading> readings) {
+      SlamProcessor processor = new SlamProcessor(config);
+      List<StepResult> steps = new ArrayList<>();
+      int resamplings = 0;
+      for (LaserReading r : readings) {
+        Optional<StepResult> s = processor.process(r);
+        steps.add(s.orElse(null));
+        if (s.isPresent() && s.get().report().resampled()) {
+          resamplings++;
+        }
+      }
+      return new Serial(steps, resamplings, processor.trajectory(), processor.map());
+    }
+  }
+}

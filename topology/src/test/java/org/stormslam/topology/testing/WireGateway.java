@@ -1,0 +1,93 @@
+package org.stormslam.topology.testing;
+
+import com.rabbitmq.client.Channel;
+import com.rabbitmq.client.Connection;
+import com.rabbitmq.client.ConnectionFactory;
+import java.nio.charset.StandardCharsets;
+import java.time.Duration;
+import java.util.List;
+import java.util.Map;
+import java.util.TreeMap;
+import java.util.concurrent.BlockingQueue;
+import java.util.concurrent.LinkedBlockingQueue;
+import java.util.concurrent.TimeUnit;
+import org.apache.curator.framework.CuratorFramework;
+import org.apache.zookeeper.CreateMode;
+import org.stormslam.core.sensor.LaserReading;
+import org.stormslam.core.wire.MapReply;
+import org.stormslam.core.wire.PoseReply;
+import org.stormslam.core.wire.ScanFrame;
+import org.stormslam.core.wire.TrajectoryReply;
+import org.stormslam.core.wire.WireCodec;
+import org.stormslam.core.wire.WireMessage;
+
+/**
+ * The gateway's side of docs/gateway-protocol.md in Java, for the topology's tests: registers
+ * the session in ZooKeeper, sends scans losslessly with a window, collects the replies. (The
+ * real gateway is Python; the end-to-end test drives that one.)
+ */
+public final class WireGateway {
+
+  /** Everything the topology answered. */
+  public record Replies(Map<Long, PoseReply> poses, MapReply map, TrajectoryReply trajectory) {}
+
+  private WireGateway() {}
+
+  public static Replies replay(String amqpUrl, CuratorFramework zk, String session,
+      List<LaserReading> readings, int window, Duration timeout) throws Exception {
+    ConnectionFactory factory = new ConnectionFactory();
+    factory.setUri(amqpUrl);
+    String scans = "stormslam." + session + ".scans";
+    String replies = "stormslam." + session + ".replies";
+    String znode = "/stormslam/gateways/" + session;
+    BlockingQueue<byte[]> inbox = new LinkedBlockingQueue<>();
+    try (Connection connection = factory.newConnection("test-gateway-" + session)) {
+      Channel channel = connection.createChannel();
+      channel.queueDeclare(scans, false, false, false, null);
+      channel.queueDeclare(replies, false, false, false, null);
+      channel.basicConsume(replies, true, (tag, d) -> inbox.add(d.getBody()), tag -> { });
+      String record = "{\"session\": \"" + session + "\", \"broker_url\": \"amqp://127.0.0.1/\","
+          + " \"scan_queue\": \"" + scans + "\", \"reply_queue\": \"" + replies + "\","
+          + " \"wire_version\": 1, \"rate\": \"lossless\"}";
+      zk.create().creatingParentsIfNeeded().withMode(CreateMode.EPHEMERAL)
+          .forPath(znode, record.getBytes(StandardCharsets.UTF_8));
+      Map<Long, PoseReply> poses = new TreeMap<>();
+      MapReply map = null;
+      TrajectoryReply trajectory = null;
+      long answered = -1;
+      int sent = 0;
+      long lastStep = -1;
+      long deadline = System.nanoTime() + timeout.toNanos();
+      while (answered < readings.size() - 1 || map == null || map.step() < lastStep
+          || trajectory == null || trajectory.step() < lastStep) {
+        if (sent < readings.size() && sent - answered - 1 < window) {
+          channel.basicPublish("", scans, null,
+              WireCodec.encode(new ScanFrame(session, sent, readings.get(sent))));
+          sent++;
+          continue;
+        }
+        byte[] bytes = inbox.poll(Math.max(1, deadline - System.nanoTime()), TimeUnit.NANOSECONDS);
+        if (bytes == null) {
+          throw new AssertionError("no reply within " + timeout + ": " + (answered + 1) + " of "
+              + readings.size() + " scans answered, map " + (map == null ? "none" : map.step())
+              + ", trajectory " + (trajectory == null ? "none" : trajectory.step())
+              + ", last step " + lastStep);
+        }
+        WireMessage m = WireCodec.decode(bytes);
+        if (m instanceof PoseReply p) {
+          poses.put(p.sequence(), p);
+          answered = Math.max(answered, p.sequence());
+          lastStep = Math.max(lastStep, p.step());
+        } else if (m instanceof MapReply r) {
+          map = r;
+        } else if (m instanceof TrajectoryReply r) {
+          trajectory = r;
+        }
+      }
+      zk.delete().forPath(znode);
+      channel.queueDelete(scans);
+      channel.queueDelete(replies);
+      return new Replies(poses, map, trajectory);
+    }
+  }
+}
