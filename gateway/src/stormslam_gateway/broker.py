@@ -41,7 +41,7 @@ class Broker:
         try:
             self.conn = pika.BlockingConnection(params)
             self.channel = self.conn.channel()
-            self.channel.confirm_delivery()
+            self.confirms = _confirm_delivery(self.channel, url)
             for q in (scan_queue, reply_queue):
                 self.channel.queue_declare(q, durable=False, auto_delete=False)
             self.channel.basic_consume(reply_queue, self._on_reply, auto_ack=True)
@@ -84,6 +84,20 @@ class Broker:
                 self.conn.close()
         except (pika.exceptions.AMQPError, OSError):
             pass  # closing after a failure: nothing more to do
+
+
+def _confirm_delivery(channel, url: str) -> bool:
+    """Publisher confirms where the broker advertises them. Qpid Broker-J (the embedded default)
+    implements confirms but does not advertise the capability, which pika requires; there the
+    gateway relies on the reply window, which acknowledges every scan end to end anyway."""
+    try:
+        channel.confirm_delivery()
+        return True
+    except pika.exceptions.MethodNotImplemented:
+        logging.getLogger(__name__).info(
+            "the broker at %s does not advertise publisher confirms: scans are acknowledged by"
+            " the replies only", redact(url))
+        return False
 
 
 def _describe(e: Exception) -> str:

@@ -65,8 +65,11 @@ public final class RunOutputs {
   public static Optional<String> writeCorrectedLog(List<LaserReading> readings,
       List<StampedPose> trajectory, Path dir) throws IOException {
     Optional<String> notFlaser = CarmenLogWriter.whyNotFlaser(readings);
+    Path clf = dir.resolve("trajectory.clf");
     if (notFlaser.isEmpty()) {
-      CarmenLogWriter.writeCorrected(readings, trajectory, dir.resolve("trajectory.clf"));
+      CarmenLogWriter.writeCorrected(readings, trajectory, clf);
+    } else {
+      Files.deleteIfExists(clf); // an earlier run's would not belong to these outputs
     }
     return notFlaser;
   }

@@ -69,6 +69,7 @@ public final class DispatcherBolt extends BaseRichBolt {
     final UpdateGate gate = new UpdateGate(settings.slam());
     final Deque<ScanFrame> pending = new ArrayDeque<>();
     LaserParams laser;
+    long lastSequence = -1;
     int nextReadingIndex;
     long step;
     Pose2D previousOdometry;
@@ -134,6 +135,13 @@ public final class DispatcherBolt extends BaseRichBolt {
           + " beams, the session's first had " + state.laser.beamCount());
       return;
     }
+    if (frame.sequence() <= state.lastSequence) {
+      counters.inc("stale");
+      LOG.warn("session {}: scan {} again (or out of order after {}): discarded", session,
+          frame.sequence(), state.lastSequence);
+      return;
+    }
+    state.lastSequence = frame.sequence();
     if (state.realtime && state.busy() && !state.pending.isEmpty()) {
       state.pending.clear();
       counters.inc("dropped");

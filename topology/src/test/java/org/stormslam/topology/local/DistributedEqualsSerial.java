@@ -1,16 +1,11 @@
 package org.stormslam.topology.local;
 
-import static org.junit.jupiter.api.Assertions.assertArrayEquals;
-import static org.junit.jupiter.api.Assertions.assertEquals;
-import static org.junit.jupiter.api.Assertions.assertNotNull;
 import static org.junit.jupiter.api.Assertions.assertTrue;
 
 import java.nio.file.Path;
 import java.time.Duration;
-import java.util.ArrayList;
 import java.util.List;
 import java.util.Map;
-import java.util.Optional;
 import org.apache.curator.framework.CuratorFramework;
 import org.apache.curator.framework.CuratorFrameworkFactory;
 import org.apache.curator.retry.RetryNTimes;
@@ -21,16 +16,11 @@ import org.junit.jupiter.params.provider.ValueSource;
 import org.stormslam.core.config.Parameter;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.config.SlamConfigLoader;
-import org.stormslam.core.filter.SlamProcessor;
-import org.stormslam.core.filter.SlamProcessor.StepResult;
-import org.stormslam.core.geometry.StampedPose;
 import org.stormslam.core.io.LogReaders;
-import org.stormslam.core.map.OccupancyMap;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;
-import org.stormslam.core.wire.PoseReply;
-import org.stormslam.core.wire.PoseReply.Timing;
 import org.stormslam.topology.TopologySettings;
+import org.stormslam.topology.testing.SerialReference;
 import org.stormslam.topology.testing.WireGateway;
 import org.stormslam.topology.testing.WireGateway.Replies;
 
@@ -112,9 +102,9 @@ abstract class DistributedEqualsSerial {
 
   private void check(String data, int p, SlamConfig config, List<LaserReading> readings)
       throws Exception {
-    Serial serial = Serial.run(config, readings);
-    assertTrue(serial.resamplings >= 3, "the run must resample several times, did "
-        + serial.resamplings);
+    SerialReference serial = SerialReference.run(config, readings);
+    assertTrue(serial.resamplings() >= 3, "the run must resample several times, did "
+        + serial.resamplings());
     String name = data + "-" + brokerName() + "-p" + p;
     TopologySettings settings = new TopologySettings(stack().amqpUrl(), stack.zkConnect(), null,
         p, config, Duration.ofSeconds(60));
@@ -126,60 +116,6 @@ abstract class DistributedEqualsSerial {
     } finally {
       stack.kill(name);
     }
-    assertEquals(readings.size(), replies.poses().size(), "a pose reply for every scan");
-    int resampled = 0;
-    for (int i = 0; i < readings.size(); i++) {
-      PoseReply reply = replies.poses().get((long) i);
-      assertNotNull(reply, "reply to scan " + i);
-      StepResult step = serial.steps.get(i);
-      if (step != null) {
-        assertEquals(step.bestPose(), reply.pose(), "best pose of scan " + i);
-        assertArrayEquals(step.estimate().covariance(), reply.covariance(), "covariance " + i);
-        boolean r = timing(reply, "resampled") == 1;
-        assertEquals(step.report().resampled(), r, "resampled at scan " + i);
-        resampled += r ? 1 : 0;
-      }
-    }
-    assertEquals(serial.resamplings, resampled);
-    List<StampedPose> expected = serial.trajectory;
-    assertEquals(expected.size(), replies.trajectory().size(), "trajectory length");
-    for (int i = 0; i < expected.size(); i++) {
-      assertEquals(i, replies.trajectory().sequence(i));
-      assertEquals(expected.get(i).pose(), replies.trajectory().pose(i), "corrected pose " + i);
-    }
-    OccupancyMap want = serial.map;
-    OccupancyMap got = replies.map().map();
-    assertEquals(List.of(want.width(), want.height(), want.resolution(), want.originX(),
-        want.originY()), List.of(got.width(), got.height(), got.resolution(), got.originX(),
-        got.originY()), "map geometry");
-    assertArrayEquals(want.cells(), got.cells(), "map cells");
-  }
-
-  private static double timing(PoseReply reply, String name) {
-    for (Timing t : reply.timings()) {
-      if (t.name().equals(name)) {
-        return t.millis();
-      }
-    }
-    throw new AssertionError("no " + name + " in the trace of scan " + reply.sequence());
-  }
-
-  /** The serial core's answers for the same input. */
-  private record Serial(List<StepResult> steps, int resamplings, List<StampedPose> trajectory,
-      OccupancyMap map) {
-
-    static Serial run(SlamConfig config, List<LaserReading> readings) {
-      SlamProcessor processor = new SlamProcessor(config);
-      List<StepResult> steps = new ArrayList<>();
-      int resamplings = 0;
-      for (LaserReading r : readings) {
-        Optional<StepResult> s = processor.process(r);
-        steps.add(s.orElse(null));
-        if (s.isPresent() && s.get().report().resampled()) {
-          resamplings++;
-        }
-      }
-      return new Serial(steps, resamplings, processor.trajectory(), processor.map());
-    }
+    serial.assertSameAs(replies);
   }
 }

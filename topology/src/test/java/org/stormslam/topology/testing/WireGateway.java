@@ -35,6 +35,18 @@ public final class WireGateway {
 
   public static Replies replay(String amqpUrl, CuratorFramework zk, String session,
       List<LaserReading> readings, int window, Duration timeout) throws Exception {
+    return replay(amqpUrl, zk, session, readings, "lossless", window, Map.of(), timeout);
+  }
+
+  /**
+   * @param rate as the gateway's {@code --rate}: lossless keeps {@code window} scans in
+   *     flight; realtime and max send without waiting and expect an answer to the last scan
+   * @param junkBefore frames to publish before the scan of a given sequence (bad input)
+   */
+  public static Replies replay(String amqpUrl, CuratorFramework zk, String session,
+      List<LaserReading> readings, String rate, int window, Map<Integer, List<byte[]>> junkBefore,
+      Duration timeout) throws Exception {
+    boolean lossless = rate.equals("lossless");
     ConnectionFactory factory = new ConnectionFactory();
     factory.setUri(amqpUrl);
     String scans = "stormslam." + session + ".scans";
@@ -48,7 +60,7 @@ public final class WireGateway {
       channel.basicConsume(replies, true, (tag, d) -> inbox.add(d.getBody()), tag -> { });
       String record = "{\"session\": \"" + session + "\", \"broker_url\": \"amqp://127.0.0.1/\","
           + " \"scan_queue\": \"" + scans + "\", \"reply_queue\": \"" + replies + "\","
-          + " \"wire_version\": 1, \"rate\": \"lossless\"}";
+          + " \"wire_version\": 1, \"rate\": \"" + rate + "\"}";
       zk.create().creatingParentsIfNeeded().withMode(CreateMode.EPHEMERAL)
           .forPath(znode, record.getBytes(StandardCharsets.UTF_8));
       Map<Long, PoseReply> poses = new TreeMap<>();
@@ -58,9 +70,12 @@ public final class WireGateway {
       int sent = 0;
       long lastStep = -1;
       long deadline = System.nanoTime() + timeout.toNanos();
-      while (answered < readings.size() - 1 || map == null || map.step() < lastStep
+      while (!poses.containsKey(readings.size() - 1L) || map == null || map.step() < lastStep
           || trajectory == null || trajectory.step() < lastStep) {
-        if (sent < readings.size() && sent - answered - 1 < window) {
+        if (sent < readings.size() && (!lossless || sent - answered - 1 < window)) {
+          for (byte[] junk : junkBefore.getOrDefault(sent, List.of())) {
+            channel.basicPublish("", scans, null, junk);
+          }
           channel.basicPublish("", scans, null,
               WireCodec.encode(new ScanFrame(session, sent, readings.get(sent))));
           sent++;

@@ -1,0 +1,92 @@
+package org.stormslam.topology.local;
+
+import static org.junit.jupiter.api.Assertions.assertTrue;
+
+import java.time.Duration;
+import java.util.Arrays;
+import java.util.List;
+import java.util.Map;
+import org.apache.curator.framework.CuratorFramework;
+import org.apache.curator.framework.CuratorFrameworkFactory;
+import org.apache.curator.retry.RetryNTimes;
+import org.apache.storm.Config;
+import org.junit.jupiter.api.AfterAll;
+import org.junit.jupiter.api.BeforeAll;
+import org.junit.jupiter.api.Test;
+import org.stormslam.core.geometry.Pose2D;
+import org.stormslam.core.io.LogReaders;
+import org.stormslam.core.sensor.LaserParams;
+import org.stormslam.core.sensor.LaserReading;
+import org.stormslam.core.testing.TestData;
+import org.stormslam.core.wire.PoseReply;
+import org.stormslam.core.wire.ScanFrame;
+import org.stormslam.core.wire.WireCodec;
+import org.stormslam.topology.TopologySettings;
+import org.stormslam.topology.testing.SerialReference;
+import org.stormslam.topology.testing.WireGateway;
+import org.stormslam.topology.testing.WireGateway.Replies;
+
+/**
+ * What the topology does with what comes from outside: bad frames (undecodable, truncated,
+ * unknown version, another session's, another beam count, a scan again) are rejected and the
+ * run goes on exactly as without them; in real-time mode scans that arrive while the tasks are
+ * busy are dropped, the latest is kept. One topology serves the tests' sessions one after the
+ * other, as it serves gateways that come and go.
+ */
+class DispatcherInputTest {
+
+  private static LocalStack stack;
+  private static CuratorFramework zk;
+  private static List<LaserReading> readings;
+
+  @BeforeAll
+  static void start() throws Exception {
+    stack = LocalStack.start(null, null);
+    zk = CuratorFrameworkFactory.newClient(stack.zkConnect(), new RetryNTimes(3, 200));
+    zk.start();
+    stack.submit("input", new TopologySettings(stack.amqpUrl(), stack.zkConnect(), null, 2,
+            DistributedEqualsSerial.acesConfig(), Duration.ofSeconds(60)),
+        Map.of(Config.TOPOLOGY_TESTING_ALWAYS_TRY_SERIALIZE, true));
+    readings = LogReaders.read(TestData.shipped("aces_300.clf"));
+  }
+
+  @AfterAll
+  static void stop() {
+    zk.close();
+    stack.close();
+  }
+
+  @Test
+  void badFramesAreRejectedAndTheRunGoesOnUnchanged() throws Exception {
+    String session = "bad-input-" + System.nanoTime();
+    byte[] valid = WireCodec.encode(new ScanFrame(session, 10_000, readings.get(3)));
+    byte[] unknownVersion = valid.clone();
+    unknownVersion[4] = 99;
+    LaserParams narrow = new LaserParams(90, -1.5, 0.034, 0, 80, Pose2D.ZERO);
+    byte[] wrongBeams = WireCodec.encode(new ScanFrame(session, 10_001,
+        new LaserReading(1.0, Pose2D.ZERO, narrow, new float[90])));
+    Map<Integer, List<byte[]>> junk = Map.of(
+        0, List.of("not a frame".getBytes()),
+        5, List.of(Arrays.copyOf(valid, valid.length / 2), unknownVersion),
+        17, List.of(WireCodec.encode(new ScanFrame("someone-else", 3, readings.get(3))),
+            WireCodec.encode(new ScanFrame(session, 3, readings.get(3)))),
+        40, List.of(wrongBeams, new byte[0]));
+    Replies replies = WireGateway.replay(stack.amqpUrl(), zk, session, readings, "lossless", 2,
+        junk, Duration.ofSeconds(120));
+    SerialReference.run(DistributedEqualsSerial.acesConfig(), readings).assertSameAs(replies);
+  }
+
+  @Test
+  void realTimeModeDropsScansThatArriveWhileBusyAndKeepsTheLatest() throws Exception {
+    Replies replies = WireGateway.replay(stack.amqpUrl(), zk, "realtime-" + System.nanoTime(),
+        readings, "realtime", 0, Map.of(), Duration.ofSeconds(120));
+    int answered = replies.poses().size();
+    assertTrue(answered < readings.size(), "all " + answered + " scans sent at once, none dropped");
+    assertTrue(replies.poses().containsKey(readings.size() - 1L), "the latest is answered");
+    for (PoseReply r : replies.poses().values()) {
+      assertTrue(r.pose().isFinite());
+    }
+    assertTrue(replies.trajectory().size() <= answered,
+        "the corrected trajectory covers the scans that were taken");
+  }
+}
