@@ -34,7 +34,7 @@ public record TopologySettings(
   public static final String KEY_STEP_TIMEOUT_MS = "stormslam.step.timeout.ms";
   public static final String KEY_SLAM = "stormslam.slam";
 
-  public static final Duration DEFAULT_STEP_TIMEOUT = Duration.ofSeconds(30);
+  public static final Duration DEFAULT_STEP_TIMEOUT = Duration.ofSeconds(10);
 
   public TopologySettings {
     Objects.requireNonNull(amqpUrl, "amqpUrl");

@@ -43,7 +43,7 @@ public final class Resampling {
   /**
    * Low-variance resampling: N equally spaced pointers, the first at {@code u}·(1/N) with
    * u ∈ [0, 1), walked once over the cumulative weights. Returns, for each new particle, the
-   * index of its parent, in ascending order.
+   * index of its parent, in ascending order. A particle of weight 0 is never drawn.
    */
   public static int[] lowVariance(double[] weights, double u) {
     int n = weights.length;
@@ -63,9 +63,14 @@ public final class Resampling {
         target += interval;
       }
     }
-    // Rounding can leave the last pointers just beyond the total: they take the last particle.
+    // Rounding can leave the last pointers just beyond the total: they take the last particle
+    // that has weight (particles of a lost task have none and must not be drawn).
+    int last = n - 1;
+    while (last > 0 && !(weights[last] > 0)) {
+      last--;
+    }
     while (j < n) {
-      parents[j++] = n - 1;
+      parents[j++] = last;
     }
     return parents;
   }

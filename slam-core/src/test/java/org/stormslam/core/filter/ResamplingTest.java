@@ -4,6 +4,7 @@ import static org.junit.jupiter.api.Assertions.assertArrayEquals;
 import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertTrue;
 
+import java.util.Arrays;
 import org.junit.jupiter.api.Test;
 import org.stormslam.core.random.CounterRng;
 
@@ -66,6 +67,20 @@ class ResamplingTest {
     // a pointer exactly on a cumulative boundary goes to the next particle (strict >)
     assertArrayEquals(new int[] {1, 1}, Resampling.lowVariance(new double[] {0, 1}, 0));
     assertArrayEquals(new int[] {0, 1}, Resampling.lowVariance(new double[] {0.5, 0.5}, 0));
+  }
+
+  @Test
+  void particlesWithoutWeightAreNeverDrawnEvenByTheRoundingFallback() {
+    // the particles of a lost task get weight 0; the last pointer may land past a total that
+    // rounding left short, and must then fall on the last particle that has weight
+    // (found by search: here the sixth pointer lands at or past the total)
+    double[] w = {0.10047321632624884, 0.4074398012118764, 0.0362353821503677,
+        0.6588672394716129, 0, 0};
+    int[] parents = Resampling.lowVariance(w, Math.nextDown(1.0));
+    for (int p : parents) {
+      assertTrue(p <= 3, "drew particle " + p + " of weight 0: " + Arrays.toString(parents));
+    }
+    assertEquals(3, parents[5], "the last pointer takes the last particle with weight");
   }
 
   @Test

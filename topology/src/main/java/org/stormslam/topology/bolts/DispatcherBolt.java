@@ -181,12 +181,22 @@ public final class DispatcherBolt extends BaseRichBolt {
     if (state == null) {
       return;
     }
-    if (state.busy() && state.outcome != null && state.ready.size() == scanMatchers) {
+    if (state.busy() && state.outcome != null && allLiveReady()) {
       finishStep();
     }
     while (!state.busy() && !state.pending.isEmpty()) {
       take(state.pending.poll());
     }
+  }
+
+  /** Whether every task the resampler still counts on has reported ready. */
+  private boolean allLiveReady() {
+    for (int t : state.outcome.liveTasks()) {
+      if (!state.ready.containsKey(t)) {
+        return false;
+      }
+    }
+    return true;
   }
 
   private void take(ScanFrame frame) {
@@ -260,16 +270,18 @@ public final class DispatcherBolt extends BaseRichBolt {
   }
 
   /**
-   * A step that is not complete within the step timeout is abandoned: answered with what is
+   * A step that is not complete within three step timeouts is abandoned: answered with what is
    * known (the resampler's outcome, or the last pose composed with the odometry), and the next
-   * scan is taken; late messages of the abandoned step are then stale and discarded.
+   * scan is taken; late messages of the abandoned step are then stale and discarded. (Three:
+   * the resampler gives up on a silent task after one, the tasks on the assignment after two;
+   * a step that loses a task still completes.)
    */
   private void checkTimeout() {
     if (state == null || !state.busy()) {
       return;
     }
     double waitedMs = (System.nanoTime() - state.dispatchedAt) / 1e6;
-    if (waitedMs < settings.stepTimeout().toMillis()) {
+    if (waitedMs < 3 * settings.stepTimeout().toMillis()) {
       return;
     }
     counters.inc("abandoned");

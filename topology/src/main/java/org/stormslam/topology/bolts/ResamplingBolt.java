@@ -7,6 +7,7 @@ import java.util.Collections;
 import java.util.HashMap;
 import java.util.List;
 import java.util.Map;
+import java.util.TreeSet;
 import org.apache.storm.Config;
 import org.apache.storm.task.OutputCollector;
 import org.apache.storm.task.TopologyContext;
@@ -53,6 +54,10 @@ import org.stormslam.topology.messages.TaskStepReport;
  *
  * <p>It also keeps the whole trajectory tree: tasks report only the newest node of each
  * particle, and this bolt links it to the particle's parent.
+ *
+ * <p>A task whose report does not come within the step timeout is lost for the session: its
+ * particles get weight 0, the step resamples from the survivors (forced), and the N new
+ * particles are assigned to the live tasks only — the map keeps growing with fewer workers.
  */
 public final class ResamplingBolt extends BaseRichBolt {
 
@@ -76,8 +81,8 @@ public final class ResamplingBolt extends BaseRichBolt {
     this.config = settings.slam();
     this.taskCount = context.getComponentTasks(SlamTopology.SCAN_MATCHER).size();
     this.kryo = SlamKryo.create();
-    this.counters = new Counters(context, "resampler", "stale", "invalid", "abandoned",
-        "resamplings", "broker_errors");
+    this.counters = new Counters(context, "resampler", "stale", "invalid", "resamplings",
+        "broker_errors", "tasks_lost");
   }
 
   private static final class Session implements AutoCloseable {
@@ -85,15 +90,20 @@ public final class ResamplingBolt extends BaseRichBolt {
     final ReassignmentTransport transport;
     long step;
     final Map<Integer, TaskStepReport> reports = new HashMap<>();
+    /** The tasks taking part, ascending; a task that stopped answering is removed. */
+    final TreeSet<Integer> live = new TreeSet<>();
     long firstReportAt;
     /** The full trajectory node of every current particle (null before step 0). */
     TrajectoryNode[] nodes;
     /** The best path last sent to the map builder, root first. */
     List<TrajectoryNode> sentPath = new ArrayList<>();
 
-    Session(String id, ReassignmentTransport transport) {
+    Session(String id, ReassignmentTransport transport, int taskCount) {
       this.id = id;
       this.transport = transport;
+      for (int t = 0; t < taskCount; t++) {
+        live.add(t);
+      }
     }
 
     @Override
@@ -115,7 +125,7 @@ public final class ResamplingBolt extends BaseRichBolt {
         return;
       }
     }
-    if (r.step() < session.step) {
+    if (r.step() < session.step || !session.live.contains(r.taskId())) {
       counters.inc("stale");
       return;
     }
@@ -131,17 +141,21 @@ public final class ResamplingBolt extends BaseRichBolt {
       counters.inc("stale");
       return;
     }
-    if (session.reports.size() == taskCount) {
-      try {
-        resample();
-      } catch (IllegalArgumentException e) {
-        counters.inc("invalid");
-        LOG.error("session {}: step {} not resampled: {}", session.id, session.step,
-            e.getMessage());
-      }
-      session.reports.clear();
-      session.step++;
+    if (session.reports.size() == session.live.size()) {
+      completeStep(false);
     }
+  }
+
+  private void completeStep(boolean tasksLost) {
+    try {
+      resample(tasksLost);
+    } catch (IllegalArgumentException e) {
+      counters.inc("invalid");
+      LOG.error("session {}: step {} not resampled: {}", session.id, session.step,
+          e.getMessage());
+    }
+    session.reports.clear();
+    session.step++;
   }
 
   private boolean startSession(String id) {
@@ -151,7 +165,7 @@ public final class ResamplingBolt extends BaseRichBolt {
     }
     try {
       session = new Session(id, ReassignmentTransport.open(
-          settings.amqpUrl(), id, taskCount, settings.stepTimeout()));
+          settings.amqpUrl(), id, taskCount, settings.stepTimeout()), taskCount);
       return true;
     } catch (TransportException e) {
       counters.inc("broker_errors");
@@ -160,7 +174,8 @@ public final class ResamplingBolt extends BaseRichBolt {
     }
   }
 
-  private void resample() {
+  /** @param tasksLost whether tasks were lost this step: their particles are missing */
+  private void resample(boolean tasksLost) {
     long t0 = System.nanoTime();
     int n = config.particles();
     long step = session.step;
@@ -196,9 +211,19 @@ public final class ResamplingBolt extends BaseRichBolt {
     double[] weightSums = new double[n];
     List<Pose2D> poses = new ArrayList<>(n);
     TrajectoryNode[] nodes = new TrajectoryNode[n];
+    int anyLive = session.live.first();
     for (int i = 0; i < n; i++) {
       if (values[i] == null) {
-        throw new IllegalArgumentException("no task reported particle " + i);
+        if (!tasksLost) {
+          throw new IllegalArgumentException("no task reported particle " + i);
+        }
+        // a lost task's particle: weight 0, never drawn, never the best
+        logWeights[i] = Double.NEGATIVE_INFINITY;
+        weightSums[i] = Double.NEGATIVE_INFINITY;
+        poses.add(Pose2D.ZERO);
+        patchIds[i] = new long[0];
+        taskOf[i] = anyLive;
+        continue;
       }
       ParticleValue v = values[i];
       logWeights[i] = v.logWeight();
@@ -212,7 +237,7 @@ public final class ResamplingBolt extends BaseRichBolt {
     double neff = Resampling.neff(weights);
     PoseEstimate estimate = PoseEstimate.of(poses, weights);
     Pose2D bestPose = poses.get(Resampling.best(weightSums));
-    boolean resample = step > 0 && neff < config.resampleThreshold() * n;
+    boolean resample = tasksLost || (step > 0 && neff < config.resampleThreshold() * n);
     double assignmentMs = 0;
     int moved = 0;
     AssignmentMessage broadcast;
@@ -276,22 +301,39 @@ public final class ResamplingBolt extends BaseRichBolt {
         new Timing("imbalance_ms", computeMax - computeMean),
         new Timing("assignment_ms", assignmentMs),
         new Timing("particles_moved", moved),
+        new Timing("live_tasks", session.live.size()),
         new Timing("gc_ms", gcMax));
+    int[] live = session.live.stream().mapToInt(Integer::intValue).toArray();
     collector.emit(Streams.OUTCOMES, new Values(
-        new StepOutcome(session.id, step, bestPose, estimate.covariance(), timings)));
+        new StepOutcome(session.id, step, bestPose, estimate.covariance(), timings, live)));
     collector.emit(Streams.PATHS, new Values(pathChange(nodes[Resampling.best(weightSums)])));
   }
 
+  /** The Hungarian assignment over the live tasks (numbered 0 … L−1 for the solver). */
   private Assignment assign(int[] parents, int[] taskOf, long[][] patchIds, long[][] held) {
     int n = parents.length;
+    int[] liveIds = session.live.stream().mapToInt(Integer::intValue).toArray();
+    int[] slotOf = new int[taskCount];
+    long[][] liveHeld = new long[liveIds.length][];
+    for (int k = 0; k < liveIds.length; k++) {
+      slotOf[liveIds[k]] = k;
+      liveHeld[k] = held[liveIds[k]];
+    }
     MapFootprint[] maps = new MapFootprint[n];
+    int[] parentSlot = new int[n];
     for (int k = 0; k < n; k++) {
       int[] sizes = new int[patchIds[k].length];
       Arrays.fill(sizes, NOMINAL_PATCH_BYTES);
       maps[k] = new MapFootprint(patchIds[k], sizes);
+      parentSlot[k] = slotOf[taskOf[k]];
     }
-    return HungarianAssignment.assign(new ReassignmentProblem(taskCount, parents, taskOf, maps,
-        held));
+    Assignment a = HungarianAssignment.assign(new ReassignmentProblem(liveIds.length, parents,
+        parentSlot, maps, liveHeld));
+    int[] tasks = a.taskOfParticle();
+    for (int j = 0; j < n; j++) {
+      tasks[j] = liveIds[tasks[j]];
+    }
+    return new Assignment(tasks, a.bytesMoved(), a.particlesMoved());
   }
 
   /** The distinct patch ids each task holds, sorted. */
@@ -347,18 +389,25 @@ public final class ResamplingBolt extends BaseRichBolt {
     return new BestPathMessage(session.id, session.step, keep, indices, stamps, poses);
   }
 
-  /** Reports that do not complete within the step timeout are dropped with their step. */
+  /**
+   * A step whose reports are not all in within the step timeout goes on without the tasks
+   * that did not report: they are lost for the session.
+   */
   private void checkTimeout() {
-    if (session == null || session.reports.isEmpty()) {
+    if (session == null || session.reports.isEmpty()
+        || System.nanoTime() - session.firstReportAt < settings.stepTimeout().toNanos()) {
       return;
     }
-    if (System.nanoTime() - session.firstReportAt > settings.stepTimeout().toNanos()) {
-      counters.inc("abandoned");
-      LOG.warn("session {}: step {} abandoned: {} of {} tasks reported", session.id,
-          session.step, session.reports.size(), taskCount);
-      session.reports.clear();
-      session.step++;
+    List<Integer> lost = new ArrayList<>(session.live);
+    lost.removeAll(session.reports.keySet());
+    for (int t : lost) {
+      counters.inc("tasks_lost");
     }
+    session.live.removeAll(lost);
+    LOG.warn("session {}: step {}: ScanMatcher tasks {} did not report within {}: their"
+        + " particles are dropped and the step resamples from the {} live tasks", session.id,
+        session.step, lost, settings.stepTimeout(), session.live.size());
+    completeStep(true);
   }
 
   @Override

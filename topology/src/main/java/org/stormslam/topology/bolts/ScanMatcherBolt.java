@@ -68,6 +68,13 @@ public final class ScanMatcherBolt extends BaseRichBolt {
   private transient PatchIds ids;
   private transient Counters counters;
   private transient Session session;
+  private transient long silentFromStep;
+
+  /**
+   * Fault injection, for tests and drills: {@code "T:S"} makes ScanMatcher task T stop
+   * answering from step S on, as a hung or dead worker would.
+   */
+  public static final String SILENT_TASK = "stormslam.fault.silent.task";
 
   @Override
   public void prepare(Map<String, Object> conf, TopologyContext context, OutputCollector out) {
@@ -82,6 +89,12 @@ public final class ScanMatcherBolt extends BaseRichBolt {
     this.updater = new ParticleUpdater(config, ids);
     this.counters = new Counters(context, "scanmatcher." + taskId,
         "stale", "undecodable", "timeouts", "substituted");
+    this.silentFromStep = Long.MAX_VALUE;
+    Object fault = conf.get(SILENT_TASK);
+    if (fault instanceof String f && f.startsWith(taskId + ":")) {
+      silentFromStep = Long.parseLong(f.substring(f.indexOf(':') + 1));
+      LOG.warn("task {}: fault injection: silent from step {}", taskId, silentFromStep);
+    }
   }
 
   /** The particles of one session on this task, and its broker endpoints. */
@@ -121,6 +134,9 @@ public final class ScanMatcherBolt extends BaseRichBolt {
     }
     if (m.step() < session.nextStep) {
       counters.inc("stale");
+      return;
+    }
+    if (m.step() >= silentFromStep) {
       return;
     }
     step(m);
@@ -199,14 +215,17 @@ public final class ScanMatcherBolt extends BaseRichBolt {
   private record Exchange(long bytesSent, boolean completed) {}
 
   /**
-   * The reassignment of step {@code step}. Recovery on timeout: without the assignment the task
-   * keeps its particles as they are; a particle that was to move in but did not arrive is
-   * replaced by a copy of the heaviest particle the task has (both counted and logged), so the
-   * task always leaves the step with its share of particles.
+   * The reassignment of step {@code step}. The assignment is awaited for two step timeouts
+   * (the resampler gives up on silent tasks after one, and still assigns); the maps and values
+   * moving in, for one more. Recovery on timeout: without the assignment the task keeps its
+   * particles as they are; a particle that was to move in but did not arrive is replaced by a
+   * copy of the heaviest particle the task has (both counted and logged), so the task always
+   * leaves the step with its share of particles.
    */
   private Exchange exchange(long step) {
-    long deadline = System.nanoTime() + settings.stepTimeout().toNanos();
-    AssignmentMessage a = awaitAssignment(step, deadline);
+    long timeout = settings.stepTimeout().toNanos();
+    AssignmentMessage a = awaitAssignment(step, System.nanoTime() + 2 * timeout);
+    long deadline = System.nanoTime() + timeout;
     if (a == null) {
       counters.inc("timeouts");
       LOG.warn("task {}: no assignment for step {} of {} within {}: particles kept",

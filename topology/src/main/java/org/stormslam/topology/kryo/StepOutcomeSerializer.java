@@ -20,6 +20,9 @@ public final class StepOutcomeSerializer extends Serializer<StepOutcome> {
     kryo.writeObject(out, m.bestPose());
     out.writeDoubles(m.covariance(), 0, 9);
     Limits.writeTimings(out, m.timings());
+    int[] live = m.liveTasks();
+    Limits.writeLength(out, live.length);
+    out.writeInts(live, 0, live.length, true);
   }
 
   @Override
@@ -29,7 +32,8 @@ public final class StepOutcomeSerializer extends Serializer<StepOutcome> {
     Pose2D pose = kryo.readObject(in, Pose2D.class);
     double[] covariance = in.readDoubles(9);
     var timings = Limits.readTimings(in);
+    int[] live = in.readInts(Limits.readLength(in, Limits.MAX_ELEMENTS, "live tasks"), true);
     return Limits.validated("step outcome",
-        () -> new StepOutcome(session, step, pose, covariance, timings));
+        () -> new StepOutcome(session, step, pose, covariance, timings, live));
   }
 }

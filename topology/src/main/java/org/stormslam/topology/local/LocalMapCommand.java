@@ -65,7 +65,7 @@ public final class LocalMapCommand implements Callable<Integer> {
       description = "output folder (default: ${DEFAULT-VALUE})")
   Path out;
 
-  @Option(names = "--step-timeout", paramLabel = "SECONDS", defaultValue = "30",
+  @Option(names = "--step-timeout", paramLabel = "SECONDS", defaultValue = "10",
       description = "longest wait of any step phase (default: ${DEFAULT-VALUE})")
   int stepTimeoutSeconds;
 
@@ -106,7 +106,7 @@ public final class LocalMapCommand implements Callable<Integer> {
       List<String> replay = new ArrayList<>(List.of(python.toString(), "-m", "stormslam_gateway",
           "replay", replayed.toString(), "--zk", stack.zkConnect(), "--session", session,
           "--rate", rate, "--out", out.toString(), "--timeout",
-          Integer.toString(Math.max(30, 2 * stepTimeoutSeconds))));
+          Integer.toString(Math.max(30, 4 * stepTimeoutSeconds))));
       if (noProgress) {
         replay.add("--no-progress");
       }

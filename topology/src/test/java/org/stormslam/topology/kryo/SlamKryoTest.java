@@ -162,11 +162,13 @@ class SlamKryoTest {
     covered.add(TaskStepReport.class);
 
     StepOutcome outcome = new StepOutcome("s-1", 17, pose,
-        new double[] {1, 0.5, 0, 0.5, 2, 0, 0, 0, 0.01}, List.of(new Timing("neff", 12.5)));
+        new double[] {1, 0.5, 0, 0.5, 2, 0, 0, 0, 0.01}, List.of(new Timing("neff", 12.5)),
+        new int[] {0, 2});
     StepOutcome outcomeBack = roundTrip(outcome, StepOutcome.class);
     assertEquals(outcome.bestPose(), outcomeBack.bestPose());
     assertArrayEquals(outcome.covariance(), outcomeBack.covariance());
     assertEquals(outcome.timings(), outcomeBack.timings());
+    assertArrayEquals(new int[] {0, 2}, outcomeBack.liveTasks());
     covered.add(StepOutcome.class);
 
     BestPathMessage path = new BestPathMessage("s-1", 17, 4, new int[] {40, 42},
