@@ -53,6 +53,11 @@ public final class LocalMapCommand implements Callable<Integer> {
       description = "lossless | realtime | max (default: ${DEFAULT-VALUE})")
   String rate;
 
+  @Option(names = "--window", paramLabel = "N", defaultValue = "8",
+      description = "lossless: scans in flight at most (default: ${DEFAULT-VALUE}); gated scans"
+          + " are answered at once, so a few in flight keep the topology busy")
+  int window;
+
   @Option(names = "--broker", paramLabel = "URL",
       description = "a running AMQP broker (default: $STORMSLAM_BROKER_URL, else embedded)")
   String broker;
@@ -105,7 +110,8 @@ public final class LocalMapCommand implements Callable<Integer> {
           + " replaying %s (%s)%n", topology, parallelism, config.particles(), input, rate);
       List<String> replay = new ArrayList<>(List.of(python.toString(), "-m", "stormslam_gateway",
           "replay", replayed.toString(), "--zk", stack.zkConnect(), "--session", session,
-          "--rate", rate, "--out", out.toString(), "--timeout",
+          "--rate", rate, "--window", Integer.toString(window), "--out", out.toString(),
+          "--timeout",
           Integer.toString(Math.max(30, 4 * stepTimeoutSeconds))));
       if (noProgress) {
         replay.add("--no-progress");
