@@ -54,10 +54,11 @@
       <scope>provided</scope>
     </dependency>
     <dependency>
-      <!-- gateway records in ZooKeeper are JSON; Storm's worker classpath carries Jackson -->
+      <!-- gateway records in ZooKeeper are JSON. Storm's worker classpath (lib-worker: storm-client
+           and its dependencies) has no unshaded Jackson, only storm-server's lib/ has: the
+           shaded jar carries it, relocated -->
       <groupId>com.fasterxml.jackson.core</groupId>
       <artifactId>jackson-databind</artifactId>
-      <scope>provided</scope>
     </dependency>
     <dependency>
       <groupId>org.apache.curator</groupId>
@@ -117,6 +118,94 @@
             <configuration>
               <outputFile>${project.build.directory}/bench-classpath.txt</outputFile>
               <includeScope>test</includeScope>
+            </configuration>
+          </execution>
+        </executions>
+      </plugin>
+      <plugin>
+        <!-- topology-VERSION-storm.jar, the jar for `storm jar` (docs/cluster.md): our classes and
+             what a worker lacks; never Storm, Kryo, logging bindings, the embedded broker or
+             the embedded ZooKeeper. tools/check-storm-jar.sh verifies the contents. -->
+        <groupId>org.apache.maven.plugins</groupId>
+        <artifactId>maven-shade-plugin</artifactId>
+        <executions>
+          <execution>
+            <id>storm-jar</id>
+            <phase>package</phase>
+            <goals><goal>shade</goal></goals>
+            <configuration>
+              <shadedArtifactAttached>true</shadedArtifactAttached>
+              <shadedClassifierName>storm</shadedClassifierName>
+              <createDependencyReducedPom>false</createDependencyReducedPom>
+              <artifactSet>
+                <!-- a list of what goes in, so that a new dependency stays out until added -->
+                <includes>
+                  <include>org.stormslam:*</include>
+                  <include>org.yaml:snakeyaml</include>
+                  <include>org.ejml:*</include>
+                  <include>info.picocli:picocli</include>
+                  <include>me.tongfei:progressbar</include>
+                  <include>org.jline:*</include>
+                  <include>com.rabbitmq:amqp-client</include>
+                  <include>com.fasterxml.jackson.core:*</include>
+                  <include>org.apache.curator:curator-framework</include>
+                  <include>org.apache.curator:curator-client</include>
+                  <include>org.apache.curator:curator-recipes</include>
+                  <!-- Storm's own ZooKeeper client is relocated (org.apache.storm.shade.…):
+                       Curator needs the plain one -->
+                  <include>org.apache.zookeeper:zookeeper</include>
+                  <include>org.apache.zookeeper:zookeeper-jute</include>
+                </includes>
+              </artifactSet>
+              <relocations>
+                <relocation>
+                  <!-- the worker's classpath has amqp-client 5.26 (storm-client → metrics-graphite)
+                       ahead of the topology jar -->
+                  <pattern>com.rabbitmq</pattern>
+                  <shadedPattern>org.stormslam.shaded.com.rabbitmq</shadedPattern>
+                </relocation>
+                <relocation>
+                  <!-- never meet the Jackson of Storm's lib/ or of a cluster's extlib/ -->
+                  <pattern>com.fasterxml.jackson</pattern>
+                  <shadedPattern>org.stormslam.shaded.com.fasterxml.jackson</shadedPattern>
+                </relocation>
+                <relocation>
+                  <!-- `storm jar` runs SubmitTopology with Storm's lib/ first, which has
+                       SnakeYAML 2.2 (storm-server); slam-core reads the config with its own -->
+                  <pattern>org.yaml.snakeyaml</pattern>
+                  <shadedPattern>org.stormslam.shaded.org.yaml.snakeyaml</shadedPattern>
+                </relocation>
+              </relocations>
+              <filters>
+                <filter>
+                  <!-- the shade plugin does not relocate multi-release entries: keep the base
+                       classes only (the versioned ones are speed-ups) -->
+                  <artifact>org.yaml:snakeyaml</artifact>
+                  <excludes><exclude>META-INF/versions/**</exclude></excludes>
+                </filter>
+                <filter>
+                  <artifact>com.fasterxml.jackson.core:*</artifact>
+                  <excludes><exclude>META-INF/versions/**</exclude></excludes>
+                </filter>
+                <filter>
+                  <artifact>*:*</artifact>
+                  <excludes>
+                    <exclude>module-info.class</exclude>
+                    <exclude>META-INF/versions/*/module-info.class</exclude>
+                    <exclude>META-INF/*.SF</exclude>
+                    <exclude>META-INF/*.DSA</exclude>
+                    <exclude>META-INF/*.RSA</exclude>
+                    <exclude>META-INF/DEPENDENCIES</exclude>
+                    <exclude>log4j2*.xml</exclude>
+                    <exclude>logback*.xml</exclude>
+                  </excludes>
+                </filter>
+              </filters>
+              <transformers>
+                <transformer implementation="org.apache.maven.plugins.shade.resource.ServicesResourceTransformer"/>
+                <transformer implementation="org.apache.maven.plugins.shade.resource.ApacheLicenseResourceTransformer"/>
+                <transformer implementation="org.apache.maven.plugins.shade.resource.ApacheNoticeResourceTransformer"/>
+              </transformers>
             </configuration>
           </execution>
         </executions>
