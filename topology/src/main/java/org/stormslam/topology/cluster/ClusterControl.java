@@ -1,0 +1,186 @@
+package org.stormslam.topology.cluster;
+
+import java.util.List;
+import java.util.Map;
+import java.util.concurrent.Callable;
+import org.apache.storm.generated.ExecutorSummary;
+import org.apache.storm.generated.KillOptions;
+import org.apache.storm.generated.Nimbus;
+import org.apache.storm.generated.NotAliveException;
+import org.apache.storm.generated.TopologyInfo;
+import org.apache.storm.generated.TopologySummary;
+import org.apache.storm.utils.NimbusClient;
+import org.apache.storm.utils.Utils;
+import picocli.CommandLine;
+import picocli.CommandLine.Command;
+import picocli.CommandLine.Option;
+import picocli.CommandLine.Parameters;
+
+/**
+ * The few {@code storm} CLI commands stormslam needs, against the Nimbus of the Storm
+ * configuration on the classpath. Exit codes: 0 done, 1 Nimbus refused or a wait ran out,
+ * 2 bad arguments, 3 Nimbus unreachable.
+ */
+@Command(
+    name = "ClusterControl",
+    mixinStandardHelpOptions = true,
+    description = "List, kill and wait for topologies on a Storm cluster.",
+    subcommands = {ClusterControl.ListCommand.class, ClusterControl.KillCommand.class,
+        ClusterControl.WaitActiveCommand.class})
+public final class ClusterControl {
+
+  private static final long POLL_MS = 500;
+
+  public static void main(String[] args) {
+    CommandLine cli = new CommandLine(new ClusterControl());
+    cli.setExecutionExceptionHandler((e, line, parsed) -> {
+      line.getErr().println("ClusterControl: " + rootMessage(e));
+      return 3;
+    });
+    System.exit(cli.execute(args));
+  }
+
+  /** Runs {@code action} with a client of the configured Nimbus. */
+  private static int withNimbus(NimbusAction action) throws Exception {
+    Map<String, Object> conf = Utils.readStormConfig();
+    try (NimbusClient client = NimbusClient.getConfiguredClient(conf, 10_000)) {
+      return action.run(client.getClient());
+    }
+  }
+
+  private interface NimbusAction {
+    int run(Nimbus.Iface nimbus) throws Exception;
+  }
+
+  private static String rootMessage(Throwable e) {
+    Throwable t = e;
+    while (t.getCause() != null && t.getCause() != t) {
+      t = t.getCause();
+    }
+    String nimbus = "Nimbus " + Utils.readStormConfig().get("nimbus.seeds") + ":"
+        + Utils.readStormConfig().get("nimbus.thrift.port");
+    return nimbus + ": " + (t == e ? e.toString() : e + " (" + t + ")");
+  }
+
+  @Command(name = "list", description = "topologies: name, status, workers, executors, uptime")
+  static final class ListCommand implements Callable<Integer> {
+    @Override
+    public Integer call() throws Exception {
+      return withNimbus(nimbus -> {
+        List<TopologySummary> all = nimbus.getTopologySummaries();
+        if (all.isEmpty()) {
+          System.out.println("no topologies running");
+          return 0;
+        }
+        System.out.printf("%-24s %-10s %7s %9s %7s  %s%n",
+            "NAME", "STATUS", "WORKERS", "EXECUTORS", "UPTIME", "ID");
+        for (TopologySummary t : all) {
+          System.out.printf("%-24s %-10s %7d %9d %6ds  %s%n", t.get_name(), t.get_status(),
+              t.get_num_workers(), t.get_num_executors(), t.get_uptime_secs(), t.get_id());
+        }
+        return 0;
+      });
+    }
+  }
+
+  @Command(name = "kill", description = "kill a topology and wait until Nimbus has removed it")
+  static final class KillCommand implements Callable<Integer> {
+    @Parameters(paramLabel = "NAME") String name;
+
+    @Option(names = "--wait", paramLabel = "S", defaultValue = "0",
+        description = "seconds Storm waits between deactivating and killing (default: 0)")
+    int waitSecs;
+
+    @Option(names = "--timeout", paramLabel = "S", defaultValue = "60",
+        description = "give up waiting for the removal after S s beyond --wait (default: 60)")
+    int timeoutSecs;
+
+    @Override
+    public Integer call() throws Exception {
+      return withNimbus(nimbus -> {
+        KillOptions options = new KillOptions();
+        options.set_wait_secs(waitSecs);
+        try {
+          nimbus.killTopologyWithOpts(name, options);
+        } catch (NotAliveException e) {
+          System.out.println("no topology named " + name);
+          return 0;
+        }
+        long deadline = System.currentTimeMillis() + (waitSecs + (long) timeoutSecs) * 1000;
+        while (System.currentTimeMillis() < deadline) {
+          if (find(nimbus, name) == null) {
+            System.out.println("killed " + name);
+            return 0;
+          }
+          Thread.sleep(POLL_MS);
+        }
+        System.err.println("ClusterControl: " + name + " still listed "
+            + (waitSecs + timeoutSecs) + " s after the kill");
+        return 1;
+      });
+    }
+  }
+
+  @Command(name = "wait-active",
+      description = "wait until a topology is ACTIVE and every executor has sent a heartbeat")
+  static final class WaitActiveCommand implements Callable<Integer> {
+    @Parameters(paramLabel = "NAME") String name;
+
+    @Option(names = "--timeout", paramLabel = "S", defaultValue = "120",
+        description = "give up after S seconds (default: ${DEFAULT-VALUE})")
+    int timeoutSecs;
+
+    @Override
+    public Integer call() throws Exception {
+      return withNimbus(nimbus -> {
+        long start = System.currentTimeMillis();
+        long deadline = start + timeoutSecs * 1000L;
+        String last = "not submitted";
+        while (System.currentTimeMillis() < deadline) {
+          TopologySummary t = find(nimbus, name);
+          if (t != null) {
+            int running = runningExecutors(nimbus, t);
+            last = t.get_status() + ", " + running + "/" + t.get_num_executors()
+                + " executors running on " + t.get_num_workers() + " worker(s)";
+            if ("ACTIVE".equals(t.get_status()) && t.get_num_executors() > 0
+                && running == t.get_num_executors()) {
+              System.out.printf("%s active after %.1f s: %s%n", name,
+                  (System.currentTimeMillis() - start) / 1000.0, last);
+              return 0;
+            }
+          }
+          Thread.sleep(POLL_MS);
+        }
+        System.err.println("ClusterControl: " + name + " not running within " + timeoutSecs
+            + " s (" + last + ")");
+        return 1;
+      });
+    }
+  }
+
+  private static TopologySummary find(Nimbus.Iface nimbus, String name) throws Exception {
+    for (TopologySummary t : nimbus.getTopologySummaries()) {
+      if (t.get_name().equals(name)) {
+        return t;
+      }
+    }
+    return null;
+  }
+
+  /** Executors with a heartbeat: Nimbus reports statistics only for those. */
+  private static int runningExecutors(Nimbus.Iface nimbus, TopologySummary t) throws Exception {
+    TopologyInfo info;
+    try {
+      info = nimbus.getTopologyInfo(t.get_id());
+    } catch (NotAliveException e) {
+      return 0;
+    }
+    int n = 0;
+    for (ExecutorSummary e : info.get_executors()) {
+      if (e.is_set_stats()) {
+        n++;
+      }
+    }
+    return n;
+  }
+}
