@@ -31,6 +31,7 @@ must_have=(
   org/apache/zookeeper/ZooKeeper.class
   org/apache/zookeeper/ClientCnxnSocketNIO.class
   org/apache/jute/Record.class
+  io/netty/handler/ssl/SslContext.class
 )
 for e in "${must_have[@]}"; do
   grep -qxF "$e" <<<"$entries" || problems+=("missing $e")
@@ -44,7 +45,7 @@ must_not_prefix=(
   org/apache/qpid/ tools/jackson/ org/bouncycastle/ com/github/benmanes/
   org/apache/curator/test/ org/junit/ org/opentest4j/ org/apiguardian/
   org/slf4j/ org/apache/logging/ org/apache/log4j/ ch/qos/
-  com/google/common/ io/netty/ org/xerial/
+  com/google/common/ io/netty/internal/tcnative/ io/netty/channel/epoll/ org/xerial/
 )
 for p in "${must_not_prefix[@]}"; do
   n="$(grep -c "^${p//./\\.}" <<<"$entries" || true)"

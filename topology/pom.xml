@@ -155,6 +155,16 @@
                        Curator needs the plain one -->
                   <include>org.apache.zookeeper:zookeeper</include>
                   <include>org.apache.zookeeper:zookeeper-jute</include>
+                  <!-- the ZooKeeper client's configuration loads X509Util, which needs Netty's
+                       SslContext even without TLS (Storm's Netty is relocated); the native
+                       transports and tcnative stay out -->
+                  <include>io.netty:netty-handler</include>
+                  <include>io.netty:netty-common</include>
+                  <include>io.netty:netty-resolver</include>
+                  <include>io.netty:netty-buffer</include>
+                  <include>io.netty:netty-transport</include>
+                  <include>io.netty:netty-codec</include>
+                  <include>io.netty:netty-transport-native-unix-common</include>
                 </includes>
               </artifactSet>
               <relocations>

@@ -3,10 +3,13 @@ package org.stormslam.topology.cluster;
 import java.util.List;
 import java.util.Map;
 import java.util.concurrent.Callable;
+import org.apache.storm.generated.ClusterSummary;
 import org.apache.storm.generated.ExecutorSummary;
 import org.apache.storm.generated.KillOptions;
 import org.apache.storm.generated.Nimbus;
+import org.apache.storm.generated.NimbusSummary;
 import org.apache.storm.generated.NotAliveException;
+import org.apache.storm.generated.SupervisorSummary;
 import org.apache.storm.generated.TopologyInfo;
 import org.apache.storm.generated.TopologySummary;
 import org.apache.storm.utils.NimbusClient;
@@ -26,7 +29,7 @@ import picocli.CommandLine.Parameters;
     mixinStandardHelpOptions = true,
     description = "List, kill and wait for topologies on a Storm cluster.",
     subcommands = {ClusterControl.ListCommand.class, ClusterControl.KillCommand.class,
-        ClusterControl.WaitActiveCommand.class})
+        ClusterControl.WaitActiveCommand.class, ClusterControl.SlotsCommand.class})
 public final class ClusterControl {
 
   private static final long POLL_MS = 500;
@@ -122,7 +125,7 @@ public final class ClusterControl {
   }
 
   @Command(name = "wait-active",
-      description = "wait until a topology is ACTIVE and every executor has sent a heartbeat")
+      description = "wait until a topology is ACTIVE and its workers report every executor running")
   static final class WaitActiveCommand implements Callable<Integer> {
     @Parameters(paramLabel = "NAME") String name;
 
@@ -158,6 +161,52 @@ public final class ClusterControl {
     }
   }
 
+  @Command(name = "slots",
+      description = "the leading Nimbus and the supervisors' worker slots (used/total)")
+  static final class SlotsCommand implements Callable<Integer> {
+    @Option(names = "--at-least", paramLabel = "N", defaultValue = "0",
+        description = "wait until Nimbus leads and sees at least N slots")
+    int atLeast;
+
+    @Option(names = "--timeout", paramLabel = "S", defaultValue = "60",
+        description = "give up after S seconds (default: ${DEFAULT-VALUE})")
+    int timeoutSecs;
+
+    @Override
+    public Integer call() throws Exception {
+      return withNimbus(nimbus -> {
+        long start = System.currentTimeMillis();
+        long deadline = start + timeoutSecs * 1000L;
+        while (true) {
+          ClusterSummary c = nimbus.getClusterInfo();
+          String leader = "none";
+          for (NimbusSummary n : c.get_nimbuses()) {
+            if (n.is_isLeader()) {
+              leader = n.get_host() + ":" + n.get_port();
+            }
+          }
+          int total = 0;
+          int used = 0;
+          for (SupervisorSummary s : c.get_supervisors()) {
+            total += s.get_num_workers();
+            used += s.get_num_used_workers();
+          }
+          String line = String.format("Nimbus leader %s; %d supervisor(s), %d/%d slots used",
+              leader, c.get_supervisors_size(), used, total);
+          if (!"none".equals(leader) && total >= atLeast) {
+            System.out.printf("%s (%.1f s)%n", line, (System.currentTimeMillis() - start) / 1e3);
+            return 0;
+          }
+          if (System.currentTimeMillis() >= deadline) {
+            System.err.println("ClusterControl: after " + timeoutSecs + " s: " + line);
+            return 1;
+          }
+          Thread.sleep(POLL_MS);
+        }
+      });
+    }
+  }
+
   private static TopologySummary find(Nimbus.Iface nimbus, String name) throws Exception {
     for (TopologySummary t : nimbus.getTopologySummaries()) {
       if (t.get_name().equals(name)) {
@@ -167,7 +216,10 @@ public final class ClusterControl {
     return null;
   }
 
-  /** Executors with a heartbeat: Nimbus reports statistics only for those. */
+  /**
+   * Executors whose worker has reported them running (uptime > 0). Workers report every
+   * {@code executor.metrics.frequency.secs} (60 s by default; tools/cluster.sh sets 2).
+   */
   private static int runningExecutors(Nimbus.Iface nimbus, TopologySummary t) throws Exception {
     TopologyInfo info;
     try {
@@ -177,7 +229,7 @@ public final class ClusterControl {
     }
     int n = 0;
     for (ExecutorSummary e : info.get_executors()) {
-      if (e.is_set_stats()) {
+      if (e.get_uptime_secs() > 0) {
         n++;
       }
     }
