@@ -8,6 +8,7 @@
 #                    [--particles N] [--seed S] [--zk C] [--session ID] [--step-timeout S]
 #                    [--no-wait]             submit the shaded topology jar (broker URL from
 #                                            STORMSLAM_BROKER_URL) and wait until it runs
+#   tools/cluster.sh build                   build (if stale) and check the shaded jar
 #   tools/cluster.sh status                  daemons, slots and topologies
 #   tools/cluster.sh kill NAME               kill one topology
 #   tools/cluster.sh down                    kill every topology, stop the daemons
@@ -293,6 +294,7 @@ ensure_jar() {
   fi
   "$ROOT/tools/check-storm-jar.sh" "$(storm_jar)" >"$LOGS/check-storm-jar.log" 2>&1 ||
     die "the shaded jar is wrong: $(cat "$LOGS/check-storm-jar.log")"
+  say "$(cat "$LOGS/check-storm-jar.log")"
 }
 
 cmd_submit() {
@@ -390,9 +392,10 @@ cmd="${1:-}"
 [[ $# -gt 0 ]] && shift
 case "$cmd" in
   up) cmd_up "$@" ;;
+  build) mkdir -p "$LOGS" && ensure_jar ;;
   submit) cmd_submit "$@" ;;
   status) cmd_status ;;
   kill) cmd_kill "$@" ;;
   down) cmd_down ;;
-  *) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2 ;;
+  *) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0" >&2; exit 2 ;;
 esac
