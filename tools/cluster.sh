@@ -5,7 +5,7 @@
 #
 #   tools/cluster.sh up [--zk HOST:PORT]     start (or confirm) the cluster
 #   tools/cluster.sh submit [--name N] [--parallelism P] [--workers W] [--config F]
-#                    [--particles N] [--seed S] [--zk C] [--session ID] [--step-timeout S]
+#                    [--particles N] [--seed S] [--set K=V] [--zk C] [--session ID] [--step-timeout S]
 #                    [--no-wait]             submit the shaded topology jar (broker URL from
 #                                            STORMSLAM_BROKER_URL) and wait until it runs
 #   tools/cluster.sh build                   build (if stale) and check the shaded jar
@@ -305,7 +305,7 @@ cmd_submit() {
       --name) name="${2:?}"; shift 2 ;;
       --zk) zk="${2:?}"; shift 2 ;;
       --no-wait) wait=0; shift ;;
-      --parallelism | --workers | --config | --particles | --seed | --session | --step-timeout)
+      --parallelism | --workers | --config | --particles | --seed | --set | --session | --step-timeout)
         args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
       *) die "submit: unknown option $1" ;;
     esac

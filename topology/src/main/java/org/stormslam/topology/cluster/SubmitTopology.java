@@ -1,23 +1,19 @@
 package org.stormslam.topology.cluster;
 
-import java.nio.file.Path;
 import java.time.Duration;
-import java.util.LinkedHashMap;
-import java.util.Map;
 import java.util.concurrent.Callable;
 import org.apache.storm.Config;
 import org.apache.storm.StormSubmitter;
 import org.apache.storm.generated.AlreadyAliveException;
 import org.apache.storm.generated.AuthorizationException;
 import org.apache.storm.generated.InvalidTopologyException;
+import org.stormslam.core.cli.ConfigOptions;
 import org.stormslam.core.config.ConfigException;
-import org.stormslam.core.config.Parameter;
-import org.stormslam.core.config.SlamConfig;
-import org.stormslam.core.config.SlamConfigLoader;
 import org.stormslam.topology.SlamTopology;
 import org.stormslam.topology.TopologySettings;
 import picocli.CommandLine;
 import picocli.CommandLine.Command;
+import picocli.CommandLine.Mixin;
 import picocli.CommandLine.Option;
 
 /**
@@ -40,15 +36,7 @@ public final class SubmitTopology implements Callable<Integer> {
   @Option(names = "--name", required = true, paramLabel = "NAME", description = "topology name")
   String name;
 
-  @Option(names = "--config", paramLabel = "FILE",
-      description = "YAML of GMapping parameters (default: the built-in defaults)")
-  Path config;
-
-  @Option(names = "--particles", paramLabel = "N", description = "overrides the config")
-  Integer particles;
-
-  @Option(names = "--seed", paramLabel = "S", description = "overrides the config")
-  Long seed;
+  @Mixin ConfigOptions configOptions;
 
   @Option(names = "--parallelism", paramLabel = "P", defaultValue = "1",
       description = "ScanMatcher tasks (default: ${DEFAULT-VALUE})")
@@ -93,7 +81,7 @@ public final class SubmitTopology implements Callable<Integer> {
     }
     TopologySettings settings;
     try {
-      settings = new TopologySettings(url, zk, session, parallelism, slamConfig(),
+      settings = new TopologySettings(url, zk, session, parallelism, configOptions.effective(),
           stepTimeoutSeconds == null ? TopologySettings.DEFAULT_STEP_TIMEOUT
               : Duration.ofSeconds(stepTimeoutSeconds));
     } catch (ConfigException | IllegalArgumentException e) {
@@ -117,18 +105,6 @@ public final class SubmitTopology implements Callable<Integer> {
         name, parallelism, workers, settings.slam().particles(),
         session != null ? "session " + session : "gateways discovered in ZooKeeper " + zk);
     return 0;
-  }
-
-  private SlamConfig slamConfig() {
-    SlamConfig base = config == null ? SlamConfig.defaults() : SlamConfigLoader.load(config);
-    Map<String, Object> flags = new LinkedHashMap<>();
-    if (particles != null) {
-      flags.put(Parameter.particles.name(), particles);
-    }
-    if (seed != null) {
-      flags.put(Parameter.seed.name(), seed);
-    }
-    return SlamConfigLoader.apply(base, flags, "command line");
   }
 
   private static int fail(int code, String message) {
