@@ -7,6 +7,8 @@ import org.apache.storm.StormSubmitter;
 import org.apache.storm.generated.AlreadyAliveException;
 import org.apache.storm.generated.AuthorizationException;
 import org.apache.storm.generated.InvalidTopologyException;
+import org.apache.storm.utils.NimbusClient;
+import org.apache.storm.utils.Utils;
 import org.stormslam.core.cli.ConfigOptions;
 import org.stormslam.core.config.ConfigException;
 import org.stormslam.topology.SlamTopology;
@@ -90,6 +92,10 @@ public final class SubmitTopology implements Callable<Integer> {
     Config conf = SlamTopology.config(settings);
     conf.setNumWorkers(workers);
     try {
+      if (!nameAvailable(name)) {
+        return fail(1, "a topology named '" + name + "' is already running (or the name is"
+            + " not allowed); kill it first");
+      }
       StormSubmitter.submitTopology(name, conf, SlamTopology.build(settings));
     } catch (AlreadyAliveException e) {
       return fail(1, "a topology named '" + name + "' is already running; kill it first");
@@ -97,7 +103,7 @@ public final class SubmitTopology implements Callable<Integer> {
       return fail(1, "Nimbus refused the topology: " + e.get_msg());
     } catch (AuthorizationException e) {
       return fail(1, "not authorized to submit: " + e.get_msg());
-    } catch (RuntimeException e) {
+    } catch (Exception e) {
       // Nimbus unreachable, upload failed: Storm wraps these in RuntimeException
       return fail(1, "submission failed: " + e);
     }
@@ -105,6 +111,12 @@ public final class SubmitTopology implements Callable<Integer> {
         name, parallelism, workers, settings.slam().particles(),
         session != null ? "session " + session : "gateways discovered in ZooKeeper " + zk);
     return 0;
+  }
+
+  private static boolean nameAvailable(String name) throws Exception {
+    try (NimbusClient client = NimbusClient.getConfiguredClient(Utils.readStormConfig(), 10_000)) {
+      return client.getClient().isTopologyNameAllowed(name);
+    }
   }
 
   private static int fail(int code, String message) {
