@@ -109,17 +109,14 @@ public final class ClusterControl {
           System.out.println("no topology named " + name);
           return 0;
         }
-        long deadline = System.currentTimeMillis() + (waitSecs + (long) timeoutSecs) * 1000;
-        while (System.currentTimeMillis() < deadline) {
-          if (find(nimbus, name) == null) {
-            System.out.println("killed " + name);
-            return 0;
-          }
-          Thread.sleep(POLL_MS);
+        long start = System.currentTimeMillis();
+        Look gone = poll(waitSecs + timeoutSecs,
+            () -> new Look(find(nimbus, name) == null, name + " still listed"));
+        if (gone.done()) {
+          System.out.println("killed " + name);
+          return 0;
         }
-        System.err.println("ClusterControl: " + name + " still listed "
-            + (waitSecs + timeoutSecs) + " s after the kill");
-        return 1;
+        return timedOut(start, gone);
       });
     }
   }
@@ -137,26 +134,18 @@ public final class ClusterControl {
     public Integer call() throws Exception {
       return withNimbus(nimbus -> {
         long start = System.currentTimeMillis();
-        long deadline = start + timeoutSecs * 1000L;
-        String last = "not submitted";
-        while (System.currentTimeMillis() < deadline) {
+        Look running = poll(timeoutSecs, () -> {
           TopologySummary t = find(nimbus, name);
-          if (t != null) {
-            int running = runningExecutors(nimbus, t);
-            last = t.get_status() + ", " + running + "/" + t.get_num_executors()
-                + " executors running on " + t.get_num_workers() + " worker(s)";
-            if ("ACTIVE".equals(t.get_status()) && t.get_num_executors() > 0
-                && running == t.get_num_executors()) {
-              System.out.printf("%s active after %.1f s: %s%n", name,
-                  (System.currentTimeMillis() - start) / 1000.0, last);
-              return 0;
-            }
+          if (t == null) {
+            return new Look(false, name + " is not submitted");
           }
-          Thread.sleep(POLL_MS);
-        }
-        System.err.println("ClusterControl: " + name + " not running within " + timeoutSecs
-            + " s (" + last + ")");
-        return 1;
+          int up = runningExecutors(nimbus, t);
+          return new Look("ACTIVE".equals(t.get_status()) && t.get_num_executors() > 0
+              && up == t.get_num_executors(), name + " " + t.get_status() + ", " + up + "/"
+              + t.get_num_executors() + " executors running on " + t.get_num_workers()
+              + " worker(s)");
+        });
+        return running.done() ? done(start, running) : timedOut(start, running);
       });
     }
   }
@@ -176,10 +165,9 @@ public final class ClusterControl {
     public Integer call() throws Exception {
       return withNimbus(nimbus -> {
         long start = System.currentTimeMillis();
-        long deadline = start + timeoutSecs * 1000L;
-        while (true) {
+        Look slots = poll(timeoutSecs, () -> {
           ClusterSummary c = nimbus.getClusterInfo();
-          String leader = "none";
+          String leader = null;
           for (NimbusSummary n : c.get_nimbuses()) {
             if (n.is_isLeader()) {
               leader = n.get_host() + ":" + n.get_port();
@@ -191,20 +179,42 @@ public final class ClusterControl {
             total += s.get_num_workers();
             used += s.get_num_used_workers();
           }
-          String line = String.format("Nimbus leader %s; %d supervisor(s), %d/%d slots used",
-              leader, c.get_supervisors_size(), used, total);
-          if (!"none".equals(leader) && total >= atLeast) {
-            System.out.printf("%s (%.1f s)%n", line, (System.currentTimeMillis() - start) / 1e3);
-            return 0;
-          }
-          if (System.currentTimeMillis() >= deadline) {
-            System.err.println("ClusterControl: after " + timeoutSecs + " s: " + line);
-            return 1;
-          }
-          Thread.sleep(POLL_MS);
-        }
+          return new Look(leader != null && total >= atLeast,
+              String.format("Nimbus leader %s; %d supervisor(s), %d/%d slots used",
+                  leader == null ? "none" : leader, c.get_supervisors_size(), used, total));
+        });
+        return slots.done() ? done(start, slots) : timedOut(start, slots);
       });
     }
+  }
+
+  /** One look at the cluster: whether the awaited state is reached, and what was seen. */
+  private record Look(boolean done, String seen) {}
+
+  private interface Probe {
+    Look look() throws Exception;
+  }
+
+  /** Looks every {@link #POLL_MS} until done or {@code timeoutSecs} have passed; the last look. */
+  private static Look poll(int timeoutSecs, Probe probe) throws Exception {
+    long deadline = System.currentTimeMillis() + timeoutSecs * 1000L;
+    Look last = probe.look();
+    while (!last.done() && System.currentTimeMillis() < deadline) {
+      Thread.sleep(POLL_MS);
+      last = probe.look();
+    }
+    return last;
+  }
+
+  private static int done(long start, Look look) {
+    System.out.printf("%s (%.1f s)%n", look.seen(), (System.currentTimeMillis() - start) / 1e3);
+    return 0;
+  }
+
+  private static int timedOut(long start, Look look) {
+    System.err.printf("ClusterControl: gave up after %.0f s: %s%n",
+        (System.currentTimeMillis() - start) / 1e3, look.seen());
+    return 1;
   }
 
   private static TopologySummary find(Nimbus.Iface nimbus, String name) throws Exception {
