@@ -3,7 +3,8 @@
 # ZooKeeper (Storm's shaded copy; skipped with --zk), Nimbus and one Supervisor with two worker
 # slots, each its own JVM, all on 127.0.0.1, with a generated storm.home under out/cluster/.
 #
-#   tools/cluster.sh up [--zk HOST:PORT]     start (or confirm) the cluster
+#   tools/cluster.sh up [--zk HOST:PORT]     start (or confirm) the cluster; needs
+#                                            STORMSLAM_BROKER_URL (the workers inherit it)
 #   tools/cluster.sh submit [--name N] [--parallelism P] [--workers W] [--config F]
 #                    [--particles N] [--seed S] [--set K=V] [--zk C] [--session ID] [--step-timeout S]
 #                    [--no-wait]             submit the shaded topology jar (broker URL from
@@ -232,6 +233,9 @@ cmd_up() {
     esac
   done
   command -v java >/dev/null || die "java (17+) is not on PATH"
+  # the workers read the broker URL from their environment, inherited from the supervisor
+  [[ -n "${STORMSLAM_BROKER_URL:-}" ]] ||
+    die "set STORMSLAM_BROKER_URL (amqp://USER:PASSWORD@HOST:PORT/VHOST) before up: the workers inherit it"
   mkdir -p "$RUN" "$LOGS"
   if cluster_up; then
     say "already up (ZooKeeper $(cat "$RUN/zk.connect"), Nimbus 127.0.0.1:$NIMBUS_PORT)"

@@ -1,4 +1,4 @@
-"""End to end across the modules: the Python gateway replays the shipped ACES bag excerpt into
+"""End to end across the modules: the Python gateway replays the shipped ACES bag into
 the Storm topology (local mode: embedded ZooKeeper, Qpid broker and LocalCluster, launched by
 `./stormslam map`), and the outputs equal the serial core's on the same readings, byte for
 byte. This is the README's main job."""
@@ -23,9 +23,8 @@ def run(*args: str, timeout: float) -> subprocess.CompletedProcess:
 @pytest.fixture(scope="module")
 def distributed(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("distributed")
-    r = run("map", "data/aces.orig.bag", "--parallelism", "2", "--particles", "20",
-            "--set", "linearUpdate=0.25", "--set", "angularUpdate=0.25",
-            "--no-progress", "--out", str(out), timeout=600)
+    r = run("map", "data/aces.orig.bag", "--parallelism", "2", "--particles", "10",
+            "--no-progress", "--out", str(out), timeout=900)
     assert r.returncode == 0, r.stdout + r.stderr
     return out
 
@@ -34,9 +33,8 @@ def distributed(tmp_path_factory) -> Path:
 def serial(distributed, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("serial")
     # the readings the topology saw: the runner converted the bag once (input.bin)
-    r = run("map", str(distributed / "input.bin"), "--serial", "--particles", "20",
-            "--set", "linearUpdate=0.25", "--set", "angularUpdate=0.25",
-            "--no-progress", "--out", str(out), timeout=600)
+    r = run("map", str(distributed / "input.bin"), "--serial", "--particles", "10",
+            "--no-progress", "--out", str(out), timeout=900)
     assert r.returncode == 0, r.stdout + r.stderr
     return out
 
@@ -48,12 +46,12 @@ def test_outputs_equal_the_serial_core(distributed, serial, name):
 
 def test_every_reading_has_a_pose_and_a_timing_trace(distributed):
     poses = (distributed / "trajectory.tum").read_text().splitlines()
-    assert len(poses) == 336  # the excerpt's scans
+    assert len(poses) == 7374  # the bag's scans
     header, *rows = (distributed / "timings.csv").read_text().splitlines()
     for column in ("latency_ms", "total_ms", "compute_max_ms", "imbalance_ms", "resample_ms",
                    "transfer_ms", "bytes_moved", "io_ms", "gc_ms"):
         assert column in header.split(","), column
-    assert len(rows) == 336
+    assert len(rows) == 7374
 
 
 def test_the_map_is_a_map(distributed):

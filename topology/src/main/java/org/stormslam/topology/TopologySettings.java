@@ -13,7 +13,10 @@ import org.stormslam.topology.messages.MessageChecks;
  * What a stormslam topology needs to know, carried in the Storm configuration under
  * {@code stormslam.*} keys (JSON-friendly values only) so that every worker reads the same.
  *
- * @param amqpUrl the broker of reassignment and replies (credentials included; never logged)
+ * @param amqpUrl the broker of reassignment and replies (credentials included; never logged),
+ *     or {@code env:NAME}: the URL is then read from environment variable NAME in each worker,
+ *     so that the credentials are not in the topology's configuration (Nimbus stores and logs
+ *     that)
  * @param zkConnect ZooKeeper of gateway discovery, or null to serve {@code session} only
  * @param session the one session to serve, or null to take sessions as gateways register
  * @param scanMatchers the ScanMatcher parallelism p
@@ -35,6 +38,9 @@ public record TopologySettings(
   public static final String KEY_SLAM = "stormslam.slam";
 
   public static final Duration DEFAULT_STEP_TIMEOUT = Duration.ofSeconds(10);
+
+  /** The broker URL as {@code STORMSLAM_BROKER_URL} in each worker's environment. */
+  public static final String BROKER_FROM_WORKER_ENVIRONMENT = "env:STORMSLAM_BROKER_URL";
 
   public TopologySettings {
     Objects.requireNonNull(amqpUrl, "amqpUrl");
@@ -89,13 +95,27 @@ public record TopologySettings(
     map.forEach((k, v) -> values.put(String.valueOf(k), v));
     SlamConfig slam = SlamConfigLoader.apply(SlamConfig.defaults(), values, KEY_SLAM);
     return new TopologySettings(
-        required(conf, KEY_AMQP_URL),
+        resolve(required(conf, KEY_AMQP_URL)),
         (String) conf.get(KEY_ZK_CONNECT),
         (String) conf.get(KEY_SESSION),
         ((Number) Objects.requireNonNull(conf.get(KEY_SCAN_MATCHERS), KEY_SCAN_MATCHERS)).intValue(),
         slam,
         Duration.ofMillis(((Number) conf.getOrDefault(KEY_STEP_TIMEOUT_MS,
             DEFAULT_STEP_TIMEOUT.toMillis())).longValue()));
+  }
+
+  /** An {@code env:NAME} URL is looked up in this process's environment. */
+  private static String resolve(String url) {
+    if (!url.startsWith("env:")) {
+      return url;
+    }
+    String name = url.substring(4);
+    String value = System.getenv(name);
+    if (value == null || value.isBlank()) {
+      throw new IllegalStateException("the broker URL is to come from environment variable "
+          + name + ", which this worker does not have (set it where the supervisors start)");
+    }
+    return value;
   }
 
   private static String required(Map<String, Object> conf, String key) {

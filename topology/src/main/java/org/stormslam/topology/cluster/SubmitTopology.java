@@ -22,7 +22,8 @@ import picocli.CommandLine.Option;
  * The {@code storm jar} entry point: builds the topology from a GMapping parameter file and
  * submits it to the Nimbus of the Storm configuration on the classpath ({@code storm.yaml}).
  * The broker URL carries credentials, so it comes from {@value #BROKER_URL_ENV} only and is
- * never printed. Exit codes: 0 submitted, 1 refused by Nimbus, 2 bad arguments or environment.
+ * never printed; it is not put into the topology's configuration either: each worker reads it
+ * from the same variable in its own environment (the supervisors must be started with it). Exit codes: 0 submitted, 1 refused by Nimbus, 2 bad arguments or environment.
  */
 @Command(
     name = "SubmitTopology",
@@ -30,7 +31,8 @@ import picocli.CommandLine.Option;
     description = {"Submit the stormslam topology to a Storm cluster (run through `storm jar`,"
         + " or with -Dstorm.jar=JAR).",
         "The broker URL (amqp://USER:PASSWORD@HOST:PORT/VHOST) is read from "
-        + SubmitTopology.BROKER_URL_ENV + "."})
+        + SubmitTopology.BROKER_URL_ENV + ", here and in every worker (start the supervisors"
+        + " with it)."})
 public final class SubmitTopology implements Callable<Integer> {
 
   public static final String BROKER_URL_ENV = "STORMSLAM_BROKER_URL";
@@ -83,7 +85,10 @@ public final class SubmitTopology implements Callable<Integer> {
     }
     TopologySettings settings;
     try {
-      settings = new TopologySettings(url, zk, session, parallelism, configOptions.effective(),
+      // the workers read the URL from their own environment: the credentials stay out of the
+      // topology configuration, which Nimbus stores and logs
+      settings = new TopologySettings(TopologySettings.BROKER_FROM_WORKER_ENVIRONMENT, zk,
+          session, parallelism, configOptions.effective(),
           stepTimeoutSeconds == null ? TopologySettings.DEFAULT_STEP_TIMEOUT
               : Duration.ofSeconds(stepTimeoutSeconds));
     } catch (ConfigException | IllegalArgumentException e) {
