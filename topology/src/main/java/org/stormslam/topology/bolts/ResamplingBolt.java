@@ -160,6 +160,8 @@ public final class ResamplingBolt extends BaseRichBolt {
 
   private boolean startSession(String id) {
     if (session != null) {
+      // the tasks have left it already: they report for the new session only after that
+      session.transport.deleteSession();
       session.close();
       session = null;
     }

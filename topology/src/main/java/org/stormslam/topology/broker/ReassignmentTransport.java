@@ -159,6 +159,22 @@ public final class ReassignmentTransport implements AutoCloseable {
     }
   }
 
+  /**
+   * Deletes the session's task queues and exchange once it is over (they are not auto-deleted:
+   * a task may subscribe after messages for it were sent). Best effort: a broker that is gone
+   * has deleted them already.
+   */
+  public void deleteSession() {
+    try {
+      for (int t = 0; t < taskCount; t++) {
+        publisher.queueDelete(taskQueue(session, t));
+      }
+      publisher.exchangeDelete(assignExchange(session));
+    } catch (IOException | RuntimeException e) {
+      // nothing left to clean up with
+    }
+  }
+
   private void checkTask(int taskId) {
     if (taskId < 0 || taskId >= taskCount) {
       throw new IllegalArgumentException("task " + taskId + " outside [0, " + taskCount + ")");
