@@ -18,5 +18,5 @@ echo "bench: building slam-core and the topology with its benchmarks..." >&2
 mvn -q -B -pl slam-core,topology -am -DskipTests install >&2
 CP="topology/target/test-classes:topology/target/classes:$(cat topology/target/bench-classpath.txt)"
 # shellcheck disable=SC2068
-exec java -Xmx4g -cp "$CP" -Dlog4j2.configurationFile="$ROOT/topology/config/log4j2-local.xml" \
+exec java ${BENCH_JAVA_OPTS:--Xmx4g -XX:+UseParallelGC} -cp "$CP" -Dlog4j2.configurationFile="$ROOT/topology/config/log4j2-local.xml" \
   org.stormslam.topology.bench.TopologyBenchmark "$DATA" "$CONFIG" "$PARTICLES" "$READINGS" ${PS[@]}

@@ -7,13 +7,21 @@ import java.util.Arrays;
 import java.util.List;
 import java.util.Locale;
 import java.util.Map;
+import java.util.concurrent.ExecutorService;
+import java.util.concurrent.Executors;
+import java.util.concurrent.Future;
 import org.apache.curator.framework.CuratorFramework;
 import org.apache.curator.framework.CuratorFrameworkFactory;
 import org.apache.curator.retry.RetryNTimes;
 import org.stormslam.core.config.Parameter;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.config.SlamConfigLoader;
+import org.stormslam.core.filter.Particle;
+import org.stormslam.core.filter.ParticleUpdater;
 import org.stormslam.core.filter.SlamProcessor;
+import org.stormslam.core.filter.UpdateGate;
+import org.stormslam.core.geometry.Pose2D;
+import org.stormslam.core.map.PatchIds;
 import org.stormslam.core.io.LogReaders;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.wire.PoseReply;
@@ -24,8 +32,8 @@ import org.stormslam.topology.testing.WireGateway;
 import org.stormslam.topology.testing.WireGateway.Replies;
 
 /**
- * The paper's speed-up experiment in local mode: the serial core and then the topology at
- * p = 1 … 4 ScanMatcher tasks on the same readings, in one JVM, every reading processed (the
+ * The paper's speed-up experiment in local mode: the serial core (after a warm-up pass) and then
+ * the topology at p = 1 … 4 ScanMatcher tasks on the same readings, in one JVM, every reading processed (the
  * paper's Simbad setting by default). Prints, per run, the median and mean time per processed
  * reading, the speed-up over the serial core, the median I/O overhead (total − max task
  * compute − resampling compute), the median imbalance and the map bytes moved per resampling.
@@ -46,16 +54,27 @@ public final class TopologyBenchmark {
         data.getFileName(), readings.size(), config.particles(),
         readings.get(0).laser().beamCount(), Runtime.getRuntime().availableProcessors());
 
-    SlamProcessor serial = new SlamProcessor(config);
     List<Double> serialMs = new ArrayList<>();
-    for (LaserReading r : readings) {
-      serial.process(r).ifPresent(s -> serialMs.add(s.report().totalMs()));
+    for (int pass = 0; pass < 2; pass++) { // the first pass warms the JIT up, unmeasured
+      serialMs.clear();
+      SlamProcessor serial = new SlamProcessor(config);
+      for (LaserReading r : readings) {
+        serial.process(r).ifPresent(s -> serialMs.add(s.report().totalMs()));
+      }
     }
     double serialMedian = median(serialMs);
-    System.out.println("run,steps,median_ms,mean_ms,speedup_median,io_median_ms,"
-        + "imbalance_median_ms,resamplings,bytes_per_resampling");
-    System.out.printf(Locale.ROOT, "serial,%d,%.1f,%.1f,1.00,0,0,,%n", serialMs.size(),
-        serialMedian, mean(serialMs));
+    System.out.println("run,steps,median_ms,mean_ms,speedup_median,compute_max_median_ms,"
+        + "compute_mean_median_ms,io_median_ms,imbalance_median_ms,transfer_median_ms,"
+        + "resamplings,bytes_per_resampling");
+    System.out.printf(Locale.ROOT, "serial,%d,%.1f,%.1f,1.00,%.1f,%.1f,0,0,0,,%n",
+        serialMs.size(), serialMedian, mean(serialMs), serialMedian, serialMedian);
+    // the machine's own ceiling: the particle updates alone, split over plain threads
+    double oneThread = updateOnly(config, readings, 1);
+    for (int threads : new int[] {1, 2}) {
+      double ms = threads == 1 ? oneThread : updateOnly(config, readings, threads);
+      System.out.printf(Locale.ROOT, "updates-only-%d-threads,,%.1f,,%.2f,,,,,,,%n", threads, ms,
+          oneThread / ms);
+    }
     try (LocalStack stack = LocalStack.start(null, null);
         CuratorFramework zk = CuratorFrameworkFactory.newClient(stack.zkConnect(),
             new RetryNTimes(3, 200))) {
@@ -70,6 +89,9 @@ public final class TopologyBenchmark {
         List<Double> total = new ArrayList<>();
         List<Double> io = new ArrayList<>();
         List<Double> imbalance = new ArrayList<>();
+        List<Double> computeMax = new ArrayList<>();
+        List<Double> computeMean = new ArrayList<>();
+        List<Double> transfer = new ArrayList<>();
         double bytes = 0;
         int resamplings = 0;
         for (PoseReply r : replies.poses().values()) {
@@ -79,18 +101,75 @@ public final class TopologyBenchmark {
           total.add(timing(r, "total_ms"));
           io.add(timing(r, "io_ms"));
           imbalance.add(timing(r, "imbalance_ms"));
+          computeMax.add(timing(r, "compute_max_ms"));
+          computeMean.add(timing(r, "compute_mean_ms"));
+          transfer.add(timing(r, "transfer_ms"));
           if (timing(r, "resampled") == 1) {
             resamplings++;
             bytes += timing(r, "bytes_moved");
           }
         }
         double m = median(total);
-        System.out.printf(Locale.ROOT, "p=%d,%d,%.1f,%.1f,%.2f,%.2f,%.2f,%d,%.0f%n", p,
-            total.size(), m, mean(total), serialMedian / m, median(io), median(imbalance),
-            resamplings, resamplings == 0 ? 0 : bytes / resamplings);
+        System.out.printf(Locale.ROOT, "p=%d,%d,%.1f,%.1f,%.2f,%.1f,%.1f,%.2f,%.2f,%.2f,%d,%.0f%n",
+            p, total.size(), m, mean(total), serialMedian / m, median(computeMax),
+            median(computeMean), median(io), median(imbalance), median(transfer), resamplings,
+            resamplings == 0 ? 0 : bytes / resamplings);
       }
     }
     System.exit(0);
+  }
+
+  /**
+   * Median ms per processed reading of {@link ParticleUpdater#update} over all particles split
+   * into {@code threads} equal partitions run at once (no resampling, no Storm): how much two
+   * cores of this machine give on this work by themselves.
+   */
+  private static double updateOnly(SlamConfig config, List<LaserReading> readings, int threads)
+      throws Exception {
+    int n = config.particles();
+    int[][] indices = new int[threads][];
+    Particle[][] particles = new Particle[threads][];
+    ParticleUpdater[] updaters = new ParticleUpdater[threads];
+    for (int t = 0; t < threads; t++) {
+      indices[t] = java.util.stream.IntStream.range(t * n / threads, (t + 1) * n / threads)
+          .toArray();
+      particles[t] = new Particle[indices[t].length];
+      updaters[t] = new ParticleUpdater(config, new PatchIds(t + 1));
+    }
+    UpdateGate gate = new UpdateGate(config);
+    ExecutorService pool = Executors.newFixedThreadPool(threads);
+    List<Double> ms = new ArrayList<>();
+    Pose2D previous = null;
+    long step = 0;
+    for (int r = 0; r < readings.size(); r++) {
+      LaserReading reading = readings.get(r);
+      if (!gate.accept(reading)) {
+        continue;
+      }
+      for (int t = 0; t < threads && step == 0; t++) {
+        Arrays.setAll(particles[t], k -> ParticleUpdater.initialParticle(config,
+            reading.odometry()));
+      }
+      long s = step;
+      int index = r;
+      Pose2D from = previous;
+      Pose2D noise = gate.motionNoise();
+      long t0 = System.nanoTime();
+      List<Future<?>> work = new ArrayList<>();
+      for (int t = 0; t < threads; t++) {
+        int task = t;
+        work.add(pool.submit(() -> updaters[task].update(s, index, reading, from, noise,
+            indices[task], particles[task])));
+      }
+      for (Future<?> f : work) {
+        f.get();
+      }
+      ms.add((System.nanoTime() - t0) / 1e6);
+      previous = reading.odometry();
+      step++;
+    }
+    pool.shutdown();
+    return median(ms);
   }
 
   private static double timing(PoseReply r, String name) {

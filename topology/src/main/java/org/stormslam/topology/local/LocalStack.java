@@ -90,15 +90,24 @@ public final class LocalStack implements AutoCloseable {
     cluster.submitTopology(name, conf, SlamTopology.build(settings));
   }
 
-  /** Kills topology {@code name} at once and waits until it is gone. */
+  /**
+   * Kills topology {@code name} at once and waits (at most 30 s) until it is gone and its
+   * worker has stopped: a spout still running would take the next gateway's scans.
+   */
   public void kill(String name) throws Exception {
     KillOptions now = new KillOptions();
     now.set_wait_secs(0);
     cluster.killTopologyWithOpts(name, now);
-    for (int k = 0; k < 100 && cluster.getTopologySummaries().stream()
-        .anyMatch(s -> s.get_name().equals(name)); k++) {
+    long deadline = System.nanoTime() + 30_000_000_000L;
+    while (System.nanoTime() < deadline && (cluster.getTopologySummaries().stream()
+        .anyMatch(s -> s.get_name().equals(name)) || usedWorkers() > 0)) {
       Utils.sleep(100);
     }
+  }
+
+  private int usedWorkers() throws Exception {
+    return cluster.getClusterInfo().get_supervisors().stream()
+        .mapToInt(s -> s.get_num_used_workers()).sum();
   }
 
   @Override

@@ -120,6 +120,12 @@ public final class LaserScanSpout extends BaseRichSpout {
     frames = null;
   }
 
+  /** A deactivated (or dying) topology stops consuming: another may serve the session. */
+  @Override
+  public void deactivate() {
+    stop();
+  }
+
   @Override
   public void close() {
     stop();
