@@ -5,11 +5,9 @@ import com.rabbitmq.client.BuiltinExchangeType;
 import com.rabbitmq.client.Channel;
 import com.rabbitmq.client.Connection;
 import com.rabbitmq.client.ConnectionFactory;
-import com.rabbitmq.client.Return;
 import java.io.IOException;
 import java.time.Duration;
 import java.util.concurrent.BlockingQueue;
-import java.util.concurrent.atomic.AtomicReference;
 import org.stormslam.topology.messages.MessageChecks;
 
 /**
@@ -36,17 +34,16 @@ public final class ReassignmentTransport implements AutoCloseable {
   private final int taskCount;
   private final Duration timeout;
   private final Connection connection;
-  private final Channel publisher;
-  private final AtomicReference<Return> returned = new AtomicReference<>();
+  private final ConfirmedPublisher publisher;
 
   private ReassignmentTransport(
-      String session, int taskCount, Duration timeout, Connection connection, Channel publisher) {
+      String session, int taskCount, Duration timeout, Connection connection,
+      ConfirmedPublisher publisher) {
     this.session = session;
     this.taskCount = taskCount;
     this.timeout = timeout;
     this.connection = connection;
     this.publisher = publisher;
-    publisher.addReturnListener(returned::set);
   }
 
   /**
@@ -64,12 +61,12 @@ public final class ReassignmentTransport implements AutoCloseable {
     Connection connection = null;
     try {
       connection = factory.newConnection("stormslam-" + session);
-      Channel publisher = connection.createChannel();
-      publisher.confirmSelect();
-      publisher.exchangeDeclare(assignExchange(session), BuiltinExchangeType.TOPIC, false);
+      Channel channel = connection.createChannel();
+      channel.exchangeDeclare(assignExchange(session), BuiltinExchangeType.TOPIC, false);
       for (int t = 0; t < taskCount; t++) {
-        publisher.queueDeclare(taskQueue(session, t), false, false, false, null);
+        channel.queueDeclare(taskQueue(session, t), false, false, false, null);
       }
+      ConfirmedPublisher publisher = new ConfirmedPublisher(channel, timeout);
       return new ReassignmentTransport(session, taskCount, timeout, connection, publisher);
     } catch (Exception e) {
       if (connection != null) {
@@ -100,34 +97,10 @@ public final class ReassignmentTransport implements AutoCloseable {
     publish("", taskQueue(session, taskId), payload, "message to task " + taskId);
   }
 
-  /**
-   * An unroutable mandatory message comes back as a return (RabbitMQ acks it as well, Qpid
-   * nacks it); the return, when there is one, is the clearer report. The channel stays usable
-   * after a nack.
-   */
   private void publish(String exchange, String key, byte[] payload, String what)
       throws TransportException {
-    returned.set(null);
-    Exception failure = null;
-    boolean acked = false;
-    try {
-      publisher.basicPublish(exchange, key, true, new AMQP.BasicProperties(), payload);
-      acked = publisher.waitForConfirms(timeout.toMillis());
-    } catch (Exception e) {
-      failure = e;
-    }
-    Return r = returned.get();
-    if (r != null) {
-      throw new TransportException(what + " in session " + session + " was not routed: "
-          + r.getReplyCode() + " " + r.getReplyText());
-    }
-    if (failure != null) {
-      throw new TransportException(
-          what + " in session " + session + " failed: " + Amqp.describe(failure), failure);
-    }
-    if (!acked) {
-      throw new TransportException(what + " in session " + session + " was refused by the broker");
-    }
+    publisher.publish(exchange, key, new AMQP.BasicProperties(), payload,
+        what + " in session " + session);
   }
 
   /**
@@ -167,9 +140,9 @@ public final class ReassignmentTransport implements AutoCloseable {
   public void deleteSession() {
     try {
       for (int t = 0; t < taskCount; t++) {
-        publisher.queueDelete(taskQueue(session, t));
+        publisher.channel().queueDelete(taskQueue(session, t));
       }
-      publisher.exchangeDelete(assignExchange(session));
+      publisher.channel().exchangeDelete(assignExchange(session));
     } catch (IOException | RuntimeException e) {
       // nothing left to clean up with
     }

@@ -4,9 +4,7 @@ import com.rabbitmq.client.AMQP;
 import com.rabbitmq.client.Channel;
 import com.rabbitmq.client.Connection;
 import com.rabbitmq.client.ConnectionFactory;
-import com.rabbitmq.client.Return;
 import java.time.Duration;
-import java.util.concurrent.atomic.AtomicReference;
 import org.stormslam.topology.messages.MessageChecks;
 
 /**
@@ -18,18 +16,20 @@ import org.stormslam.topology.messages.MessageChecks;
  */
 public final class ReplyPublisher implements AutoCloseable {
 
+  private static final AMQP.BasicProperties WIRE =
+      new AMQP.BasicProperties.Builder().contentType("application/x-stormslam-wire").build();
+
   private final String queue;
   private final Duration timeout;
   private final Connection connection;
-  private final Channel channel;
-  private final AtomicReference<Return> returned = new AtomicReference<>();
+  private final ConfirmedPublisher publisher;
 
-  private ReplyPublisher(String queue, Duration timeout, Connection connection, Channel channel) {
+  private ReplyPublisher(String queue, Duration timeout, Connection connection,
+      ConfirmedPublisher publisher) {
     this.queue = queue;
     this.timeout = timeout;
     this.connection = connection;
-    this.channel = channel;
-    channel.addReturnListener(returned::set);
+    this.publisher = publisher;
   }
 
   public static String replyQueue(String session) {
@@ -44,9 +44,9 @@ public final class ReplyPublisher implements AutoCloseable {
     try {
       connection = factory.newConnection("stormslam-replies-" + session);
       Channel channel = connection.createChannel();
-      channel.confirmSelect();
       channel.queueDeclare(queue, false, false, false, null);
-      return new ReplyPublisher(queue, timeout, connection, channel);
+      return new ReplyPublisher(queue, timeout, connection,
+          new ConfirmedPublisher(channel, timeout));
     } catch (Exception e) {
       if (connection != null) {
         connection.abort((int) timeout.toMillis());
@@ -56,24 +56,9 @@ public final class ReplyPublisher implements AutoCloseable {
     }
   }
 
+  /** Sends one frame; a gateway that is gone (its queue deleted) is a "not routed" error. */
   public void publish(byte[] frame) throws TransportException {
-    returned.set(null);
-    boolean acked;
-    try {
-      channel.basicPublish("", queue, true, new AMQP.BasicProperties.Builder()
-          .contentType("application/x-stormslam-wire").build(), frame);
-      acked = channel.waitForConfirms(timeout.toMillis());
-    } catch (Exception e) {
-      throw new TransportException("reply on " + queue + " failed: " + Amqp.describe(e), e);
-    }
-    Return r = returned.get();
-    if (r != null) {
-      throw new TransportException("reply on " + queue + " was not routed (gateway gone?): "
-          + r.getReplyCode() + " " + r.getReplyText());
-    }
-    if (!acked) {
-      throw new TransportException("reply on " + queue + " was refused by the broker");
-    }
+    publisher.publish("", queue, WIRE, frame, "reply on " + queue);
   }
 
   @Override
