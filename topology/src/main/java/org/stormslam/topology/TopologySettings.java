@@ -126,11 +126,6 @@ public record TopologySettings(
     return s;
   }
 
-  /** The same settings with another ScanMatcher parallelism. */
-  public TopologySettings withScanMatchers(int p) {
-    return new TopologySettings(amqpUrl, zkConnect, session, p, slam, stepTimeout);
-  }
-
   @Override
   public String toString() {
     // the URL carries the broker's password

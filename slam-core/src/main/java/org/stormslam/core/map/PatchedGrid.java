@@ -227,6 +227,22 @@ public final class PatchedGrid {
     return out;
   }
 
+  /** The ids of the allocated patches, in {@link #export()} order (nothing is frozen). */
+  public long[] patchIds() {
+    int n = 0;
+    for (Patch p : patches) {
+      n += p == null ? 0 : 1;
+    }
+    long[] ids = new long[n];
+    int k = 0;
+    for (Patch p : patches) {
+      if (p != null) {
+        ids[k++] = p.id();
+      }
+    }
+    return ids;
+  }
+
   /**
    * Every allocated patch in {@link #export()} order, left as they are (not frozen): for
    * looking at ids and contents only. A patch that is to appear in another grid must go

@@ -189,6 +189,7 @@ class PatchedGridTest {
     for (PlacedPatch pp : looked) {
       assertFalse(pp.patch().frozen(), "looking does not freeze");
     }
+    assertArrayEquals(looked.stream().mapToLong(pp -> pp.patch().id()).toArray(), g.patchIds());
     List<PlacedPatch> exported = g.export();
     for (int k = 0; k < looked.size(); k++) {
       assertSame(looked.get(k).patch(), exported.get(k).patch());

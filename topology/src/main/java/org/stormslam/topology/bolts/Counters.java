@@ -7,7 +7,7 @@ import org.apache.storm.task.TopologyContext;
 
 /**
  * A component's event counters, registered as Storm metrics ({@code <prefix>.<name>}) so that
- * operators see them in the metrics consumers; {@link #get} is for logs and tests.
+ * operators see them in the metrics consumers.
  */
 final class Counters {
 
@@ -21,9 +21,5 @@ final class Counters {
 
   void inc(String name) {
     counters.get(name).inc();
-  }
-
-  long get(String name) {
-    return counters.get(name).getCount();
   }
 }

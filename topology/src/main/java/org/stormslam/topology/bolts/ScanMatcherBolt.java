@@ -181,7 +181,7 @@ public final class ScanMatcherBolt extends BaseRichBolt {
     for (int k = 0; k < session.particles.length; k++) {
       Particle p = session.particles[k];
       values.add(p.value(session.indices[k]));
-      patchIds.add(patchIds(p.grid()));
+      patchIds.add(p.grid().patchIds());
     }
     collector.emit(Streams.REPORTS, new Values(new TaskStepReport(session.id, m.step(), taskId,
         values, patchIds, work.scoreEvaluations(), work.scanMatchNanos() / 1e6,
@@ -199,15 +199,6 @@ public final class ScanMatcherBolt extends BaseRichBolt {
     int[] out = new int[to - from];
     for (int k = 0; k < out.length; k++) {
       out[k] = from + k;
-    }
-    return out;
-  }
-
-  private static long[] patchIds(PatchedGrid grid) {
-    List<PlacedPatch> patches = grid.placedPatches();
-    long[] out = new long[patches.size()];
-    for (int k = 0; k < out.length; k++) {
-      out[k] = patches.get(k).patch().id();
     }
     return out;
   }
@@ -352,7 +343,8 @@ public final class ScanMatcherBolt extends BaseRichBolt {
       }
       Object o;
       try {
-        o = kryo.readClassAndObject(new com.esotericsoftware.kryo.io.Input(bytes));
+        // the inbox carries two types: decode with the same checks, then tell them apart
+        o = SlamKryo.decode(kryo, bytes, Object.class);
       } catch (KryoException e) {
         counters.inc("undecodable");
         LOG.warn("task {}: undecodable message: {}", taskId, e.getMessage());
