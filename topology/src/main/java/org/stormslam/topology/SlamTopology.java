@@ -77,6 +77,11 @@ public final class SlamTopology {
     // bounds what is in flight, and the step protocol replaces Storm's replay
     conf.setNumAckers(0);
     conf.setNumWorkers(1);
+    // An idle bolt parks for ~5 ms (100 × parkNanos) before Storm's 1 ms sleeps, not for
+    // Storm's default ~50 ms (1000 ×): each step leaves most bolts idle for a whole scan
+    // match, and on a small machine those wake-ups take CPU from the ScanMatchers. 5 ms still
+    // covers the one short idle gap on the step's path (a task's ready → its next reading).
+    conf.put(Config.TOPOLOGY_BOLT_WAIT_PROGRESSIVE_LEVEL2_COUNT, 100);
     return conf;
   }
 }

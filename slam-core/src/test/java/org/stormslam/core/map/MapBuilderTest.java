@@ -4,14 +4,18 @@ import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertThrows;
 import static org.junit.jupiter.api.Assertions.assertTrue;
 
+import java.util.ArrayList;
+import java.util.Arrays;
 import java.util.List;
 import org.junit.jupiter.api.Test;
 import org.stormslam.core.config.Parameter;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.geometry.Pose2D;
+import org.stormslam.core.io.CarmenLogReader;
 import org.stormslam.core.sensor.LaserParams;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.Scans;
+import org.stormslam.core.testing.TestData;
 
 class MapBuilderTest {
 
@@ -79,5 +83,60 @@ class MapBuilderTest {
     LaserReading r = Scans.reading(0, p, LASER, Scans.boxRoom(LASER, p, -1, -1, 1, 1));
     assertThrows(IllegalArgumentException.class,
         () -> MapBuilder.build(List.of(p, p), List.of(r), SlamConfig.defaults()));
+  }
+
+  /**
+   * One builder fed a trajectory that grows, changes late, changes early and changes before
+   * every snapshot it keeps: each map equals a fresh build of the same trajectory, and growing
+   * costs only the new readings.
+   */
+  @Test
+  void rebuildingAsTheTrajectoryChangesEqualsBuildingAfresh() throws Exception {
+    SlamConfig config = SlamConfig.defaults();
+    List<LaserReading> log = CarmenLogReader.read(TestData.shipped("aces_300.clf"));
+    MapBuilder builder = new MapBuilder(config);
+
+    assertBuildsAfresh(builder, path(log, 40, 40, 0), log, config);
+    assertBuildsAfresh(builder, path(log, 70, 70, 0), log, config);
+    assertEquals(70, builder.readingsRegistered(), "growing registers only the new readings");
+
+    assertBuildsAfresh(builder, path(log, 80, 50, 0.1), log, config); // back to snapshot 48
+    assertEquals(70 + 80 - 48, builder.readingsRegistered());
+    assertBuildsAfresh(builder, path(log, 90, 20, -0.2), log, config); // back to snapshot 16
+    assertBuildsAfresh(builder, path(log, 60, 3, 0.3), log, config); // before any snapshot
+    assertBuildsAfresh(builder, path(log, 60, 3, 0.3), log, config); // unchanged
+
+    int n = log.size();
+    assertBuildsAfresh(builder, path(log, n, n, 0), log, config);
+    int kept = MapBuilder.SNAPSHOT_EVERY * MapBuilder.SNAPSHOTS_KEPT;
+    // a change older than every snapshot kept starts from an empty grid
+    long before = builder.readingsRegistered();
+    assertBuildsAfresh(builder, path(log, n, n - kept - 20, 0.05), log, config);
+    assertEquals(before + n, builder.readingsRegistered());
+  }
+
+  /**
+   * The first {@code length} readings at their odometry poses, shifted in x by {@code shift}
+   * from reading {@code from} on.
+   */
+  private static List<Pose2D> path(List<LaserReading> log, int length, int from, double shift) {
+    List<Pose2D> poses = new ArrayList<>();
+    for (int k = 0; k < length; k++) {
+      Pose2D o = log.get(k).odometry();
+      poses.add(k < from ? o : new Pose2D(o.x() + shift, o.y(), o.theta()));
+    }
+    return poses;
+  }
+
+  private static void assertBuildsAfresh(
+      MapBuilder builder, List<Pose2D> poses, List<LaserReading> log, SlamConfig config) {
+    List<LaserReading> readings = log.subList(0, poses.size());
+    OccupancyMap incremental = builder.update(poses, readings);
+    OccupancyMap fresh = MapBuilder.build(poses, readings, config);
+    assertEquals(fresh.width(), incremental.width());
+    assertEquals(fresh.height(), incremental.height());
+    assertEquals(fresh.originX(), incremental.originX());
+    assertEquals(fresh.originY(), incremental.originY());
+    assertTrue(Arrays.equals(fresh.cells(), incremental.cells()), "cells differ");
   }
 }

@@ -32,11 +32,12 @@ import org.stormslam.topology.testing.WireGateway;
 import org.stormslam.topology.testing.WireGateway.Replies;
 
 /**
- * The paper's speed-up experiment in local mode: the serial core (after a warm-up pass) and then
- * the topology at p = 1 … 4 ScanMatcher tasks on the same readings, in one JVM, every reading processed (the
- * paper's Simbad setting by default). Prints, per run, the median and mean time per processed
- * reading, the speed-up over the serial core, the median I/O overhead (total − max task
- * compute − resampling compute), the median imbalance and the map bytes moved per resampling.
+ * The paper's speed-up experiment in local mode: the serial core and then the topology at
+ * p = 1 … 4 ScanMatcher tasks on the same readings, in one JVM, every reading processed (the
+ * paper's Simbad setting by default), both after an unmeasured warm-up run. Prints, per run,
+ * the median and mean time per processed reading, the speed-up over the serial core, the
+ * median I/O overhead (total − max task compute − resampling compute), the median imbalance
+ * and the map bytes moved per resampling.
  *
  * <p>Arguments: {@code DATA_FILE CONFIG_YAML PARTICLES READINGS P...}; see tools/bench-topology.sh.
  */
@@ -79,13 +80,10 @@ public final class TopologyBenchmark {
         CuratorFramework zk = CuratorFrameworkFactory.newClient(stack.zkConnect(),
             new RetryNTimes(3, 200))) {
       zk.start();
+      // like the serial core's, the topology's code is warmed up by one unmeasured run first
+      run(stack, zk, config, readings, ps[0], "bench-warmup");
       for (int p : ps) {
-        String name = "bench-p" + p;
-        stack.submit(name, new TopologySettings(stack.amqpUrl(), stack.zkConnect(), null, p,
-            config, Duration.ofSeconds(120)), Map.of());
-        Replies replies = WireGateway.replay(stack.amqpUrl(), zk, name + "-" + System.nanoTime(),
-            readings, 2, Duration.ofSeconds(600));
-        stack.kill(name);
+        Replies replies = run(stack, zk, config, readings, p, "bench-p" + p);
         List<Double> total = new ArrayList<>();
         List<Double> io = new ArrayList<>();
         List<Double> imbalance = new ArrayList<>();
@@ -117,6 +115,17 @@ public final class TopologyBenchmark {
       }
     }
     System.exit(0);
+  }
+
+  /** One lossless replay of the readings through a fresh topology with p ScanMatcher tasks. */
+  private static Replies run(LocalStack stack, CuratorFramework zk, SlamConfig config,
+      List<LaserReading> readings, int p, String name) throws Exception {
+    stack.submit(name, new TopologySettings(stack.amqpUrl(), stack.zkConnect(), null, p,
+        config, Duration.ofSeconds(120)), Map.of());
+    Replies replies = WireGateway.replay(stack.amqpUrl(), zk, name + "-" + System.nanoTime(),
+        readings, 2, Duration.ofSeconds(600));
+    stack.kill(name);
+    return replies;
   }
 
   /**

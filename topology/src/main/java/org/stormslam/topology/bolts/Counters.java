@@ -22,4 +22,8 @@ final class Counters {
   void inc(String name) {
     counters.get(name).inc();
   }
+
+  void add(String name, long n) {
+    counters.get(name).inc(n);
+  }
 }

@@ -38,7 +38,9 @@ import org.stormslam.topology.messages.ReadingMessage;
  *
  * <p>Built every {@code map_update_interval} seconds of log time, as GMapping publishes maps,
  * and once more when the session goes quiet (no new step for a tick, 1 s): so the last map
- * and trajectory of a replay are those of its last step, equal to the serial core's.
+ * and trajectory of a replay are those of its last step, equal to the serial core's. Each build
+ * ray-traces only the readings since the last snapshot the best path still shares (counter
+ * {@code mapbuilder.registered}).
  */
 public final class MapBuildingBolt extends BaseRichBolt {
 
@@ -53,11 +55,14 @@ public final class MapBuildingBolt extends BaseRichBolt {
   public void prepare(Map<String, Object> conf, TopologyContext context, OutputCollector out) {
     this.collector = out;
     this.config = TopologySettings.fromStormConf(conf).slam();
-    this.counters = new Counters(context, "mapbuilder", "stale", "maps", "incomplete");
+    this.counters = new Counters(context, "mapbuilder", "stale", "maps", "incomplete",
+        "registered");
   }
 
   private static final class Session {
     final String id;
+    /** Keeps the map of the last build; the next one registers only what changed. */
+    final MapBuilder builder;
     final List<StampedPose> odometry = new ArrayList<>();
     final List<Long> sequences = new ArrayList<>();
     final Map<Integer, LaserReading> processed = new HashMap<>();
@@ -67,8 +72,9 @@ public final class MapBuildingBolt extends BaseRichBolt {
     double lastMapStamp = Double.NEGATIVE_INFINITY;
     boolean changedSinceTick;
 
-    Session(String id) {
+    Session(String id, SlamConfig config) {
       this.id = id;
+      this.builder = new MapBuilder(config);
     }
   }
 
@@ -104,7 +110,7 @@ public final class MapBuildingBolt extends BaseRichBolt {
       return true;
     }
     if (first) {
-      session = new Session(id);
+      session = new Session(id, config);
       return true;
     }
     counters.inc("stale");
@@ -159,7 +165,9 @@ public final class MapBuildingBolt extends BaseRichBolt {
       poses.add(node.pose());
       readings.add(r);
     }
-    OccupancyMap map = MapBuilder.build(poses, readings, config);
+    long registeredBefore = session.builder.readingsRegistered();
+    OccupancyMap map = session.builder.update(poses, readings);
+    counters.add("registered", session.builder.readingsRegistered() - registeredBefore);
     List<StampedPose> trajectory =
         Trajectories.assemble(session.odometry, session.path.get(session.path.size() - 1));
     long[] sequences = new long[trajectory.size()];
