@@ -26,8 +26,8 @@ public final class MapBuilder {
   /** Readings between snapshots. */
   static final int SNAPSHOT_EVERY = 16;
   /**
-   * Snapshots kept: the best trajectory usually changes only in its last few hundred readings
-   * (where the particles' histories still differ), and each snapshot holds a copy of every
+   * Snapshots kept (covering the last 256 readings): the best trajectory changes only where the
+   * particles' histories still differ, mostly recent ones; each snapshot holds a copy of every
    * patch written after it, up to the next one.
    */
   static final int SNAPSHOTS_KEPT = 16;
@@ -87,7 +87,10 @@ public final class MapBuilder {
     return grid.render(config.occThresh());
   }
 
-  /** Readings ray-traced so far, over all updates: what the snapshots save shows here. */
+  /**
+   * Readings ray-traced so far over all updates; fresh builds would have traced the sum of the
+   * trajectories' lengths.
+   */
   public long readingsRegistered() {
     return readingsRegistered;
   }
