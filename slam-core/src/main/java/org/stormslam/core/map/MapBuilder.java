@@ -38,6 +38,7 @@ public final class MapBuilder {
   private record Snapshot(int count, PatchedGrid grid) {}
 
   private final SlamConfig config;
+  private final int snapshotEvery;
   private final PatchIds ids = new PatchIds(0);
   private final List<Registered> registered = new ArrayList<>();
   private final List<Snapshot> snapshots = new ArrayList<>();
@@ -45,14 +46,19 @@ public final class MapBuilder {
   private long readingsRegistered;
 
   public MapBuilder(SlamConfig config) {
+    this(config, SNAPSHOT_EVERY);
+  }
+
+  private MapBuilder(SlamConfig config, int snapshotEvery) {
     this.config = config;
+    this.snapshotEvery = snapshotEvery;
     this.grid = emptyGrid();
   }
 
-  /** The map of one trajectory, built from nothing. */
+  /** The map of one trajectory, built from nothing (and without snapshots: nothing follows). */
   public static OccupancyMap build(
       List<Pose2D> poses, List<LaserReading> readings, SlamConfig config) {
-    return new MapBuilder(config).update(poses, readings);
+    return new MapBuilder(config, Integer.MAX_VALUE).update(poses, readings);
   }
 
   /**
@@ -74,7 +80,7 @@ public final class MapBuilder {
       rollBack(shared);
     }
     for (int k = registered.size(); k < poses.size(); k++) {
-      if (k % SNAPSHOT_EVERY == 0 && k > lastSnapshotCount()) {
+      if (k % snapshotEvery == 0 && k > lastSnapshotCount()) {
         snapshots.add(new Snapshot(k, grid.share()));
         if (snapshots.size() > SNAPSHOTS_KEPT) {
           snapshots.remove(0);
