@@ -109,14 +109,8 @@ public final class ClusterControl {
           System.out.println("no topology named " + name);
           return 0;
         }
-        long start = System.currentTimeMillis();
-        Look gone = poll(waitSecs + timeoutSecs,
-            () -> new Look(find(nimbus, name) == null, name + " still listed"));
-        if (gone.done()) {
-          System.out.println("killed " + name);
-          return 0;
-        }
-        return timedOut(start, gone);
+        return await(waitSecs + timeoutSecs, () -> find(nimbus, name) == null
+            ? new Look(true, "killed " + name) : new Look(false, name + " still listed"));
       });
     }
   }
@@ -132,9 +126,7 @@ public final class ClusterControl {
 
     @Override
     public Integer call() throws Exception {
-      return withNimbus(nimbus -> {
-        long start = System.currentTimeMillis();
-        Look running = poll(timeoutSecs, () -> {
+      return withNimbus(nimbus -> await(timeoutSecs, () -> {
           TopologySummary t = find(nimbus, name);
           if (t == null) {
             return new Look(false, name + " is not submitted");
@@ -144,9 +136,7 @@ public final class ClusterControl {
               && up == t.get_num_executors(), name + " " + t.get_status() + ", " + up + "/"
               + t.get_num_executors() + " executors running on " + t.get_num_workers()
               + " worker(s)");
-        });
-        return running.done() ? done(start, running) : timedOut(start, running);
-      });
+        }));
     }
   }
 
@@ -163,9 +153,7 @@ public final class ClusterControl {
 
     @Override
     public Integer call() throws Exception {
-      return withNimbus(nimbus -> {
-        long start = System.currentTimeMillis();
-        Look slots = poll(timeoutSecs, () -> {
+      return withNimbus(nimbus -> await(timeoutSecs, () -> {
           ClusterSummary c = nimbus.getClusterInfo();
           String leader = null;
           for (NimbusSummary n : c.get_nimbuses()) {
@@ -182,9 +170,7 @@ public final class ClusterControl {
           return new Look(leader != null && total >= atLeast,
               String.format("Nimbus leader %s; %d supervisor(s), %d/%d slots used",
                   leader == null ? "none" : leader, c.get_supervisors_size(), used, total));
-        });
-        return slots.done() ? done(start, slots) : timedOut(start, slots);
-      });
+        }));
     }
   }
 
@@ -195,25 +181,24 @@ public final class ClusterControl {
     Look look() throws Exception;
   }
 
-  /** Looks every {@link #POLL_MS} until done or {@code timeoutSecs} have passed; the last look. */
-  private static Look poll(int timeoutSecs, Probe probe) throws Exception {
-    long deadline = System.currentTimeMillis() + timeoutSecs * 1000L;
+  /**
+   * Looks every {@link #POLL_MS} until done or {@code timeoutSecs} have passed, then prints the
+   * last look: exit code 0 when done, 1 (on stderr) when it gave up.
+   */
+  private static int await(int timeoutSecs, Probe probe) throws Exception {
+    long start = System.currentTimeMillis();
+    long deadline = start + timeoutSecs * 1000L;
     Look last = probe.look();
     while (!last.done() && System.currentTimeMillis() < deadline) {
       Thread.sleep(POLL_MS);
       last = probe.look();
     }
-    return last;
-  }
-
-  private static int done(long start, Look look) {
-    System.out.printf("%s (%.1f s)%n", look.seen(), (System.currentTimeMillis() - start) / 1e3);
-    return 0;
-  }
-
-  private static int timedOut(long start, Look look) {
-    System.err.printf("ClusterControl: gave up after %.0f s: %s%n",
-        (System.currentTimeMillis() - start) / 1e3, look.seen());
+    double seconds = (System.currentTimeMillis() - start) / 1e3;
+    if (last.done()) {
+      System.out.printf("%s (%.1f s)%n", last.seen(), seconds);
+      return 0;
+    }
+    System.err.printf("ClusterControl: gave up after %.0f s: %s%n", seconds, last.seen());
     return 1;
   }
 
