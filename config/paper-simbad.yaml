@@ -8,3 +8,4 @@ xmin: -15                    # 30 x 30 m map centred on the start
 ymin: -15
 xmax: 15
 ymax: 15
+improvedProposal: 0          # the paper ran the reference's proposal (its timings compare with that)

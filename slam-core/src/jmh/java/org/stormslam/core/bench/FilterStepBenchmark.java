@@ -48,6 +48,10 @@ public class FilterStepBenchmark {
   @Param({"paper"})
   String config;
 
+  /** 0 or 1 overrides the config's improvedProposal (on in "ros", off in "paper"); −1 keeps it. */
+  @Param({"-1"})
+  int improvedProposal;
+
   private List<LaserReading> readings;
   private SlamConfig slamConfig;
   private SlamProcessor processor;
@@ -62,6 +66,9 @@ public class FilterStepBenchmark {
             : BenchData.everyReading(BenchData.config(dataset));
     slamConfig =
         base.with(Parameter.particles, particles).with(Parameter.maxScoreEvaluations, cutoff);
+    if (improvedProposal >= 0) {
+      slamConfig = slamConfig.with(Parameter.improvedProposal, improvedProposal);
+    }
     processor = new SlamProcessor(slamConfig);
   }
 

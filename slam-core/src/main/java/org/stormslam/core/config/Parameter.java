@@ -31,6 +31,12 @@ public enum Parameter {
   ogain("gain to smooth the likelihood when normalising weights", 3.0, 1e-9, 1e6, false),
   lskip("use every (lskip+1)-th beam for matching and weighting", 0, 0, 1000, true),
   minimumScore("below this score the particle keeps its odometry guess", 0, 0, 1e9, false),
+  improvedProposal("1: sample around the scan-matched pose (Grisetti et al. 2007); 0: the"
+      + " reference's proposal (the match of a motion-model sample)", 1, 0, 1, true),
+  llsamplerange("improved proposal: offset in x and y of the points sampled around the match (m)",
+      0.01, 0, 1, false),
+  lasamplerange("improved proposal: angular offset of the points sampled around the match (rad)",
+      0.005, 0, 1, false),
   srr("odometry error in translation as a function of translation", 0.1, 0, 100, false),
   srt("odometry error in rotation as a function of translation", 0.2, 0, 100, false),
   str("odometry error in translation as a function of rotation", 0.1, 0, 100, false),

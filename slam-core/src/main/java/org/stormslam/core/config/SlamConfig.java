@@ -146,6 +146,18 @@ public final class SlamConfig {
     return get(Parameter.minimumScore);
   }
 
+  public boolean improvedProposal() {
+    return get(Parameter.improvedProposal) != 0;
+  }
+
+  public double llsamplerange() {
+    return get(Parameter.llsamplerange);
+  }
+
+  public double lasamplerange() {
+    return get(Parameter.lasamplerange);
+  }
+
   public double srr() {
     return get(Parameter.srr);
   }

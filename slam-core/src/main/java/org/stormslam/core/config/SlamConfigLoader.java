@@ -27,8 +27,8 @@ import org.yaml.snakeyaml.error.YAMLException;
 public final class SlamConfigLoader {
 
   /** ROS slam_gmapping parameters that have no effect here; keeping them would mislead. */
-  private static final Set<String> NO_EFFECT = Set.of("llsamplerange", "llsamplestep",
-      "lasamplerange", "lasamplestep", "transform_publish_period", "throttle_scans",
+  private static final Set<String> NO_EFFECT = Set.of("llsamplestep", "lasamplestep",
+      "transform_publish_period", "throttle_scans",
       "base_frame", "odom_frame", "map_frame");
 
   private SlamConfigLoader() {}

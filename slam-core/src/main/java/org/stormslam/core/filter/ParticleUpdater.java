@@ -27,12 +27,18 @@ public final class ParticleUpdater {
   private final ScanMatcher matcher;
   private final SlamConfig config;
   private final PatchIds ids;
+  private final ImprovedProposal proposal;
+  private final double minimumScore;
 
   public ParticleUpdater(SlamConfig config, PatchIds ids) {
     this.config = config;
     this.seed = config.seed();
     this.matcher = new ScanMatcher(config);
     this.ids = ids;
+    this.minimumScore = config.minimumScore();
+    this.proposal = config.improvedProposal()
+        ? new ImprovedProposal(matcher, config.llsamplerange(), config.lasamplerange())
+        : null;
   }
 
   /** What one call cost. */
@@ -60,11 +66,8 @@ public final class ParticleUpdater {
       Particle p = particles[k];
       long t0 = System.nanoTime();
       if (step > 0) {
-        CounterRng rng = new CounterRng(seed, step, indices[k]);
-        Pose2D guess =
-            MotionModel.sample(p.pose, previousOdometry, reading.odometry(), motionNoise, rng);
-        p.pose = matcher.match(p.grid, beams, guess).pose();
-        double l = matcher.likelihood(p.grid, beams, p.pose);
+        double l = move(p, beams, previousOdometry, reading.odometry(), motionNoise,
+            new CounterRng(seed, step, indices[k]));
         p.logWeight += l;
         p.weightSum += l;
       }
@@ -75,6 +78,27 @@ public final class ParticleUpdater {
       matchNanos += t1 - t0;
     }
     return new Work(matcher.evaluations() - evaluationsBefore, matchNanos, mapNanos);
+  }
+
+  /**
+   * Moves {@code p} through the reading; returns its log-weight increment. Both proposals climb
+   * from a motion-model sample, as the reference does: the random start lets the particles
+   * explore the optima within the motion noise (climbing from the noiseless odometry prediction
+   * instead, as Grisetti et al. do, lost Intel on two of four seeds: 1.3 and 1.5 m).
+   */
+  private double move(Particle p, BeamSet beams, Pose2D previousOdometry, Pose2D odometry,
+      Pose2D motionNoise, CounterRng rng) {
+    Pose2D guess = MotionModel.sample(p.pose, previousOdometry, odometry, motionNoise, rng);
+    ScanMatcher.Match match = matcher.match(p.grid, beams, guess);
+    if (proposal != null && match.score() > minimumScore) {
+      ImprovedProposal.Draw d = proposal.draw(p.grid, beams, match.pose(), p.pose,
+          odometry.ominus(previousOdometry), motionNoise, rng);
+      p.pose = d.pose();
+      return d.logWeight();
+    }
+    // the reference's proposal, and the improved one's fallback when there is nothing to match
+    p.pose = match.pose();
+    return matcher.likelihood(p.grid, beams, p.pose);
   }
 
   /** A fresh particle at {@code pose} with an empty map covering the configured extent. */

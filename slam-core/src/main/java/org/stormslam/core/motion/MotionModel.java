@@ -60,4 +60,21 @@ public final class MotionModel {
             d.theta() + rng.gaussian(sigma.theta()));
     return pose.oplus(noisy);
   }
+
+  /**
+   * Log of the density, up to a constant, of {@link #sample} taking a particle from {@code from}
+   * to {@code to} when the odometry moved by {@code motion} (in the previous odometry frame) with
+   * noise of standard deviations {@code sigma}: the noise it would have drawn is
+   * (to ⊖ from) − motion; components with a zero sigma are left out.
+   */
+  public static double logDensity(Pose2D from, Pose2D motion, Pose2D sigma, Pose2D to) {
+    Pose2D moved = to.ominus(from);
+    return logGaussian(moved.x() - motion.x(), sigma.x())
+        + logGaussian(moved.y() - motion.y(), sigma.y())
+        + logGaussian(Pose2D.normalizeAngle(moved.theta() - motion.theta()), sigma.theta());
+  }
+
+  private static double logGaussian(double e, double sigma) {
+    return sigma == 0 ? 0 : -0.5 * (e / sigma) * (e / sigma);
+  }
 }

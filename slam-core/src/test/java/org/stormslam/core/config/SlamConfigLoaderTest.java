@@ -103,8 +103,7 @@ class SlamConfigLoaderTest {
 
   @Test
   void gmappingKeysWithoutEffectMustBeRemoved() {
-    for (String key : List.of("llsamplerange", "llsamplestep", "lasamplerange", "lasamplestep",
-        "transform_publish_period", "throttle_scans", "base_frame", "odom_frame", "map_frame")) {
+    for (String key : List.of("llsamplestep", "lasamplestep", "transform_publish_period", "throttle_scans", "base_frame", "odom_frame", "map_frame")) {
       String msg = errorOf(key + ": 1\n");
       assertTrue(msg.startsWith(dir.resolve("my.yaml") + ": " + key + ": "), msg);
       assertTrue(msg.contains("has no effect") && msg.endsWith("remove it"), msg);

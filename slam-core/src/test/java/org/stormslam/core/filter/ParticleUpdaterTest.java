@@ -21,7 +21,10 @@ import org.stormslam.core.map.Patch;
 import org.stormslam.core.map.PatchIds;
 import org.stormslam.core.map.PatchedGrid;
 import org.stormslam.core.map.PatchedGrid.PlacedPatch;
+import org.stormslam.core.matching.ScanMatcher;
+import org.stormslam.core.motion.MotionModel;
 import org.stormslam.core.random.CounterRng;
+import org.stormslam.core.sensor.BeamSet;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.Scans;
 import org.stormslam.core.testing.TestData;
@@ -226,6 +229,41 @@ class ParticleUpdaterTest {
       }
     }
     return ps[0].pose();
+  }
+
+  @Test
+  void bothProposalsClimbFromAMotionSampleAndOnlyTheImprovedOneDrawsAroundTheMatch() {
+    LaserReading first = readings.get(12);
+    LaserReading second = readings.get(16); // the robot is driving
+    Pose2D noise = new Pose2D(0.02, 0.01, 0.01);
+    for (int improved : new int[] {0, 1}) {
+      SlamConfig c = CONFIG.with(Parameter.improvedProposal, improved);
+      ParticleUpdater u = new ParticleUpdater(c, new PatchIds(0));
+      Particle p = ParticleUpdater.initialParticle(c, first.odometry());
+      u.update(0, 0, first, null, Pose2D.ZERO, new int[] {3}, new Particle[] {p});
+      Particle before = p.descendant(false); // the map as it was, copy-on-write
+      u.update(1, 1, second, first.odometry(), noise, new int[] {3}, new Particle[] {p});
+
+      CounterRng rng = new CounterRng(c.seed(), 1, 3);
+      ScanMatcher matcher = new ScanMatcher(c);
+      BeamSet beams = new BeamSet(second, c);
+      Pose2D guess =
+          MotionModel.sample(before.pose(), first.odometry(), second.odometry(), noise, rng);
+      ScanMatcher.Match match = matcher.match(before.grid(), beams, guess);
+      Pose2D pose = match.pose();
+      double l = matcher.likelihood(before.grid(), beams, pose);
+      if (improved == 1) {
+        ImprovedProposal.Draw d =
+            new ImprovedProposal(matcher, c.llsamplerange(), c.lasamplerange()).draw(
+                before.grid(), beams, match.pose(), before.pose(),
+                second.odometry().ominus(first.odometry()), noise, rng);
+        assertNotEquals(pose, d.pose());
+        pose = d.pose();
+        l = d.logWeight();
+      }
+      assertEquals(pose, p.pose(), "improvedProposal " + improved);
+      assertEquals(0, Double.compare(l, p.logWeight()), "improvedProposal " + improved);
+    }
   }
 
   @Test

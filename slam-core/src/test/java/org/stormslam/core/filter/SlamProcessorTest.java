@@ -173,8 +173,8 @@ class SlamProcessorTest {
   }
 
   /**
-   * Measured with the current code (ROS defaults, seed 42): translation 0.0428 ± 0.0435 m,
-   * rotation 2.03 ± 2.21°, over the 36 relations of {@code data/aces.relations} that fall in
+   * Measured with the current code (ROS defaults, seed 42): translation 0.0495 ± 0.0465 m,
+   * rotation 2.03 ± 2.15°, over the 36 relations of {@code data/aces.relations} that fall in
    * the 300 s of the log. The bounds leave a margin for deliberate small changes, not for a
    * broken filter (published GMapping on all of ACES: 0.060 m).
    */

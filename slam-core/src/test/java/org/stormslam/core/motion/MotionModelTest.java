@@ -116,4 +116,21 @@ class MotionModelTest {
     // independent components
     assertEquals(0, sumXy / n, 5 * s[0] * s[1] / Math.sqrt(n));
   }
+
+  @Test
+  void theLogDensityIsMinusHalfTheSquaredNoiseInSigmas() {
+    Pose2D from = new Pose2D(1, 2, Math.PI / 2);
+    Pose2D motion = new Pose2D(1, 0, 0);
+    Pose2D sigma = new Pose2D(0.1, 0.2, 0.05);
+    // the noiseless prediction: facing +y, 1 m forward
+    assertEquals(0, MotionModel.logDensity(from, motion, sigma, new Pose2D(1, 3, Math.PI / 2)),
+        1e-12);
+    // 0.1 m further forward (one sigma in the motion's x), 0.4 m to the left (two in y),
+    // 0.05 rad more turn (one in theta): −(1 + 4 + 1)/2
+    assertEquals(-3, MotionModel.logDensity(from, motion, sigma,
+        new Pose2D(0.6, 3.1, Math.PI / 2 + 0.05)), 1e-9);
+    // a component without noise is left out
+    assertEquals(-0.5, MotionModel.logDensity(from, motion, new Pose2D(0.1, 0, 0),
+        new Pose2D(0.6, 3.1, Math.PI / 2 + 0.05)), 1e-9);
+  }
 }
