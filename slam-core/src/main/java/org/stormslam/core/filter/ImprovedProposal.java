@@ -29,13 +29,18 @@ import org.stormslam.core.sensor.BeamSet;
 final class ImprovedProposal {
 
   private final ScanMatcher matcher;
-  private final double llsamplerange;
-  private final double lasamplerange;
+  /** The seven points as offsets (dx, dy, dθ) from the match; the first is the match itself. */
+  private final double[][] offsets;
+  private final CholeskyDecomposition_F64<DMatrixRMaj> chol =
+      DecompositionFactory_DDRM.chol(3, true);
 
+  /** Uses {@code matcher} (and so, like it, one thread). */
   ImprovedProposal(ScanMatcher matcher, double llsamplerange, double lasamplerange) {
     this.matcher = matcher;
-    this.llsamplerange = llsamplerange;
-    this.lasamplerange = lasamplerange;
+    double l = llsamplerange;
+    double a = lasamplerange;
+    this.offsets = new double[][] {
+      {0, 0, 0}, {l, 0, 0}, {-l, 0, 0}, {0, l, 0}, {0, -l, 0}, {0, 0, a}, {0, 0, -a}};
   }
 
   /** The drawn pose and log η, the particle's log-weight increment. */
@@ -48,10 +53,6 @@ final class ImprovedProposal {
    */
   Draw draw(PatchedGrid grid, BeamSet beams, Pose2D mode, Pose2D previous, Pose2D motion,
       Pose2D sigma, CounterRng rng) {
-    double l = llsamplerange;
-    double a = lasamplerange;
-    double[][] offsets = {{0, 0, 0}, {l, 0, 0}, {-l, 0, 0}, {0, l, 0}, {0, -l, 0}, {0, 0, a},
-      {0, 0, -a}};
     double[] logTau = new double[offsets.length];
     double max = Double.NEGATIVE_INFINITY;
     for (int k = 0; k < offsets.length; k++) {
@@ -84,7 +85,6 @@ final class ImprovedProposal {
     for (int c = 0; c < 3; c++) {
       cov.add(c, c, 1e-14);
     }
-    CholeskyDecomposition_F64<DMatrixRMaj> chol = DecompositionFactory_DDRM.chol(3, true);
     DMatrixRMaj offset = mean.copy();
     DMatrixRMaj z = new DMatrixRMaj(3, 1, true,
         rng.nextGaussian(), rng.nextGaussian(), rng.nextGaussian());
