@@ -28,14 +28,12 @@ public final class ParticleUpdater {
   private final SlamConfig config;
   private final PatchIds ids;
   private final ImprovedProposal proposal;
-  private final double minimumScore;
 
   public ParticleUpdater(SlamConfig config, PatchIds ids) {
     this.config = config;
     this.seed = config.seed();
     this.matcher = new ScanMatcher(config);
     this.ids = ids;
-    this.minimumScore = config.minimumScore();
     this.proposal = config.improvedProposal()
         ? new ImprovedProposal(matcher, config.llsamplerange(), config.lasamplerange())
         : null;
@@ -90,7 +88,7 @@ public final class ParticleUpdater {
       Pose2D motionNoise, CounterRng rng) {
     Pose2D guess = MotionModel.sample(p.pose, previousOdometry, odometry, motionNoise, rng);
     ScanMatcher.Match match = matcher.match(p.grid, beams, guess);
-    if (proposal != null && match.score() > minimumScore) {
+    if (proposal != null && match.score() > config.minimumScore()) {
       ImprovedProposal.Draw d = proposal.draw(p.grid, beams, match.pose(), p.pose,
           odometry.ominus(previousOdometry), motionNoise, rng);
       p.pose = d.pose();
