@@ -3,6 +3,9 @@ package org.stormslam.topology;
 import org.apache.storm.Config;
 import org.apache.storm.generated.StormTopology;
 import org.apache.storm.topology.TopologyBuilder;
+import org.stormslam.topology.settings.TopologySettings;
+import org.stormslam.topology.ids.Components;
+import org.stormslam.topology.ids.Streams;
 import org.stormslam.topology.bolts.BestParticleSendBolt;
 import org.stormslam.topology.bolts.DispatcherBolt;
 import org.stormslam.topology.bolts.MapBuildingBolt;
@@ -29,35 +32,27 @@ import org.stormslam.topology.spout.LaserScanSpout;
  */
 public final class SlamTopology {
 
-  public static final String SPOUT = "LaserScanSpout";
-  public static final String DISPATCHER = "DispatcherBolt";
-  public static final String SCAN_MATCHER = "ScanMatcherBolt";
-  public static final String RESAMPLER = "ResamplingBolt";
-  public static final String MAP_BUILDER = "MapBuildingBolt";
-  public static final String BEST_PARTICLE_SEND = "BestParticleSendBolt";
-  public static final String MAP_SEND = "MapSendBolt";
-
   private SlamTopology() {}
 
   public static StormTopology build(TopologySettings settings) {
     TopologyBuilder b = new TopologyBuilder();
-    b.setSpout(SPOUT, new LaserScanSpout(), 1);
-    b.setBolt(DISPATCHER, new DispatcherBolt(), 1)
-        .globalGrouping(SPOUT)
-        .globalGrouping(SCAN_MATCHER, Streams.READY)
-        .globalGrouping(RESAMPLER, Streams.OUTCOMES);
-    b.setBolt(SCAN_MATCHER, new ScanMatcherBolt(), settings.scanMatchers())
-        .allGrouping(DISPATCHER, Streams.READINGS);
-    b.setBolt(RESAMPLER, new ResamplingBolt(), 1)
-        .globalGrouping(SCAN_MATCHER, Streams.REPORTS);
-    b.setBolt(MAP_BUILDER, new MapBuildingBolt(), 1)
-        .globalGrouping(DISPATCHER, Streams.READINGS)
-        .globalGrouping(DISPATCHER, Streams.ODOMETRY)
-        .globalGrouping(RESAMPLER, Streams.PATHS);
-    b.setBolt(BEST_PARTICLE_SEND, new BestParticleSendBolt(), 1)
-        .globalGrouping(DISPATCHER, Streams.POSES);
-    b.setBolt(MAP_SEND, new MapSendBolt(), 1)
-        .globalGrouping(MAP_BUILDER, Streams.MAPS);
+    b.setSpout(Components.SPOUT, new LaserScanSpout(), 1);
+    b.setBolt(Components.DISPATCHER, new DispatcherBolt(), 1)
+        .globalGrouping(Components.SPOUT)
+        .globalGrouping(Components.SCAN_MATCHER, Streams.READY)
+        .globalGrouping(Components.RESAMPLER, Streams.OUTCOMES);
+    b.setBolt(Components.SCAN_MATCHER, new ScanMatcherBolt(), settings.scanMatchers())
+        .allGrouping(Components.DISPATCHER, Streams.READINGS);
+    b.setBolt(Components.RESAMPLER, new ResamplingBolt(), 1)
+        .globalGrouping(Components.SCAN_MATCHER, Streams.REPORTS);
+    b.setBolt(Components.MAP_BUILDER, new MapBuildingBolt(), 1)
+        .globalGrouping(Components.DISPATCHER, Streams.READINGS)
+        .globalGrouping(Components.DISPATCHER, Streams.ODOMETRY)
+        .globalGrouping(Components.RESAMPLER, Streams.PATHS);
+    b.setBolt(Components.BEST_PARTICLE_SEND, new BestParticleSendBolt(), 1)
+        .globalGrouping(Components.DISPATCHER, Streams.POSES);
+    b.setBolt(Components.MAP_SEND, new MapSendBolt(), 1)
+        .globalGrouping(Components.MAP_BUILDER, Streams.MAPS);
     return b.createTopology();
   }
 

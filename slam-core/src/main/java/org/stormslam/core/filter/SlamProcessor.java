@@ -12,19 +12,19 @@ import org.stormslam.core.geometry.StampedPose;
 import org.stormslam.core.map.MapBuilder;
 import org.stormslam.core.map.OccupancyMap;
 import org.stormslam.core.map.PatchIds;
-import org.stormslam.core.random.CounterRng;
 import org.stormslam.core.sensor.LaserReading;
 
 /**
  * The serial filter: every reading in, in order; the gated ones run a full step over all
  * particles — the paper's serial baseline, and the reference the distributed topology must
- * equal bit for bit (it composes the same {@link ParticleUpdater} and {@link Resampling}).
+ * equal bit for bit (it composes the same {@link ParticleUpdater} and {@link FilterStep}).
  */
 public final class SlamProcessor {
 
   private final SlamConfig config;
   private final UpdateGate gate;
   private final ParticleUpdater updater;
+  private final FilterStep filterStep;
   private final int n;
   private final int[] indices;
   private Particle[] particles;
@@ -39,6 +39,7 @@ public final class SlamProcessor {
     this.config = config.validated();
     this.gate = new UpdateGate(config);
     this.updater = new ParticleUpdater(config, new PatchIds(0));
+    this.filterStep = new FilterStep(this.config);
     this.n = config.particles();
     this.indices = new int[n];
     for (int i = 0; i < n; i++) {
@@ -68,27 +69,16 @@ public final class SlamProcessor {
         updater.update(
             step, readingIndex, reading, previousOdometry, gate.motionNoise(), indices, particles);
     long t1 = System.nanoTime();
-    double[] logWeights = new double[n];
-    double[] weightSums = new double[n];
-    List<Pose2D> poses = new ArrayList<>(n);
+    ParticleValue[] values = new ParticleValue[n];
     for (int i = 0; i < n; i++) {
-      logWeights[i] = particles[i].logWeight;
-      weightSums[i] = particles[i].weightSum;
-      poses.add(particles[i].pose);
+      values[i] = particles[i].value(i);
     }
-    double[] weights = Resampling.normalize(logWeights, config.ogain());
-    double neff = Resampling.neff(weights);
-    PoseEstimate estimate = PoseEstimate.of(poses, weights);
-    int best = Resampling.best(weightSums);
-    Pose2D bestPose = particles[best].pose;
-    boolean resample = step > 0 && neff < config.resampleThreshold() * n;
-    if (resample) {
-      int[] parents =
-          Resampling.lowVariance(weights, CounterRng.forStep(config.seed(), step).nextDouble());
-      particles = descendants(particles, parents);
+    FilterStep.Decision decision = filterStep.decide(step, values, false);
+    if (decision.resampled()) {
+      particles = descendants(particles, decision.parents());
     }
     long t2 = System.nanoTime();
-    lastNeff = neff;
+    lastNeff = decision.neff();
     previousOdometry = reading.odometry();
     StepReport report =
         new StepReport(
@@ -99,10 +89,11 @@ public final class SlamProcessor {
             work.scanMatchNanos() / 1e6,
             work.mapUpdateNanos() / 1e6,
             (t2 - t1) / 1e6,
-            resample,
-            neff);
+            decision.resampled(),
+            decision.neff());
     step++;
-    return Optional.of(new StepResult(report, best, bestPose, estimate));
+    return Optional.of(
+        new StepResult(report, decision.best(), decision.bestPose(), decision.estimate()));
   }
 
   /** The resampled particle set: parent {@code parents[j]} gives new particle j. */
@@ -140,7 +131,7 @@ public final class SlamProcessor {
     for (int i = 0; i < n; i++) {
       sums[i] = particles[i].weightSum;
     }
-    return particles[Resampling.best(sums)];
+    return particles[Weights.best(sums)];
   }
 
   /** The current particles, in global index order (read-only use). */

@@ -140,8 +140,8 @@ class ParticleUpdaterTest {
     for (int i = 0; i < N; i++) {
       logWeights[i] = tasks.get(i).logWeight();
     }
-    int[] parents = Resampling.lowVariance(Resampling.normalize(logWeights, CONFIG.ogain()),
-        CounterRng.forStep(CONFIG.seed(), step).nextDouble());
+    int[] parents = new LowVarianceResampler().parents(
+        Weights.normalize(logWeights, CONFIG.ogain()), CONFIG.seed(), step);
     Particle[] next = new Particle[N];
     for (int j = 0; j < N; j++) {
       Particle parent = tasks.get(parents[j]);

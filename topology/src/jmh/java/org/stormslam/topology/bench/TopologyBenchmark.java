@@ -26,7 +26,7 @@ import org.stormslam.core.io.LogReaders;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.PoseReply.Timing;
-import org.stormslam.topology.TopologySettings;
+import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.local.LocalStack;
 import org.stormslam.topology.testing.WireGateway;
 import org.stormslam.topology.testing.WireGateway.Replies;

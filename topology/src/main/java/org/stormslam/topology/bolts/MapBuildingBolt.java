@@ -26,8 +26,8 @@ import org.stormslam.core.map.OccupancyMap;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.wire.MapReply;
 import org.stormslam.core.wire.TrajectoryReply;
-import org.stormslam.topology.Streams;
-import org.stormslam.topology.TopologySettings;
+import org.stormslam.topology.ids.Streams;
+import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.messages.BestPathMessage;
 import org.stormslam.topology.messages.ReadingMessage;
 

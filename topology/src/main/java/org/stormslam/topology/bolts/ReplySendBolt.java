@@ -9,7 +9,7 @@ import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
 import org.stormslam.core.wire.WireCodec;
 import org.stormslam.core.wire.WireMessage;
-import org.stormslam.topology.TopologySettings;
+import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.broker.ReplyPublisher;
 import org.stormslam.topology.broker.TransportException;
 

@@ -9,7 +9,7 @@ import java.util.concurrent.BlockingQueue;
 import java.util.concurrent.TimeUnit;
 
 /** How every stormslam AMQP connection is made: bounded by one timeout, no silent recovery. */
-final class Amqp {
+public final class Amqp {
 
   private Amqp() {}
 
@@ -18,7 +18,7 @@ final class Amqp {
    * are all bounded by {@code timeout}, the heartbeat is the timeout too (a lost broker is an
    * error within it) and automatic recovery is off (it would hide the loss).
    */
-  static ConnectionFactory factory(String amqpUrl, Duration timeout) {
+  public static ConnectionFactory factory(String amqpUrl, Duration timeout) {
     int millis = Math.toIntExact(timeout.toMillis());
     ConnectionFactory factory = new ConnectionFactory();
     try {
@@ -37,7 +37,7 @@ final class Amqp {
     return factory;
   }
 
-  static String describe(Exception e) {
+  public static String describe(Exception e) {
     String m = e.getMessage();
     if (m == null && e.getCause() != null) {
       m = e.getCause().toString();
@@ -50,7 +50,7 @@ final class Amqp {
    * message is acknowledged once the sink took it; a sink still full after the timeout gets it
    * back later (requeued), so nothing is lost and the broker thread is never blocked forever.
    */
-  static Subscription consume(Channel channel, String queue, BlockingQueue<byte[]> sink,
+  public static Subscription consume(Channel channel, String queue, BlockingQueue<byte[]> sink,
       Duration timeout, int prefetch) throws IOException {
     channel.basicQos(prefetch);
     DeliverCallback deliver = (tag, delivery) -> {

@@ -14,7 +14,7 @@ import java.util.concurrent.TimeUnit;
  * mode: a message no queue takes, a nack and a lost broker are all errors, each named. One
  * publishing thread per channel.
  */
-final class ConfirmedPublisher {
+public final class ConfirmedPublisher {
 
   /** How long a nack waits for the return that may explain it. */
   private static final long RETURN_AFTER_NACK_MILLIS = 250;
@@ -23,14 +23,14 @@ final class ConfirmedPublisher {
   private final Duration timeout;
   private final BlockingQueue<Return> returns = new ArrayBlockingQueue<>(16);
 
-  ConfirmedPublisher(Channel channel, Duration timeout) throws IOException {
+  public ConfirmedPublisher(Channel channel, Duration timeout) throws IOException {
     this.channel = channel;
     this.timeout = timeout;
     channel.confirmSelect();
     channel.addReturnListener(returns::offer);
   }
 
-  Channel channel() {
+  public Channel channel() {
     return channel;
   }
 
@@ -39,7 +39,7 @@ final class ConfirmedPublisher {
    * it — and may send the nack before the return, so a nack waits a moment for a return, the
    * clearer report. The channel stays usable after a nack.
    */
-  void publish(String exchange, String key, AMQP.BasicProperties props, byte[] payload,
+  public void publish(String exchange, String key, AMQP.BasicProperties props, byte[] payload,
       String what) throws TransportException {
     returns.clear();
     boolean acked;

@@ -12,7 +12,7 @@ import org.apache.storm.utils.Utils;
 import org.stormslam.core.cli.ConfigOptions;
 import org.stormslam.core.config.ConfigException;
 import org.stormslam.topology.SlamTopology;
-import org.stormslam.topology.TopologySettings;
+import org.stormslam.topology.settings.TopologySettings;
 import picocli.CommandLine;
 import picocli.CommandLine.Command;
 import picocli.CommandLine.Mixin;

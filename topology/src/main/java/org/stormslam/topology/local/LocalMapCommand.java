@@ -20,7 +20,7 @@ import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.io.LogReaders;
 import org.stormslam.core.io.TrajectoryReader;
 import org.stormslam.core.sensor.LaserReading;
-import org.stormslam.topology.TopologySettings;
+import org.stormslam.topology.settings.TopologySettings;
 import picocli.CommandLine;
 import picocli.CommandLine.Command;
 import picocli.CommandLine.Mixin;

@@ -11,7 +11,7 @@ import org.apache.storm.utils.Utils;
 import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
 import org.stormslam.topology.SlamTopology;
-import org.stormslam.topology.TopologySettings;
+import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.broker.EmbeddedBroker;
 
 /**

@@ -14,7 +14,7 @@ import org.apache.storm.tuple.Fields;
 import org.apache.storm.tuple.Values;
 import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
-import org.stormslam.topology.TopologySettings;
+import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.broker.ScanSource;
 import org.stormslam.topology.broker.TransportException;
 import org.stormslam.topology.discovery.GatewayDirectory;

@@ -7,6 +7,7 @@ import static org.junit.jupiter.api.Assertions.assertTrue;
 import java.time.Duration;
 import java.util.concurrent.LinkedBlockingQueue;
 import org.junit.jupiter.api.Test;
+import org.stormslam.topology.transport.AmqpParticleTransport;
 
 /** A broker that goes away gives a clear error within the timeout, never a hang. */
 class BrokerLossTest {
@@ -17,7 +18,7 @@ class BrokerLossTest {
   void aClosedBrokerIsReportedWithinTheTimeout() throws Exception {
     EmbeddedBroker broker = EmbeddedBroker.start();
     String url = broker.amqpUrl();
-    try (ReassignmentTransport t = ReassignmentTransport.open(url, "lost", 2, TIMEOUT)) {
+    try (AmqpParticleTransport t = AmqpParticleTransport.open(url, "lost", 2, TIMEOUT)) {
       t.subscribeTask(0, new LinkedBlockingQueue<>());
       t.sendToTask(0, new byte[] {1});
       broker.close();
@@ -26,7 +27,7 @@ class BrokerLossTest {
             assertThrows(TransportException.class, () -> t.broadcastAssignment(new byte[] {2}));
         assertTrue(e.getMessage().contains("session lost"), e.getMessage());
         TransportException reopen = assertThrows(TransportException.class,
-            () -> ReassignmentTransport.open(url, "lost", 2, TIMEOUT));
+            () -> AmqpParticleTransport.open(url, "lost", 2, TIMEOUT));
         assertTrue(reopen.getMessage().contains("cannot open"), reopen.getMessage());
       });
     }

@@ -21,8 +21,9 @@ import org.stormslam.core.testing.TestData;
 import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.ScanFrame;
 import org.stormslam.core.wire.WireCodec;
-import org.stormslam.topology.TopologySettings;
+import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.testing.SerialReference;
+import org.stormslam.topology.testing.TestConfigs;
 import org.stormslam.topology.testing.WireGateway;
 import org.stormslam.topology.testing.WireGateway.Replies;
 
@@ -45,7 +46,7 @@ class DispatcherInputTest {
     zk = CuratorFrameworkFactory.newClient(stack.zkConnect(), new RetryNTimes(3, 200));
     zk.start();
     stack.submit("input", new TopologySettings(stack.amqpUrl(), stack.zkConnect(), null, 2,
-            DistributedEqualsSerial.acesConfig(), Duration.ofSeconds(60)),
+            TestConfigs.acesExcerpt(), Duration.ofSeconds(60)),
         Map.of(Config.TOPOLOGY_TESTING_ALWAYS_TRY_SERIALIZE, true));
     readings = LogReaders.read(TestData.shipped("aces_300.clf"));
   }
@@ -73,7 +74,7 @@ class DispatcherInputTest {
         40, List.of(wrongBeams, new byte[0]));
     Replies replies = WireGateway.replay(stack.amqpUrl(), zk, session, readings, "lossless", 2,
         junk, Duration.ofSeconds(120));
-    SerialReference.run(DistributedEqualsSerial.acesConfig(), readings).assertSameAs(replies);
+    SerialReference.run(TestConfigs.acesExcerpt(), readings).assertSameAs(replies);
   }
 
   @Test

@@ -19,8 +19,9 @@ import org.stormslam.core.config.SlamConfigLoader;
 import org.stormslam.core.io.LogReaders;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;
-import org.stormslam.topology.TopologySettings;
+import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.testing.SerialReference;
+import org.stormslam.topology.testing.TestConfigs;
 import org.stormslam.topology.testing.WireGateway;
 import org.stormslam.topology.testing.WireGateway.Replies;
 
@@ -70,16 +71,6 @@ abstract class DistributedEqualsSerial {
     }
   }
 
-  /** The ACES excerpt, processed often enough to resample several times. */
-  static SlamConfig acesConfig() {
-    return SlamConfig.defaults()
-        .with(Parameter.particles, 20)
-        .with(Parameter.linearUpdate, 0.2)
-        .with(Parameter.angularUpdate, 0.2)
-        .with(Parameter.resampleThreshold, 0.6)
-        .with(Parameter.seed, 7);
-  }
-
   static SlamConfig simbadConfig() {
     Path yaml = TestData.repoRoot().resolve("config/paper-simbad.yaml");
     return SlamConfigLoader.load(yaml).with(Parameter.particles, 20);
@@ -89,7 +80,7 @@ abstract class DistributedEqualsSerial {
   @ValueSource(ints = {1, 2, 3, 4})
   void acesExcerptEqualsSerial(int p) throws Exception {
     List<LaserReading> readings = LogReaders.read(TestData.shipped("aces_300.clf"));
-    check("aces", p, acesConfig(), readings);
+    check("aces", p, TestConfigs.acesExcerpt(), readings);
   }
 
   @ParameterizedTest(name = "Simbad 640 beams, p = {0}")

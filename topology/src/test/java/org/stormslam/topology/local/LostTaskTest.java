@@ -18,9 +18,10 @@ import org.stormslam.core.map.OccupancyMap;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;
 import org.stormslam.core.wire.PoseReply;
-import org.stormslam.topology.TopologySettings;
+import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.bolts.ScanMatcherBolt;
 import org.stormslam.topology.testing.SerialReference;
+import org.stormslam.topology.testing.TestConfigs;
 import org.stormslam.topology.testing.WireGateway;
 import org.stormslam.topology.testing.WireGateway.Replies;
 
@@ -37,7 +38,7 @@ class LostTaskTest {
   @Test
   void theRunGoesOnWithTheLiveTasksWhenOneStopsAnswering() throws Exception {
     List<LaserReading> readings = LogReaders.read(TestData.shipped("aces_300.clf"));
-    SlamConfig config = DistributedEqualsSerial.acesConfig();
+    SlamConfig config = TestConfigs.acesExcerpt();
     Replies replies;
     try (LocalStack stack = LocalStack.start(null, null);
         CuratorFramework zk = CuratorFrameworkFactory.newClient(stack.zkConnect(),

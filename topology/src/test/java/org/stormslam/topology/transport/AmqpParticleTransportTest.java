@@ -1,4 +1,4 @@
-package org.stormslam.topology.broker;
+package org.stormslam.topology.transport;
 
 import static org.junit.jupiter.api.Assertions.assertArrayEquals;
 import static org.junit.jupiter.api.Assertions.assertEquals;
@@ -19,12 +19,14 @@ import java.util.concurrent.BlockingQueue;
 import java.util.concurrent.LinkedBlockingQueue;
 import java.util.concurrent.TimeUnit;
 import org.junit.jupiter.api.AfterAll;
+import org.stormslam.topology.broker.EmbeddedBroker;
+import org.stormslam.topology.broker.TransportException;
 import org.junit.jupiter.api.AfterEach;
 import org.junit.jupiter.api.BeforeAll;
 import org.junit.jupiter.api.Test;
 import org.junit.jupiter.api.TestInfo;
 
-class ReassignmentTransportTest {
+class AmqpParticleTransportTest {
 
   private static final Duration TIMEOUT = Duration.ofSeconds(5);
 
@@ -49,8 +51,8 @@ class ReassignmentTransportTest {
     }
   }
 
-  private ReassignmentTransport open(String session, int tasks) throws TransportException {
-    ReassignmentTransport t = ReassignmentTransport.open(broker.amqpUrl(), session, tasks, TIMEOUT);
+  private AmqpParticleTransport open(String session, int tasks) throws TransportException {
+    AmqpParticleTransport t = AmqpParticleTransport.open(broker.amqpUrl(), session, tasks, TIMEOUT);
     opened.add(t);
     return t;
   }
@@ -72,7 +74,7 @@ class ReassignmentTransportTest {
   @Test
   void aBroadcastReachesEveryTask(TestInfo info) throws Exception {
     int p = 3;
-    ReassignmentTransport resampler = open(session(info), p);
+    AmqpParticleTransport resampler = open(session(info), p);
     List<BlockingQueue<byte[]>> sinks = new ArrayList<>();
     for (int t = 0; t < p; t++) {
       BlockingQueue<byte[]> sink = new LinkedBlockingQueue<>();
@@ -90,7 +92,7 @@ class ReassignmentTransportTest {
   @Test
   void aDirectMessageReachesOnlyItsTask(TestInfo info) throws Exception {
     int p = 3;
-    ReassignmentTransport sender = open(session(info), p);
+    AmqpParticleTransport sender = open(session(info), p);
     List<BlockingQueue<byte[]>> sinks = new ArrayList<>();
     for (int t = 0; t < p; t++) {
       BlockingQueue<byte[]> sink = new LinkedBlockingQueue<>();
@@ -114,8 +116,8 @@ class ReassignmentTransportTest {
   void twoSessionsDoNotMix(TestInfo info) throws Exception {
     String a = session(info) + "-a";
     String b = session(info) + "-b";
-    ReassignmentTransport ta = open(a, 1);
-    ReassignmentTransport tb = open(b, 1);
+    AmqpParticleTransport ta = open(a, 1);
+    AmqpParticleTransport tb = open(b, 1);
     BlockingQueue<byte[]> assignA = new LinkedBlockingQueue<>();
     BlockingQueue<byte[]> assignB = new LinkedBlockingQueue<>();
     BlockingQueue<byte[]> taskA = new LinkedBlockingQueue<>();
@@ -141,11 +143,11 @@ class ReassignmentTransportTest {
 
   @Test
   void aMessageNoQueueTakesIsAnError(TestInfo info) throws Exception {
-    ReassignmentTransport t = open(session(info), 2);
+    AmqpParticleTransport t = open(session(info), 2);
     ConnectionFactory f = new ConnectionFactory();
     f.setUri(broker.amqpUrl());
     try (Connection c = f.newConnection(); Channel ch = c.createChannel()) {
-      ch.queueDelete(ReassignmentTransport.taskQueue(session(info), 1));
+      ch.queueDelete(AmqpParticleTransport.taskQueue(session(info), 1));
     }
     TransportException e = assertThrows(TransportException.class, () -> t.sendToTask(1, bytes("x")));
     assertTrue(e.getMessage().contains("not routed"), e.getMessage());
@@ -153,12 +155,12 @@ class ReassignmentTransportTest {
 
   @Test
   void badTaskIdsAndSessionsAreRefused(TestInfo info) throws Exception {
-    ReassignmentTransport t = open(session(info), 2);
+    AmqpParticleTransport t = open(session(info), 2);
     assertThrows(IllegalArgumentException.class, () -> t.sendToTask(2, bytes("x")));
     assertThrows(IllegalArgumentException.class,
         () -> t.subscribeTask(-1, new LinkedBlockingQueue<>()));
     assertThrows(IllegalArgumentException.class,
-        () -> ReassignmentTransport.open(broker.amqpUrl(), "a.b#", 1, TIMEOUT));
+        () -> AmqpParticleTransport.open(broker.amqpUrl(), "a.b#", 1, TIMEOUT));
   }
 
   @Test
@@ -169,7 +171,7 @@ class ReassignmentTransportTest {
     String wrong = url.replace(":" + password + "@", ":guest@");
     assertNotEquals(url, wrong);
     TransportException e = assertThrows(TransportException.class,
-        () -> ReassignmentTransport.open(wrong, "s", 1, TIMEOUT));
+        () -> AmqpParticleTransport.open(wrong, "s", 1, TIMEOUT));
     assertTrue(!e.getMessage().contains(password), "the error does not leak the password");
   }
 }

@@ -1,4 +1,4 @@
-package org.stormslam.topology;
+package org.stormslam.topology.settings;
 
 import java.time.Duration;
 import java.util.HashMap;

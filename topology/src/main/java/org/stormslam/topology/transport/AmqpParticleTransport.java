@@ -1,4 +1,4 @@
-package org.stormslam.topology.broker;
+package org.stormslam.topology.transport;
 
 import com.rabbitmq.client.AMQP;
 import com.rabbitmq.client.BuiltinExchangeType;
@@ -8,10 +8,13 @@ import com.rabbitmq.client.ConnectionFactory;
 import java.io.IOException;
 import java.time.Duration;
 import java.util.concurrent.BlockingQueue;
+import org.stormslam.topology.broker.Amqp;
+import org.stormslam.topology.broker.ConfirmedPublisher;
+import org.stormslam.topology.broker.TransportException;
 import org.stormslam.topology.messages.MessageChecks;
 
 /**
- * The broker side of particle reassignment, per session: a topic exchange
+ * The AMQP {@link ParticleTransport} (RabbitMQ, or the embedded Qpid broker), per session: a topic exchange
  * {@code stormslam.<session>.assign} whose messages reach every subscriber (assignment
  * broadcasts), and one queue per task {@code stormslam.<session>.task.<id>}, reached through the
  * default exchange by task id (particle values, map transfers).
@@ -25,7 +28,7 @@ import org.stormslam.topology.messages.MessageChecks;
  *
  * <p>Publishing is not thread-safe: one publishing thread per transport (a bolt's executor).
  */
-public final class ReassignmentTransport implements AutoCloseable {
+public final class AmqpParticleTransport implements ParticleTransport {
 
   private static final String ASSIGNMENT_KEY = "assignment";
   private static final int PREFETCH = 64;
@@ -36,7 +39,7 @@ public final class ReassignmentTransport implements AutoCloseable {
   private final Connection connection;
   private final ConfirmedPublisher publisher;
 
-  private ReassignmentTransport(
+  private AmqpParticleTransport(
       String session, int taskCount, Duration timeout, Connection connection,
       ConfirmedPublisher publisher) {
     this.session = session;
@@ -50,7 +53,7 @@ public final class ReassignmentTransport implements AutoCloseable {
    * Connects and declares the session's exchange and its {@code taskCount} task queues
    * (idempotent: every participant may declare them).
    */
-  public static ReassignmentTransport open(
+  public static AmqpParticleTransport open(
       String amqpUrl, String session, int taskCount, Duration timeout) throws TransportException {
     MessageChecks.session(session);
     if (taskCount < 1) {
@@ -67,7 +70,7 @@ public final class ReassignmentTransport implements AutoCloseable {
         channel.queueDeclare(taskQueue(session, t), false, false, false, null);
       }
       ConfirmedPublisher publisher = new ConfirmedPublisher(channel, timeout);
-      return new ReassignmentTransport(session, taskCount, timeout, connection, publisher);
+      return new AmqpParticleTransport(session, taskCount, timeout, connection, publisher);
     } catch (Exception e) {
       if (connection != null) {
         connection.abort(millis);
@@ -86,12 +89,12 @@ public final class ReassignmentTransport implements AutoCloseable {
     return "stormslam." + session + ".task." + taskId;
   }
 
-  /** Sends to every assignment subscriber of the session. */
+  @Override
   public void broadcastAssignment(byte[] payload) throws TransportException {
     publish(assignExchange(session), ASSIGNMENT_KEY, payload, "assignment broadcast");
   }
 
-  /** Sends to the queue of task {@code taskId} only. */
+  @Override
   public void sendToTask(int taskId, byte[] payload) throws TransportException {
     checkTask(taskId);
     publish("", taskQueue(session, taskId), payload, "message to task " + taskId);
@@ -107,12 +110,13 @@ public final class ReassignmentTransport implements AutoCloseable {
    * Delivers every later assignment broadcast of the session to {@code sink}, through a private
    * queue that disappears with the subscription.
    */
+  @Override
   public Subscription subscribeAssignments(BlockingQueue<byte[]> sink) throws TransportException {
     try {
       Channel channel = connection.createChannel();
       String queue = channel.queueDeclare().getQueue();
       channel.queueBind(queue, assignExchange(session), ASSIGNMENT_KEY);
-      return Amqp.consume(channel, queue, sink, timeout, PREFETCH);
+      return Amqp.consume(channel, queue, sink, timeout, PREFETCH)::close;
     } catch (IOException | RuntimeException e) {
       throw new TransportException(
           "cannot subscribe to the assignments of session " + session + ": " + Amqp.describe(e), e);
@@ -120,12 +124,13 @@ public final class ReassignmentTransport implements AutoCloseable {
   }
 
   /** Delivers the messages sent to task {@code taskId} to {@code sink}. */
+  @Override
   public Subscription subscribeTask(int taskId, BlockingQueue<byte[]> sink)
       throws TransportException {
     checkTask(taskId);
     try {
       return Amqp.consume(connection.createChannel(), taskQueue(session, taskId), sink, timeout,
-          PREFETCH);
+          PREFETCH)::close;
     } catch (IOException | RuntimeException e) {
       throw new TransportException(
           "cannot subscribe to task " + taskId + " of session " + session + ": " + Amqp.describe(e), e);
@@ -137,6 +142,7 @@ public final class ReassignmentTransport implements AutoCloseable {
    * a task may subscribe after messages for it were sent). Best effort: a broker that is gone
    * has deleted them already.
    */
+  @Override
   public void deleteSession() {
     try {
       for (int t = 0; t < taskCount; t++) {

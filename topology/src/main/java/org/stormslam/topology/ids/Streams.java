@@ -1,4 +1,4 @@
-package org.stormslam.topology;
+package org.stormslam.topology.ids;
 
 /** The topology's stream ids; each carries one message record in a field of the same name. */
 public final class Streams {

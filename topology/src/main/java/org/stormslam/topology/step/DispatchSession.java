@@ -1,0 +1,261 @@
+package org.stormslam.topology.step;
+
+import java.time.Duration;
+import java.util.ArrayDeque;
+import java.util.ArrayList;
+import java.util.Deque;
+import java.util.HashMap;
+import java.util.List;
+import java.util.Map;
+import org.slf4j.Logger;
+import org.slf4j.LoggerFactory;
+import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.filter.UpdateGate;
+import org.stormslam.core.geometry.Pose2D;
+import org.stormslam.core.sensor.LaserParams;
+import org.stormslam.core.sensor.LaserReading;
+import org.stormslam.core.wire.PoseReply;
+import org.stormslam.core.wire.PoseReply.Timing;
+import org.stormslam.core.wire.ScanFrame;
+import org.stormslam.topology.messages.ReadingMessage;
+import org.stormslam.topology.messages.ReadyMessage;
+import org.stormslam.topology.messages.StepOutcome;
+
+/**
+ * The dispatcher's side of one session: validates its scans, applies the update gate, starts a
+ * step for each processed reading and finishes it when every live task is ready and the
+ * resampler has reported; only then does it take the next scan. Scans that arrive meanwhile
+ * wait in order (lossless) or, in real-time mode, only the latest waits and the others are
+ * dropped (counted).
+ *
+ * <p>Every scan it takes in lossless mode is answered with a pose reply: processed ones with
+ * the step's best pose and timing trace, gated ones with the last best pose composed with the
+ * odometry since (the gateway's window needs an answer to every scan).
+ */
+public final class DispatchSession {
+
+  private static final Logger LOG = LoggerFactory.getLogger(DispatchSession.class);
+
+  /** Where the session's results go (the bolt's streams). */
+  public interface Out {
+    /** Every reading taken, processed or not (the map builder composes odometry with it). */
+    void odometry(String session, int readingIndex, long sequence, LaserReading reading);
+
+    /** A processed reading for every ScanMatcher task. */
+    void reading(ReadingMessage m);
+
+    /** The answer to one scan. */
+    void answer(PoseReply reply);
+  }
+
+  private final String session;
+  private final boolean realtime;
+  private final Duration stepTimeout;
+  private final StepEvents events;
+  private final UpdateGate gate;
+  private final Deque<ScanFrame> pending = new ArrayDeque<>();
+  private LaserParams laser;
+  private long lastSequence = -1;
+  private int nextReadingIndex;
+  private long step;
+  private Pose2D previousOdometry;
+  // the step in flight
+  private ScanFrame current;
+  private long dispatchedAt;
+  private final Map<Integer, ReadyMessage> ready = new HashMap<>();
+  private StepOutcome outcome;
+  // the last step's answer, for composing gated scans' poses
+  private Pose2D lastBest;
+  private Pose2D lastBestOdometry;
+  private double[] lastCovariance;
+  private long lastStep;
+
+  public DispatchSession(String session, boolean realtime, SlamConfig config,
+      Duration stepTimeout, StepEvents events) {
+    this.session = session;
+    this.realtime = realtime;
+    this.stepTimeout = stepTimeout;
+    this.events = events;
+    this.gate = new UpdateGate(config);
+  }
+
+  public String session() {
+    return session;
+  }
+
+  public long steps() {
+    return step;
+  }
+
+  private boolean busy() {
+    return current != null;
+  }
+
+  /** A decoded scan of this session; an invalid or repeated one is rejected and counted. */
+  public void scan(ScanFrame frame) {
+    LaserParams l = frame.reading().laser();
+    if (laser == null) {
+      laser = l;
+    } else if (laser.beamCount() != l.beamCount()) {
+      reject("scan " + frame.sequence() + " has " + l.beamCount()
+          + " beams, the session's first had " + laser.beamCount());
+      return;
+    }
+    if (frame.sequence() <= lastSequence) {
+      events.count("stale");
+      LOG.warn("session {}: scan {} again (or out of order after {}): discarded", session,
+          frame.sequence(), lastSequence);
+      return;
+    }
+    lastSequence = frame.sequence();
+    if (realtime && busy() && !pending.isEmpty()) {
+      pending.clear();
+      events.count("dropped");
+    }
+    pending.add(frame);
+  }
+
+  /** Counts and logs a scan that cannot be taken. */
+  private void reject(String why) {
+    events.count("rejected");
+    LOG.warn("session {}: rejected: {}", session, why);
+  }
+
+  public void ready(ReadyMessage m) {
+    if (!inFlight(m.session(), m.step())) {
+      events.count("stale");
+      return;
+    }
+    if (ready.putIfAbsent(m.taskId(), m) != null) {
+      events.count("stale");
+    }
+  }
+
+  public void outcome(StepOutcome m) {
+    if (!inFlight(m.session(), m.step()) || outcome != null) {
+      events.count("stale");
+      return;
+    }
+    outcome = m;
+  }
+
+  private boolean inFlight(String s, long st) {
+    return busy() && session.equals(s) && step == st;
+  }
+
+  /** Finishes the step in flight when it is complete, then takes waiting scans. */
+  public void drain(Out out) {
+    if (busy() && outcome != null && allLiveReady()) {
+      finishStep(out);
+    }
+    while (!busy() && !pending.isEmpty()) {
+      take(pending.poll(), out);
+    }
+  }
+
+  /** Whether every task the resampler still counts on has reported ready. */
+  private boolean allLiveReady() {
+    for (int t : outcome.liveTasks()) {
+      if (!ready.containsKey(t)) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  private void take(ScanFrame frame, Out out) {
+    int index = nextReadingIndex++;
+    LaserReading reading = frame.reading();
+    out.odometry(session, index, frame.sequence(), reading);
+    if (!gate.accept(reading)) {
+      events.count("gated");
+      Pose2D since = reading.odometry().ominus(lastBestOdometry);
+      out.answer(new PoseReply(session, lastStep, frame.sequence(), lastBest.oplus(since),
+          lastCovariance, List.of()));
+      return;
+    }
+    events.count("processed");
+    Pose2D previous = previousOdometry == null ? reading.odometry() : previousOdometry;
+    current = frame;
+    dispatchedAt = System.nanoTime();
+    out.reading(new ReadingMessage(session, step, index, reading, previous, gate.motionNoise()));
+  }
+
+  private void finishStep(Out out) {
+    double totalMs = (System.nanoTime() - dispatchedAt) / 1e6;
+    List<Timing> timings = new ArrayList<>();
+    timings.add(new Timing("total_ms", totalMs));
+    timings.addAll(outcome.timings());
+    double exchangeMax = 0;
+    long bytes = 0;
+    for (ReadyMessage r : ready.values()) {
+      exchangeMax = Math.max(exchangeMax, r.exchangeMs());
+      bytes += r.bytesSent();
+    }
+    timings.add(new Timing("transfer_ms", exchangeMax));
+    timings.add(new Timing("bytes_moved", bytes));
+    double computeMax = value(outcome.timings(), "compute_max_ms");
+    double resampleMs = value(outcome.timings(), "resample_ms");
+    timings.add(new Timing("io_ms", Math.max(0, totalMs - computeMax - resampleMs)));
+    completeStep(new PoseReply(session, step, current.sequence(), outcome.bestPose(),
+        outcome.covariance(), timings), out);
+  }
+
+  private static double value(List<Timing> timings, String name) {
+    for (Timing t : timings) {
+      if (t.name().equals(name)) {
+        return t.millis();
+      }
+    }
+    return 0;
+  }
+
+  /** The step in flight is over (finished or abandoned): answer it and move on. */
+  private void completeStep(PoseReply reply, Out out) {
+    out.answer(reply);
+    lastBest = reply.pose();
+    lastBestOdometry = current.reading().odometry();
+    lastCovariance = reply.covariance();
+    lastStep = step;
+    previousOdometry = current.reading().odometry();
+    step++;
+    current = null;
+    outcome = null;
+    ready.clear();
+  }
+
+  /**
+   * A step that is not complete within three step timeouts is abandoned: answered with what is
+   * known (the resampler's outcome, or the last pose composed with the odometry), and the next
+   * scan is taken; late messages of the abandoned step are then stale and discarded. (Three:
+   * the resampler gives up on a silent task after one, the tasks on the assignment after two;
+   * a step that loses a task still completes.)
+   */
+  public void checkTimeout(long nowNanos, int scanMatchers, Out out) {
+    if (!busy()) {
+      return;
+    }
+    double waitedMs = (nowNanos - dispatchedAt) / 1e6;
+    if (waitedMs < 3 * stepTimeout.toMillis()) {
+      return;
+    }
+    events.count("abandoned");
+    LOG.warn("session {}: step {} abandoned after {} ms: {} of {} tasks ready, outcome {}",
+        session, step, (long) waitedMs, ready.size(), scanMatchers,
+        outcome == null ? "missing" : "present");
+    Pose2D pose;
+    double[] covariance;
+    if (outcome != null) {
+      pose = outcome.bestPose();
+      covariance = outcome.covariance();
+    } else if (lastBest != null) {
+      pose = lastBest.oplus(current.reading().odometry().ominus(lastBestOdometry));
+      covariance = lastCovariance;
+    } else {
+      pose = current.reading().odometry();
+      covariance = new double[9];
+    }
+    completeStep(new PoseReply(session, step, current.sequence(), pose, covariance,
+        List.of(new Timing("abandoned", 1))), out);
+  }
+}

@@ -1,0 +1,216 @@
+package org.stormslam.topology.step;
+
+import com.esotericsoftware.kryo.Kryo;
+import java.time.Duration;
+import java.util.ArrayList;
+import java.util.HashMap;
+import java.util.List;
+import java.util.Map;
+import java.util.Optional;
+import java.util.TreeSet;
+import org.slf4j.Logger;
+import org.slf4j.LoggerFactory;
+import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.filter.FilterStep;
+import org.stormslam.core.filter.ParticleValue;
+import org.stormslam.core.wire.PoseReply.Timing;
+import org.stormslam.topology.broker.TransportException;
+import org.stormslam.topology.kryo.SlamKryo;
+import org.stormslam.topology.messages.AssignmentMessage;
+import org.stormslam.topology.messages.BestPathMessage;
+import org.stormslam.topology.messages.ParticleValuesMessage;
+import org.stormslam.topology.messages.StepOutcome;
+import org.stormslam.topology.messages.TaskStepReport;
+import org.stormslam.topology.transport.ParticleTransport;
+
+/**
+ * The resampler's side of one session: gathers every live task's report of a step, decides the
+ * step with the core's {@link FilterStep} (in global index order, exactly as the serial core),
+ * reassigns a resampled generation ({@link Reassignment}) and sends the assignment and the
+ * moving values over the transport. Every step ends with a broadcast (possibly "unchanged") so
+ * that tasks never wait for one that does not come.
+ *
+ * <p>A task whose report does not come within the step timeout is lost for the session: its
+ * particles get weight 0, the step resamples from the survivors (forced), and the N new
+ * particles are assigned to the live tasks only — the map keeps growing with fewer workers.
+ */
+public final class ResamplerSession implements AutoCloseable {
+
+  private static final Logger LOG = LoggerFactory.getLogger(ResamplerSession.class);
+
+  /** A finished step: the answer for the dispatcher and the best path for the map builder. */
+  public record Completed(StepOutcome outcome, BestPathMessage path) {}
+
+  private final String id;
+  private final int taskCount;
+  private final SlamConfig config;
+  private final FilterStep filterStep;
+  private final ParticleTransport transport;
+  private final Duration timeout;
+  private final StepEvents events;
+  private final Kryo kryo = SlamKryo.create();
+  private final TrajectoryTree tree = new TrajectoryTree();
+  private final Map<Integer, TaskStepReport> reports = new HashMap<>();
+  /** The tasks taking part, ascending; a task that stopped answering is removed. */
+  private final TreeSet<Integer> live = new TreeSet<>();
+  private long step;
+  private long firstReportAt;
+
+  private ResamplerSession(String id, int taskCount, SlamConfig config,
+      ParticleTransport transport, Duration timeout, StepEvents events) {
+    this.id = id;
+    this.taskCount = taskCount;
+    this.config = config;
+    this.filterStep = new FilterStep(config);
+    this.transport = transport;
+    this.timeout = timeout;
+    this.events = events;
+    for (int t = 0; t < taskCount; t++) {
+      live.add(t);
+    }
+  }
+
+  public static ResamplerSession open(String id, int taskCount, SlamConfig config,
+      ParticleTransport.Opener opener, Duration timeout, StepEvents events)
+      throws TransportException {
+    return new ResamplerSession(id, taskCount, config, opener.open(id, taskCount, timeout),
+        timeout, events);
+  }
+
+  public String id() {
+    return id;
+  }
+
+  /** Takes a task's report; the step's result once every live task has reported. */
+  public Optional<Completed> offer(TaskStepReport r) {
+    if (r.step() < step || !live.contains(r.taskId())) {
+      events.count("stale");
+      return Optional.empty();
+    }
+    if (r.step() > step) {
+      // the dispatcher abandoned the step we were gathering; this one replaces it
+      reports.clear();
+      step = r.step();
+    }
+    if (reports.isEmpty()) {
+      firstReportAt = System.nanoTime();
+    }
+    if (reports.putIfAbsent(r.taskId(), r) != null) {
+      events.count("stale");
+      return Optional.empty();
+    }
+    return reports.size() == live.size() ? complete(false) : Optional.empty();
+  }
+
+  /**
+   * A step whose reports are not all in within the step timeout goes on without the tasks
+   * that did not report: they are lost for the session.
+   */
+  public Optional<Completed> checkTimeout(long nowNanos) {
+    if (reports.isEmpty() || nowNanos - firstReportAt < timeout.toNanos()) {
+      return Optional.empty();
+    }
+    List<Integer> lost = new ArrayList<>(live);
+    lost.removeAll(reports.keySet());
+    lost.forEach(t -> events.count("tasks_lost"));
+    live.removeAll(lost);
+    LOG.warn("session {}: step {}: ScanMatcher tasks {} did not report within {}: their"
+        + " particles are dropped and the step resamples from the {} live tasks", id, step, lost,
+        timeout, live.size());
+    return complete(true);
+  }
+
+  private Optional<Completed> complete(boolean tasksLost) {
+    try {
+      return Optional.of(decide(tasksLost));
+    } catch (IllegalArgumentException e) {
+      events.count("invalid");
+      LOG.error("session {}: step {} not resampled: {}", id, step, e.getMessage());
+      return Optional.empty();
+    } finally {
+      reports.clear();
+      step++;
+    }
+  }
+
+  /** @param tasksLost whether tasks were lost this step: their particles are missing */
+  private Completed decide(boolean tasksLost) {
+    long t0 = System.nanoTime();
+    int n = config.particles();
+    ParticleValue[] values = new ParticleValue[n];
+    long[][] patchIds = new long[n][];
+    int[] taskOf = new int[n];
+    StepCosts costs = new StepCosts();
+    for (TaskStepReport r : reports.values()) {
+      List<long[]> ids = r.patchIds();
+      for (int k = 0; k < r.values().size(); k++) {
+        ParticleValue v = r.values().get(k);
+        if (v.index() >= n || values[v.index()] != null || v.node() == null) {
+          throw new IllegalArgumentException("task " + r.taskId() + " reports particle "
+              + v.index() + " twice, out of range or without its node");
+        }
+        values[v.index()] = v;
+        patchIds[v.index()] = ids.get(k);
+        taskOf[v.index()] = r.taskId();
+      }
+      costs.add(r);
+    }
+    for (int i = 0; i < n; i++) {
+      if (values[i] == null) {
+        if (!tasksLost) {
+          throw new IllegalArgumentException("no task reported particle " + i);
+        }
+        // a lost task's particle: weight 0, never drawn, never the best
+        patchIds[i] = new long[0];
+        taskOf[i] = live.first();
+      }
+    }
+    tree.extend(values);
+    FilterStep.Decision d = filterStep.decide(step, values, tasksLost);
+    AssignmentMessage broadcast = AssignmentMessage.unchanged(id, step);
+    Reassignment.Plan plan = null;
+    if (d.resampled()) {
+      events.count("resamplings");
+      plan = Reassignment.plan(id, step, taskCount, live, d.parents(), values, patchIds, taskOf);
+      broadcast = plan.broadcast();
+      tree.resampled(d.parents());
+    }
+    send(broadcast, plan);
+    double resampleMs = (System.nanoTime() - t0) / 1e6;
+    List<Timing> timings = costs.timings(taskCount, resampleMs, d,
+        plan == null ? 0 : plan.assignmentMs(), plan == null ? 0 : plan.particlesMoved(),
+        live.size());
+    int[] liveTasks = live.stream().mapToInt(Integer::intValue).toArray();
+    return new Completed(
+        new StepOutcome(id, step, d.bestPose(), d.estimate().covariance(), timings, liveTasks),
+        tree.pathChange(id, step, d.bestDescendant()));
+  }
+
+  private void send(AssignmentMessage broadcast, Reassignment.Plan plan) {
+    try {
+      transport.broadcastAssignment(SlamKryo.encode(kryo, broadcast));
+      if (plan != null) {
+        for (Map.Entry<Integer, List<ParticleValue>> e : plan.movingIn().entrySet()) {
+          transport.sendToTask(e.getKey(), SlamKryo.encode(kryo,
+              new ParticleValuesMessage(id, step, e.getKey(), e.getValue())));
+        }
+      }
+    } catch (TransportException e) {
+      // the tasks time out and keep their particles (ParticleMigration)
+      events.count("broker_errors");
+      LOG.error("session {}: step {}: reassignment not delivered: {}", id, step,
+          e.getMessage());
+    }
+  }
+
+  /** The session is over: its queues go. */
+  public void end() {
+    transport.deleteSession();
+    close();
+  }
+
+  @Override
+  public void close() {
+    transport.close();
+  }
+}

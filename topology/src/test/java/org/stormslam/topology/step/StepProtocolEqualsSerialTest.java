@@ -1,0 +1,228 @@
+package org.stormslam.topology.step;
+
+import static org.junit.jupiter.api.Assertions.assertArrayEquals;
+import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertFalse;
+import static org.junit.jupiter.api.Assertions.assertTrue;
+
+import java.time.Duration;
+import java.util.ArrayList;
+import java.util.List;
+import java.util.Map;
+import java.util.Optional;
+import java.util.concurrent.ConcurrentHashMap;
+import java.util.concurrent.ExecutorService;
+import java.util.concurrent.Executors;
+import java.util.concurrent.Future;
+import java.util.concurrent.atomic.AtomicLong;
+import org.junit.jupiter.api.AfterAll;
+import org.junit.jupiter.api.Test;
+import org.junit.jupiter.params.ParameterizedTest;
+import org.junit.jupiter.params.provider.ValueSource;
+import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.filter.Particle;
+import org.stormslam.core.filter.ParticleUpdater;
+import org.stormslam.core.filter.SlamProcessor;
+import org.stormslam.core.filter.SlamProcessor.StepResult;
+import org.stormslam.core.io.LogReaders;
+import org.stormslam.core.map.PatchIds;
+import org.stormslam.core.sensor.LaserReading;
+import org.stormslam.core.testing.TestData;
+import org.stormslam.core.wire.PoseReply;
+import org.stormslam.core.wire.ScanFrame;
+import org.stormslam.topology.messages.ReadingMessage;
+import org.stormslam.topology.messages.ReadyMessage;
+import org.stormslam.topology.messages.TaskStepReport;
+import org.stormslam.topology.testing.TestConfigs;
+import org.stormslam.topology.transport.FaultInjectingTransport;
+import org.stormslam.topology.transport.FaultPlan;
+import org.stormslam.topology.transport.InMemoryParticleTransport;
+import org.stormslam.topology.transport.ParticleTransport;
+
+/**
+ * The step protocol without Storm or a broker: a dispatcher, a resampler and p ScanMatcher
+ * tasks (each on its own thread, as in the topology) over the in-memory transport give the
+ * serial core's answers bit for bit — and still do when the transport duplicates, delays and
+ * reorders the reassignment messages.
+ */
+class StepProtocolEqualsSerialTest {
+
+  private static final Duration TIMEOUT = Duration.ofSeconds(20);
+  private static final ExecutorService TASK_THREADS = Executors.newFixedThreadPool(4);
+  private static final AtomicLong SESSIONS = new AtomicLong();
+
+  @AfterAll
+  static void stopThreads() {
+    TASK_THREADS.shutdownNow();
+  }
+
+  @ParameterizedTest(name = "ACES excerpt, p = {0}")
+  @ValueSource(ints = {1, 2, 3, 4})
+  void theProtocolOverTheInMemoryTransportEqualsSerial(int p) throws Exception {
+    Run run = run(p, null);
+    run.assertEqualsSerial();
+  }
+
+  @Test
+  void duplicatedDelayedAndReorderedMessagesChangeNothing() throws Exception {
+    FaultPlan plan = FaultPlan.parse("seed=3,duplicate=0.2,delay=0.2,delayMs=15,reorder=0.2");
+    Run run = run(3, plan);
+    run.assertEqualsSerial();
+    long[] faults = run.faults();
+    assertTrue(faults[1] > 0 && faults[2] > 0 && faults[3] > 0,
+        "duplicates, delays and reorders were injected: " + java.util.Arrays.toString(faults));
+    assertTrue(run.counted.getOrDefault("stale", 0L) > 0, "the duplicates were seen as stale");
+    assertFalse(run.counted.containsKey("substituted"), "no particle was lost");
+  }
+
+  /** The outcome of one distributed run. */
+  private static final class Run {
+    final List<LaserReading> readings;
+    final SlamProcessor serial;
+    final List<Optional<StepResult>> serialSteps = new ArrayList<>();
+    final Map<Long, PoseReply> answers = new ConcurrentHashMap<>();
+    final Map<String, Long> counted = new ConcurrentHashMap<>();
+    final List<TaskPartition> tasks = new ArrayList<>();
+    final List<FaultInjectingTransport> faulty = new ArrayList<>();
+
+    Run(List<LaserReading> readings, SlamConfig config) {
+      this.readings = readings;
+      this.serial = new SlamProcessor(config);
+      for (LaserReading r : readings) {
+        serialSteps.add(serial.process(r));
+      }
+    }
+
+    long[] faults() {
+      long[] sum = new long[4];
+      for (FaultInjectingTransport t : faulty) {
+        long[] f = t.faults();
+        for (int k = 0; k < 4; k++) {
+          sum[k] += f[k];
+        }
+      }
+      return sum;
+    }
+
+    void assertEqualsSerial() {
+      assertEquals(readings.size(), answers.size(), "every scan answered");
+      int resampled = 0;
+      for (int i = 0; i < readings.size(); i++) {
+        Optional<StepResult> s = serialSteps.get(i);
+        PoseReply reply = answers.get((long) i);
+        if (s.isPresent()) {
+          assertEquals(s.get().bestPose(), reply.pose(), "best pose of scan " + i);
+          assertArrayEquals(s.get().estimate().covariance(), reply.covariance(), "covariance");
+          boolean r = reply.timings().stream()
+              .anyMatch(t -> t.name().equals("resampled") && t.millis() == 1);
+          assertEquals(s.get().report().resampled(), r, "resampled at scan " + i);
+          resampled += r ? 1 : 0;
+        }
+      }
+      assertTrue(resampled >= 3, "the excerpt must resample several times, did " + resampled);
+      // the particles the tasks hold at the end are the serial core's, index by index
+      List<Particle> expected = serial.particles();
+      int held = 0;
+      for (TaskPartition t : tasks) {
+        for (int k = 0; k < t.indices.length; k++) {
+          Particle e = expected.get(t.indices[k]);
+          Particle got = t.particles[k];
+          assertEquals(e.pose(), got.pose(), "pose of particle " + t.indices[k]);
+          assertEquals(e.weightSum(), got.weightSum(), "weightSum of particle " + t.indices[k]);
+          assertEquals(e.grid().patchIds().length, got.grid().patchIds().length, "map size");
+          held++;
+        }
+      }
+      assertEquals(expected.size(), held, "every particle held by exactly one task");
+    }
+  }
+
+  private static Run run(int p, FaultPlan plan) throws Exception {
+    SlamConfig config = TestConfigs.acesExcerpt();
+    List<LaserReading> readings = LogReaders.read(TestData.shipped("aces_300.clf"));
+    Run run = new Run(readings, config);
+    String session = "protocol-" + p + "-" + SESSIONS.incrementAndGet();
+    StepEvents events = e -> run.counted.merge(e, 1L, Long::sum);
+    ParticleTransport.Opener[] openers = new ParticleTransport.Opener[p + 1];
+    for (int k = 0; k <= p; k++) {
+      long participant = k - 1;
+      openers[k] = (s, n, timeout) -> {
+        ParticleTransport t = InMemoryParticleTransport.open(s, n);
+        if (plan == null) {
+          return t;
+        }
+        FaultInjectingTransport f = new FaultInjectingTransport(t, plan, participant);
+        synchronized (run.faulty) {
+          run.faulty.add(f);
+        }
+        return f;
+      };
+    }
+    ResamplerSession resampler =
+        ResamplerSession.open(session, p, config, openers[0], TIMEOUT, events);
+    for (int t = 0; t < p; t++) {
+      run.tasks.add(TaskPartition.open(session, t, p, config,
+          new ParticleUpdater(config, new PatchIds(t + 1)), openers[t + 1], TIMEOUT, events));
+    }
+    DispatchSession dispatcher = new DispatchSession(session, false, config, TIMEOUT, events);
+    List<ReadingMessage> toTasks = new ArrayList<>();
+    DispatchSession.Out out = new DispatchSession.Out() {
+      @Override
+      public void odometry(String s, int readingIndex, long sequence, LaserReading reading) {}
+
+      @Override
+      public void reading(ReadingMessage m) {
+        toTasks.add(m);
+      }
+
+      @Override
+      public void answer(PoseReply reply) {
+        run.answers.put(reply.sequence(), reply);
+      }
+    };
+    try {
+      for (int i = 0; i < readings.size(); i++) {
+        dispatcher.scan(new ScanFrame(session, i, readings.get(i)));
+        dispatcher.drain(out);
+        while (!toTasks.isEmpty()) {
+          ReadingMessage m = toTasks.remove(0);
+          step(m, run.tasks, resampler, dispatcher);
+          dispatcher.drain(out);
+        }
+      }
+    } finally {
+      resampler.end();
+      run.tasks.forEach(TaskPartition::close);
+    }
+    assertFalse(InMemoryParticleTransport.exists(session), "the session's queues are gone");
+    return run;
+  }
+
+  /** One step as the topology runs it: updates, the resampler's decision, the migration. */
+  private static void step(ReadingMessage m, List<TaskPartition> tasks, ResamplerSession resampler,
+      DispatchSession dispatcher) throws Exception {
+    List<TaskStepReport> reports = new ArrayList<>();
+    for (TaskPartition t : tasks) {
+      reports.add(t.update(m));
+    }
+    ResamplerSession.Completed done = null;
+    for (TaskStepReport r : reports) {
+      Optional<ResamplerSession.Completed> c = resampler.offer(r);
+      if (c.isPresent()) {
+        done = c.get();
+      }
+    }
+    assertTrue(done != null, "the resampler completed step " + m.step());
+    List<Future<ReadyMessage>> ready = new ArrayList<>();
+    for (TaskPartition t : tasks) {
+      ready.add(TASK_THREADS.submit(() -> t.migrate(m.step())));
+    }
+    dispatcher.outcome(done.outcome());
+    for (Future<ReadyMessage> f : ready) {
+      ReadyMessage r = f.get();
+      assertTrue(r.completed(), "task " + r.taskId() + " completed the exchange of step "
+          + m.step());
+      dispatcher.ready(r);
+    }
+  }
+}
