@@ -14,6 +14,7 @@
   <modules>
     <module>slam-core</module>
     <module>topology</module>
+    <module>cli</module>
   </modules>
 
   <properties>
@@ -71,6 +72,11 @@
       <dependency>
         <groupId>org.stormslam</groupId>
         <artifactId>slam-core</artifactId>
+        <version>${project.version}</version>
+      </dependency>
+      <dependency>
+        <groupId>org.stormslam</groupId>
+        <artifactId>topology</artifactId>
         <version>${project.version}</version>
       </dependency>
       <dependency>

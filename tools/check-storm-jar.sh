@@ -16,11 +16,8 @@ problems=()
 # classes a worker needs from us; one representative entry per artifact
 must_have=(
   org/stormslam/topology/SlamTopology.class
-  org/stormslam/topology/cluster/SubmitTopology.class
-  org/stormslam/topology/cluster/ClusterControl.class
   org/stormslam/core/filter/SlamProcessor.class
   org/ejml/data/DMatrixRMaj.class
-  picocli/CommandLine.class
   "$SHADED/org/yaml/snakeyaml/Yaml.class"
   "$SHADED/com/rabbitmq/client/ConnectionFactory.class"
   "$SHADED/com/fasterxml/jackson/databind/ObjectMapper.class"
@@ -45,6 +42,7 @@ must_not_prefix=(
   org/apache/qpid/ tools/jackson/ org/bouncycastle/ com/github/benmanes/
   org/apache/curator/test/ org/junit/ org/opentest4j/ org/apiguardian/
   org/slf4j/ org/apache/logging/ org/apache/log4j/ ch/qos/
+  org/stormslam/cli/ picocli/ me/tongfei/ org/jline/
   com/google/common/ io/netty/internal/tcnative/ io/netty/channel/epoll/ org/xerial/
 )
 for p in "${must_not_prefix[@]}"; do

@@ -28,6 +28,8 @@ read -r -a SLOT_PORTS <<<"${CLUSTER_SLOT_PORTS:-6700 6701}"
 RUN="$HOME_DIR/run"
 LOGS="$HOME_DIR/logs"
 JAR_GLOB="$ROOT/topology/target/topology-*-storm.jar"
+# SubmitTopology and ClusterControl with picocli: the client side, never uploaded to the workers
+SUBMIT_GLOB="$ROOT/cli/target/cli-*-submit.jar"
 
 say() { printf 'cluster: %s\n' "$*" >&2; }
 die() { say "$*"; exit 1; }
@@ -210,16 +212,17 @@ CFG
   say "zookeeper ready on 127.0.0.1:$ZK_PORT ($((SECONDS - t0)) s)"
 }
 
-# java with the client classpath of a worker (lib-worker) plus the cluster's storm.yaml
+# java with the client classpath of a worker (lib-worker) plus the cluster's storm.yaml, the
+# shaded topology jar and the submit jar
 client_java() { # JAR MAIN [ARGS...]
   local jar="$1"
   shift
   java -Xmx256m -Djava.net.preferIPv4Stack=true -Dstorm.home="$HOME_DIR" -Dstorm.log.dir="$LOGS" \
     -Dlogfile.name=client.log -Dlog4j.configurationFile="$HOME_DIR/log4j2/cluster.xml" \
-    -Dstorm.jar="$jar" -cp "$HOME_DIR/lib-worker/*:$HOME_DIR/conf:$jar" "$@"
+    -Dstorm.jar="$jar" -cp "$HOME_DIR/lib-worker/*:$HOME_DIR/conf:$jar:$(submit_jar)" "$@"
 }
 
-control() { client_java "$(storm_jar)" org.stormslam.topology.cluster.ClusterControl "$@"; }
+control() { client_java "$(storm_jar)" org.stormslam.cli.cluster.ClusterControl "$@"; }
 
 cluster_up() { alive_pid nimbus >/dev/null && alive_pid supervisor >/dev/null; }
 require_up() { cluster_up || die "the cluster is not running: tools/cluster.sh up"; }
@@ -286,14 +289,25 @@ storm_jar() {
   echo "$jar"
 }
 
-# Builds the shaded jar when it is missing or older than a source or POM, then checks it.
-ensure_jar() {
+submit_jar() {
   local jar
+  jar="$(ls $SUBMIT_GLOB 2>/dev/null | head -1)"
+  [[ -n "$jar" ]] || die "no submit jar in cli/target"
+  echo "$jar"
+}
+
+# Builds the shaded jar and the submit jar when either is missing or older than a source or POM,
+# then checks the shaded jar.
+ensure_jar() {
+  local jar submit
   jar="$(ls $JAR_GLOB 2>/dev/null | head -1 || true)"
-  if [[ -z "$jar" ]] || [[ -n "$(find "$ROOT/pom.xml" "$ROOT"/{slam-core,topology}/pom.xml \
-        "$ROOT"/{slam-core,topology}/src/main -newer "$jar" -print -quit)" ]]; then
-    say "building the shaded topology jar (Maven)"
-    (cd "$ROOT" && mvn -o -q -B -pl slam-core,topology -am -Dmaven.test.skip=true package) \
+  submit="$(ls $SUBMIT_GLOB 2>/dev/null | head -1 || true)"
+  if [[ -z "$jar" || -z "$submit" ]] ||
+     [[ -n "$(find "$ROOT/pom.xml" "$ROOT"/{slam-core,topology,cli}/pom.xml \
+        "$ROOT"/{slam-core,topology,cli}/src/main -newer "$jar" -print -quit)" ]] ||
+     [[ -n "$(find "$ROOT"/cli/pom.xml "$ROOT"/cli/src/main -newer "$submit" -print -quit)" ]]; then
+    say "building the shaded topology jar and the submit jar (Maven)"
+    (cd "$ROOT" && mvn -o -q -B -pl slam-core,topology,cli -am -Dmaven.test.skip=true package) \
       >"$LOGS/maven-build.log" 2>&1 || die "the build failed: see $LOGS/maven-build.log"
   fi
   "$ROOT/tools/check-storm-jar.sh" "$(storm_jar)" >"$LOGS/check-storm-jar.log" 2>&1 ||
@@ -322,7 +336,7 @@ cmd_submit() {
   # the gateways register in the cluster's ZooKeeper unless told otherwise
   [[ -n "$zk" ]] || zk="$(cat "$RUN/zk.connect")"
   say "submitting $(basename "$jar") as $name"
-  client_java "$jar" org.stormslam.topology.cluster.SubmitTopology --name "$name" --zk "$zk" "${args[@]}" ||
+  client_java "$jar" org.stormslam.cli.cluster.SubmitTopology --name "$name" --zk "$zk" "${args[@]}" ||
     die "submission failed (client log: $LOGS/client.log)"
   if ((wait)); then
     control wait-active "$name" --timeout 120 ||

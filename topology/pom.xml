@@ -169,9 +169,6 @@
                   <include>org.stormslam:*</include>
                   <include>org.yaml:snakeyaml</include>
                   <include>org.ejml:*</include>
-                  <include>info.picocli:picocli</include>
-                  <include>me.tongfei:progressbar</include>
-                  <include>org.jline:*</include>
                   <include>com.rabbitmq:amqp-client</include>
                   <include>com.fasterxml.jackson.core:*</include>
                   <include>org.apache.curator:curator-framework</include>

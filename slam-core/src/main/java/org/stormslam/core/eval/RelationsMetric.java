@@ -9,7 +9,7 @@ import java.util.Comparator;
 import java.util.List;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.geometry.StampedPose;
-import org.stormslam.core.io.LineInput;
+import org.stormslam.core.input.LineInput;
 
 /**
  * Scores a trajectory against a Freiburg relations file ({@code t1 t2 x y z roll pitch yaw} per

@@ -12,7 +12,7 @@ import org.junit.jupiter.api.Test;
 import org.junit.jupiter.api.io.TempDir;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.geometry.StampedPose;
-import org.stormslam.core.io.LogFormatException;
+import org.stormslam.core.input.LogFormatException;
 import org.stormslam.core.testing.TestData;
 
 class RelationsMetricTest {

@@ -15,7 +15,7 @@ import org.junit.jupiter.api.Test;
 import org.stormslam.core.config.Parameter;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.geometry.Pose2D;
-import org.stormslam.core.io.CarmenLogReader;
+import org.stormslam.core.input.CarmenLogReader;
 import org.stormslam.core.map.OccupancyMap;
 import org.stormslam.core.map.Patch;
 import org.stormslam.core.map.PatchIds;

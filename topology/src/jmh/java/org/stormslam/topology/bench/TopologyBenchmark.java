@@ -22,7 +22,7 @@ import org.stormslam.core.filter.SlamProcessor;
 import org.stormslam.core.filter.UpdateGate;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.map.PatchIds;
-import org.stormslam.core.io.LogReaders;
+import org.stormslam.core.input.LogReaders;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.PoseReply.Timing;

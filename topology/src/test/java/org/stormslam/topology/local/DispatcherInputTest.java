@@ -14,7 +14,7 @@ import org.junit.jupiter.api.AfterAll;
 import org.junit.jupiter.api.BeforeAll;
 import org.junit.jupiter.api.Test;
 import org.stormslam.core.geometry.Pose2D;
-import org.stormslam.core.io.LogReaders;
+import org.stormslam.core.input.LogReaders;
 import org.stormslam.core.sensor.LaserParams;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;

@@ -16,7 +16,7 @@ import org.junit.jupiter.params.provider.ValueSource;
 import org.stormslam.core.config.Parameter;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.config.SlamConfigLoader;
-import org.stormslam.core.io.LogReaders;
+import org.stormslam.core.input.LogReaders;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;
 import org.stormslam.topology.TopologySettings;

@@ -13,7 +13,7 @@ import org.apache.storm.Config;
 import org.junit.jupiter.api.Test;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.geometry.Pose2D;
-import org.stormslam.core.io.LogReaders;
+import org.stormslam.core.input.LogReaders;
 import org.stormslam.core.map.OccupancyMap;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;

@@ -1,0 +1,131 @@
+package org.stormslam.cli.cluster;
+
+import java.time.Duration;
+import java.util.concurrent.Callable;
+import org.apache.storm.Config;
+import org.apache.storm.StormSubmitter;
+import org.apache.storm.generated.AlreadyAliveException;
+import org.apache.storm.generated.AuthorizationException;
+import org.apache.storm.generated.InvalidTopologyException;
+import org.apache.storm.utils.NimbusClient;
+import org.apache.storm.utils.Utils;
+import org.stormslam.cli.ConfigOptions;
+import org.stormslam.core.config.ConfigException;
+import org.stormslam.topology.SlamTopology;
+import org.stormslam.topology.TopologySettings;
+import picocli.CommandLine;
+import picocli.CommandLine.Command;
+import picocli.CommandLine.Mixin;
+import picocli.CommandLine.Option;
+
+/**
+ * The {@code storm jar} entry point: builds the topology from a GMapping parameter file and
+ * submits it to the Nimbus of the Storm configuration on the classpath ({@code storm.yaml}).
+ * The broker URL carries credentials, so it comes from {@value #BROKER_URL_ENV} only and is
+ * never printed; it is not put into the topology's configuration either: each worker reads it
+ * from the same variable in its own environment (the supervisors must be started with it). Exit codes: 0 submitted, 1 refused by Nimbus, 2 bad arguments or environment.
+ */
+@Command(
+    name = "SubmitTopology",
+    mixinStandardHelpOptions = true,
+    description = {"Submit the stormslam topology to a Storm cluster (run through `storm jar`,"
+        + " or with -Dstorm.jar=JAR).",
+        "The broker URL (amqp://USER:PASSWORD@HOST:PORT/VHOST) is read from "
+        + SubmitTopology.BROKER_URL_ENV + ", here and in every worker (start the supervisors"
+        + " with it)."})
+public final class SubmitTopology implements Callable<Integer> {
+
+  public static final String BROKER_URL_ENV = "STORMSLAM_BROKER_URL";
+
+  @Option(names = "--name", required = true, paramLabel = "NAME", description = "topology name")
+  String name;
+
+  @Mixin ConfigOptions configOptions;
+
+  @Option(names = "--parallelism", paramLabel = "P", defaultValue = "1",
+      description = "ScanMatcher tasks (default: ${DEFAULT-VALUE})")
+  int parallelism;
+
+  @Option(names = "--workers", paramLabel = "W", defaultValue = "1",
+      description = "worker processes (default: ${DEFAULT-VALUE})")
+  int workers;
+
+  @Option(names = "--zk", paramLabel = "CONNECT",
+      description = "ZooKeeper where gateways register, e.g. 127.0.0.1:2181")
+  String zk;
+
+  @Option(names = "--session", paramLabel = "ID",
+      description = "serve this one session (default: every gateway registered in ZooKeeper)")
+  String session;
+
+  @Option(names = "--step-timeout", paramLabel = "SECONDS",
+      description = "longest wait of a step phase (default: the topology's)")
+  Long stepTimeoutSeconds;
+
+  public static void main(String[] args) {
+    System.exit(new CommandLine(new SubmitTopology()).execute(args));
+  }
+
+  @Override
+  public Integer call() {
+    String url = System.getenv(BROKER_URL_ENV);
+    if (url == null || url.isBlank()) {
+      return fail(2, "set " + BROKER_URL_ENV + " to the broker's URL"
+          + " (amqp://USER:PASSWORD@HOST:PORT/VHOST)");
+    }
+    if (!url.startsWith("amqp://") && !url.startsWith("amqps://")) {
+      return fail(2, BROKER_URL_ENV + " is not an amqp:// or amqps:// URL");
+    }
+    if (System.getProperty("storm.jar") == null) {
+      return fail(2, "no topology jar to upload: run through `storm jar`"
+          + " or give -Dstorm.jar=topology-VERSION-storm.jar");
+    }
+    if (workers < 1) {
+      return fail(2, "--workers must be ≥ 1: " + workers);
+    }
+    TopologySettings settings;
+    try {
+      // the workers read the URL from their own environment: the credentials stay out of the
+      // topology configuration, which Nimbus stores and logs
+      settings = new TopologySettings(TopologySettings.BROKER_FROM_WORKER_ENVIRONMENT, zk,
+          session, parallelism, configOptions.effective(),
+          stepTimeoutSeconds == null ? TopologySettings.DEFAULT_STEP_TIMEOUT
+              : Duration.ofSeconds(stepTimeoutSeconds));
+    } catch (ConfigException | IllegalArgumentException e) {
+      return fail(2, e.getMessage());
+    }
+    Config conf = SlamTopology.config(settings);
+    conf.setNumWorkers(workers);
+    try {
+      if (!nameAvailable(name)) {
+        return fail(1, "a topology named '" + name + "' is already running (or the name is"
+            + " not allowed); kill it first");
+      }
+      StormSubmitter.submitTopology(name, conf, SlamTopology.build(settings));
+    } catch (AlreadyAliveException e) {
+      return fail(1, "a topology named '" + name + "' is already running; kill it first");
+    } catch (InvalidTopologyException e) {
+      return fail(1, "Nimbus refused the topology: " + e.get_msg());
+    } catch (AuthorizationException e) {
+      return fail(1, "not authorized to submit: " + e.get_msg());
+    } catch (Exception e) {
+      // Nimbus unreachable, upload failed: Storm wraps these in RuntimeException
+      return fail(1, "submission failed: " + e);
+    }
+    System.out.printf("submitted %s: %d ScanMatcher task(s) on %d worker(s), %d particles, %s%n",
+        name, parallelism, workers, settings.slam().particles(),
+        session != null ? "session " + session : "gateways discovered in ZooKeeper " + zk);
+    return 0;
+  }
+
+  private static boolean nameAvailable(String name) throws Exception {
+    try (NimbusClient client = NimbusClient.getConfiguredClient(Utils.readStormConfig(), 10_000)) {
+      return client.getClient().isTopologyNameAllowed(name);
+    }
+  }
+
+  private static int fail(int code, String message) {
+    System.err.println("SubmitTopology: " + message);
+    return code;
+  }
+}

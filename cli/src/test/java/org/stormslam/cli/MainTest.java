@@ -1,0 +1,112 @@
+package org.stormslam.cli;
+
+import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertTrue;
+
+import java.io.ByteArrayOutputStream;
+import java.io.IOException;
+import java.io.PrintStream;
+import java.nio.charset.StandardCharsets;
+import java.nio.file.Files;
+import java.nio.file.Path;
+import java.util.List;
+import org.junit.jupiter.api.BeforeAll;
+import org.junit.jupiter.api.Test;
+import org.junit.jupiter.api.io.TempDir;
+import org.stormslam.core.testing.TestData;
+
+/**
+ * The command line end to end. Runs use 5 particles (--particles 5) to stay quick; the
+ * outputs do not depend on the particle count.
+ */
+class MainTest {
+
+  @TempDir static Path out;
+
+  private static Outcome mapRun;
+
+  /** Exit code and what the command printed. */
+  private record Outcome(int code, String out, String err) {}
+
+  /** Main.run with System.out/err captured (picocli's default writers wrap them). */
+  private static synchronized Outcome run(String... args) {
+    PrintStream oldOut = System.out;
+    PrintStream oldErr = System.err;
+    ByteArrayOutputStream o = new ByteArrayOutputStream();
+    ByteArrayOutputStream e = new ByteArrayOutputStream();
+    try {
+      System.setOut(new PrintStream(o, true, StandardCharsets.UTF_8));
+      System.setErr(new PrintStream(e, true, StandardCharsets.UTF_8));
+      int code = Main.run(args);
+      System.out.flush();
+      System.err.flush();
+      return new Outcome(code, o.toString(StandardCharsets.UTF_8),
+          e.toString(StandardCharsets.UTF_8));
+    } finally {
+      System.setOut(oldOut);
+      System.setErr(oldErr);
+    }
+  }
+
+  private static String aces() {
+    return TestData.shipped("aces_300.clf").toString();
+  }
+
+  @BeforeAll
+  static void mapAces() {
+    mapRun = run("map", aces(), "--serial", "--no-progress", "--particles", "5", "--out",
+        out.resolve("run").toString());
+  }
+
+  @Test
+  void mapWritesEveryOutput() throws IOException {
+    assertEquals(0, mapRun.code(), mapRun.err());
+    Path dir = out.resolve("run");
+    for (String f : List.of("map.pgm", "map.yaml", "map.png", "trajectory.tum",
+        "trajectory.clf", "timings.csv", "config.yaml")) {
+      assertTrue(Files.isRegularFile(dir.resolve(f)), f + " missing");
+      assertTrue(Files.size(dir.resolve(f)) > 0, f + " empty");
+    }
+    assertEquals(336, Files.readAllLines(dir.resolve("trajectory.tum")).size(),
+        "one pose per input reading");
+    List<String> timings = Files.readAllLines(dir.resolve("timings.csv"));
+    assertTrue(timings.size() > 10, "a header and a row per processed reading");
+    assertTrue(timings.get(0).startsWith("reading,"), timings.get(0));
+    assertTrue(Files.readString(dir.resolve("config.yaml")).contains("particles: 5"));
+    assertTrue(mapRun.out().contains("336 readings"), mapRun.out());
+  }
+
+  @Test
+  void evalPrintsTheTranslationalError() {
+    assertEquals(0, mapRun.code(), mapRun.err());
+    Outcome e = run("eval", out.resolve("run/trajectory.tum").toString(),
+        TestData.shipped("aces.relations").toString());
+    assertEquals(0, e.code(), e.err());
+    assertTrue(e.out().lines().anyMatch(l -> l.contains("translation")), e.out());
+  }
+
+  @Test
+  void anUnknownParameterFailsAndNamesTheKey() {
+    Outcome r = run("map", aces(), "--serial", "--no-progress", "--set", "nosuchkey=1",
+        "--out", out.resolve("bad").toString());
+    assertEquals(1, r.code());
+    assertTrue(r.err().contains("nosuchkey"), r.err());
+    assertTrue(!r.err().contains("\tat "), "no stack trace: " + r.err());
+  }
+
+  @Test
+  void mapWithoutSerialIsAUsageError() {
+    Outcome r = run("map", aces(), "--no-progress", "--out", out.resolve("noserial").toString());
+    assertEquals(2, r.code());
+    assertTrue(r.err().contains("--serial"), r.err());
+    assertTrue(Files.notExists(out.resolve("noserial/map.pgm")));
+  }
+
+  @Test
+  void aMissingInputFileFails() {
+    Outcome r = run("map", out.resolve("nothere.clf").toString(), "--serial", "--no-progress",
+        "--out", out.resolve("missing").toString());
+    assertEquals(1, r.code());
+    assertTrue(r.err().contains("nothere.clf"), r.err());
+  }
+}
