@@ -2,7 +2,6 @@ package org.stormslam.core.config;
 
 import java.util.EnumMap;
 import java.util.Map;
-import org.stormslam.core.sensor.LaserParams;
 
 /**
  * An immutable set of filter parameters. Start from {@link #defaults()} and override with
@@ -93,16 +92,23 @@ public final class SlamConfig {
     return get(Parameter.ymax);
   }
 
-  /** maxRange for this laser: the configured value, or rangeMax - 0.01 as the ROS node does. */
-  public double maxRange(LaserParams laser) {
+  /**
+   * maxRange for a laser whose rangeMax is given: the configured value, or rangeMax - 0.01 as
+   * the ROS node does. (Takes the number, not the laser, so that the configuration does not
+   * depend on the sensor package, which depends on it.)
+   */
+  public double maxRange(double laserRangeMax) {
     double v = get(Parameter.maxRange);
-    return Double.isNaN(v) ? laser.rangeMax() - 0.01 : v;
+    return Double.isNaN(v) ? laserRangeMax - 0.01 : v;
   }
 
-  /** maxUrange for this laser: the configured value, else maxRange. Never above maxRange. */
-  public double maxUrange(LaserParams laser) {
+  /**
+   * maxUrange for a laser whose rangeMax is given: the configured value, else maxRange. Never
+   * above maxRange.
+   */
+  public double maxUrange(double laserRangeMax) {
     double v = get(Parameter.maxUrange);
-    double maxRange = maxRange(laser);
+    double maxRange = maxRange(laserRangeMax);
     return Double.isNaN(v) ? maxRange : Math.min(v, maxRange);
   }
 

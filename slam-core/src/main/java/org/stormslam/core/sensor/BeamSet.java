@@ -40,8 +40,8 @@ public final class BeamSet {
     LaserParams laser = reading.laser();
     float[] ranges = reading.ranges();
     int n = ranges.length;
-    double maxRange = config.maxRange(laser);
-    double maxUrange = config.maxUrange(laser);
+    double maxRange = config.maxRange(laser.rangeMax());
+    double maxUrange = config.maxUrange(laser.rangeMax());
     int stride = config.lskip() + 1;
     Pose2D m = laser.mounting();
     double mc = Math.cos(m.theta());
