@@ -79,18 +79,27 @@ public final class LineInput implements Closeable {
   }
 
   public double parseDouble(String token, String field) throws LogFormatException {
+    if (!isNumber(token)) {
+      throw notANumber(token, field);
+    }
     String special = special(token);
-    if (special != null) {
-      return Double.parseDouble(special);
+    return Double.parseDouble(special != null ? special : token);
+  }
+
+  /** Whether {@code token} is a number in the syntax above. */
+  public static boolean isNumber(String token) {
+    if (special(token) != null) {
+      return true;
     }
     try {
       if (isDecimal(token)) {
-        return Double.parseDouble(token);
+        Double.parseDouble(token);
+        return true;
       }
     } catch (NumberFormatException e) {
-      // falls through to the error below
+      // falls through: characters of a literal in a malformed arrangement
     }
-    throw notANumber(token, field);
+    return false;
   }
 
   /** Parses straight to the nearest float32 (not via double, which could round twice). */

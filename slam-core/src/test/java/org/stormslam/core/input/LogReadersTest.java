@@ -70,11 +70,11 @@ class LogReadersTest {
   @Test
   void unrecognisableOrEmptyFilesAreErrors() {
     Path other = TestData.write(dir, "x", "\nhello world\n");
-    assertEquals(other + ":2: unknown log format: 'hello world' is neither a CARMEN message name"
-            + " nor a number of a Simbad CSV line",
+    assertEquals(other + ":2: not a bag, CARMEN log, Simbad CSV or wire file ('hello world' is"
+            + " neither a CARMEN message name nor a number)",
         assertThrows(LogFormatException.class, () -> LogReaders.read(other)).getMessage());
     Path empty = TestData.write(dir, "empty", "\n\n");
-    assertEquals(empty + ": empty log: no line to recognise its format by",
+    assertEquals(empty + ": empty file: not a bag, CARMEN log, Simbad CSV or wire file",
         assertThrows(LogFormatException.class, () -> LogReaders.read(empty)).getMessage());
   }
 
@@ -82,7 +82,25 @@ class LogReadersTest {
   void binaryThatIsNotUtf8IsAnErrorNotACrash() throws IOException {
     Path file = dir.resolve("junk");
     Files.write(file, new byte[] {(byte) 0xc3, (byte) 0x28, '\n'});
+    assertEquals(file + ":1: not a bag, CARMEN log, Simbad CSV or wire file (not UTF-8 text)",
+        assertThrows(LogFormatException.class, () -> LogReaders.read(file)).getMessage());
+  }
+
+  @Test
+  void aCarmenLogWithBadBytesFurtherOnIsStillACarmenLog() throws IOException {
+    Path file = dir.resolve("log");
+    Files.write(file, new byte[] {'#', ' ', 'x', '\n', 'F', 'L', (byte) 0xc3, (byte) 0x28, '\n'});
+    assertEquals(Format.CARMEN, LogReaders.detect(file));
     assertTrue(assertThrows(LogFormatException.class, () -> LogReaders.read(file))
-        .getMessage().endsWith(":1: not UTF-8 text (at or after this line)"));
+        .getMessage().endsWith(": not UTF-8 text (at or after this line)"));
+  }
+
+  @Test
+  void bagsAreRecognisedButNotReadHere() throws IOException {
+    Path bag = dir.resolve("scans.dat");
+    Files.writeString(bag, "#ROSBAG V2.0\n");
+    assertEquals(Format.BAG, LogReaders.detect(bag));
+    assertEquals(bag + ": a ROS bag: convert it first (./stormslam convert BAG FILE.bin)",
+        assertThrows(LogFormatException.class, () -> LogReaders.read(bag)).getMessage());
   }
 }
