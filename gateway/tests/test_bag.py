@@ -115,9 +115,9 @@ def test_scans_without_odometry(tmp_path):
 def test_truncated_and_corrupt_bags(tmp_path):
     cut = tmp_path / "cut.bag"
     cut.write_bytes(ACES_BAG.read_bytes()[:200_000])
-    with pytest.raises(GatewayError, match="cannot read the bag"):
+    with pytest.raises(GatewayError, match="truncated or corrupt bag"):
         read_bag(cut)
     junk = tmp_path / "junk.bag"
     junk.write_bytes(b"#ROSBAG V2.0\n" + bytes(1000))
-    with pytest.raises(GatewayError, match="cannot read the bag"):
+    with pytest.raises(GatewayError, match="truncated or corrupt bag"):
         read_bag(junk)

@@ -47,13 +47,14 @@ def test_missing_input(tmp_path):
 
 def test_unknown_input_type(tmp_path):
     (tmp_path / "x.jpg").write_bytes(b"")
-    assert_clear_error(run("convert", tmp_path / "x.jpg", tmp_path / "x.clf"), "unknown input type")
+    assert_clear_error(run("convert", tmp_path / "x.jpg", tmp_path / "x.clf"),
+                       "x.jpg: empty file: not a bag, CARMEN log, Simbad CSV or wire file")
 
 
 def test_truncated_bag(tmp_path):
     cut = tmp_path / "cut.bag"
     cut.write_bytes(ACES_BAG.read_bytes()[:100_000])
-    assert_clear_error(run("convert", cut, tmp_path / "x.clf"), "cannot read the bag")
+    assert_clear_error(run("convert", cut, tmp_path / "x.clf"), "cut.bag: truncated or corrupt bag")
 
 
 def test_malformed_log(tmp_path):

@@ -55,14 +55,6 @@ class BagData:
     warnings: list[str] = field(default_factory=list)
 
 
-BAG_MAGICS = (b"#ROSBAG", b"\x89MCAP", b"SQLite format 3\x00")
-
-
-def is_bag(path: Path, head: bytes) -> bool:
-    """A ROS2 bag directory, or a file starting like a ROS1 bag, an mcap or an sqlite3 file."""
-    return path.is_dir() or head.startswith(BAG_MAGICS)
-
-
 def _stamp(header) -> float:
     return header.stamp.sec + header.stamp.nanosec * 1e-9
 
@@ -89,7 +81,7 @@ def read_bag(path: Path, options: BagOptions | None = None) -> BagData:
     except GatewayError:
         raise
     except Exception as e:  # rosbags raises many types for corrupt, truncated or foreign files
-        raise GatewayError(f"{path}: cannot read the bag: {type(e).__name__}: {e}") from None
+        raise GatewayError(f"{path}: truncated or corrupt bag ({type(e).__name__}: {e})") from None
 
 
 def _read(path: Path, opt: BagOptions) -> BagData:

@@ -1,13 +1,15 @@
-"""Opens any supported input as a list of LaserReadings, recognised by content (as slam-core's
-LogReaders does, docs/input-formats.md): a ROS2 bag directory or a file that starts like a ROS1
-bag, mcap or sqlite3 file; a wire-format scan file (magic SSLM); a CARMEN log (first non-blank
-line starts with `#` or a CARMEN message name); a Simbad CSV (first field a number)."""
+"""Opens any supported input as a list of LaserReadings, recognised by content with the rules of
+docs/input-formats.md, which slam-core's LogReaders.detect follows too (both pass
+testdata/readers/formats.json): a directory holding metadata.yaml (a ROS2 bag) or a file starting
+with the ROS1 (#ROSBAG V2.0), MCAP or SQLite magic is a bag; SSLM a wire-format scan file;
+otherwise the first non-blank line decides: `#` or a CARMEN message name means CARMEN, a number
+before the first comma Simbad CSV."""
 
 import logging
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .bag import BagOptions, is_bag, read_bag
+from .bag import BagOptions, read_bag
 from .carmen import read_carmen
 from .errors import GatewayError
 from .pairing import pair
@@ -19,6 +21,9 @@ from .wire import MAGIC, WireFormatError, read_scan_file
 log = logging.getLogger(__name__)
 
 CARMEN_MESSAGES = {"FLASER", "ROBOTLASER1", "ODOM", "PARAM", "SYNC", "TRUEPOS", "RLASER"}
+BAG_MAGICS = (b"#ROSBAG V2.0", b"\x89MCAP0\r\n", b"SQLite format 3\x00")
+NOT_AN_INPUT = "not a bag, CARMEN log, Simbad CSV or wire file"
+HEAD_BYTES = 1 << 20  # detection reads no further; any valid first line is far shorter
 
 
 @dataclass
@@ -28,26 +33,38 @@ class InputOptions:
 
 
 def input_kind(path: Path) -> str:
-    """"bag", "wire", "carmen" or "simbad"; a GatewayError for anything else."""
+    """"bag", "wire", "carmen" or "simbad"; a GatewayError naming the file and the reason otherwise."""
+    if path.is_dir():
+        if (path / "metadata.yaml").is_file():
+            return "bag"
+        raise GatewayError(f"{path}: is a directory (and not a ROS2 bag: no metadata.yaml)")
     if not path.exists():
-        raise GatewayError(f"{path}: no such file or directory")
-    head = b""
-    if path.is_file():
+        raise GatewayError(f"{path}: no such file")
+    try:
         with open(path, "rb") as f:
-            head = f.read(16)
-    if is_bag(path, head):
+            head = f.read(HEAD_BYTES)
+    except PermissionError:
+        raise GatewayError(f"{path}: cannot be read (permission denied)") from None
+    if head.startswith(BAG_MAGICS):
         return "bag"
     if head.startswith(MAGIC):
         return "wire"
-    with open(path, encoding="utf-8", errors="replace") as f:
-        first = next((line for line in f if line.strip()), "")
-    words = first.split()
-    if words and (words[0].startswith("#") or words[0] in CARMEN_MESSAGES or words[0].startswith("NMEA")):
-        return "carmen"
-    if NUMBER.fullmatch(first.split(",")[0].strip()):
-        return "simbad"
-    raise GatewayError(f"{path}: unknown input type (expected a ROS1/ROS2 bag, a wire scan file, "
-                       f"a CARMEN log or a Simbad CSV)")
+    # lines end at LF, CR LF or CR, as Java's readLine has them
+    for number, raw in enumerate(head.splitlines(), start=1):
+        try:
+            line = raw.decode("utf-8")
+        except UnicodeDecodeError:
+            raise GatewayError(f"{path}:{number}: {NOT_AN_INPUT} (not UTF-8 text)") from None
+        words = line.split()
+        if not words:
+            continue
+        if words[0].startswith("#") or words[0] in CARMEN_MESSAGES or words[0].startswith("NMEA"):
+            return "carmen"
+        first = line.split(",", 1)[0].strip()
+        if NUMBER.fullmatch(first):
+            return "simbad"
+        raise GatewayError(f"{path}:{number}: {NOT_AN_INPUT} ('{first}' is neither a CARMEN message name nor a number)")
+    raise GatewayError(f"{path}: empty file: {NOT_AN_INPUT}")
 
 
 def load_readings(path: Path, options: InputOptions | None = None) -> list[LaserReading]:

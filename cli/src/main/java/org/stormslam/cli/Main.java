@@ -1,6 +1,5 @@
 package org.stormslam.cli;
 
-import picocli.CommandLine;
 import picocli.CommandLine.Command;
 
 /** The Java side of the {@code ./stormslam} launcher for the serial core. */
@@ -16,20 +15,8 @@ public final class Main {
     System.exit(run(args));
   }
 
-  /** Runs a command line and returns its exit code (0 ok, 1 failure, 2 usage). */
+  /** Runs a command line and returns its exit code (0 ok, 1 failure, 2 usage or input error). */
   public static int run(String... args) {
-    CommandLine cli = new CommandLine(new Main());
-    cli.setExecutionExceptionHandler(
-        (e, commandLine, parseResult) -> {
-          commandLine.getErr().println("stormslam: " + describe(e));
-          return 1;
-        });
-    return cli.execute(args);
-  }
-
-  /** One line a person can act on: the exception's own message, not a stack trace. */
-  static String describe(Throwable e) {
-    String m = e.getMessage();
-    return m == null || m.isBlank() ? e.getClass().getSimpleName() : m;
+    return CommandLines.execute(new Main(), args);
   }
 }

@@ -2,7 +2,6 @@ package org.stormslam.cli;
 
 import java.io.IOException;
 import java.io.PrintWriter;
-import java.nio.file.Files;
 import java.nio.file.Path;
 import java.util.List;
 import java.util.Locale;
@@ -14,7 +13,6 @@ import me.tongfei.progressbar.ProgressBarStyle;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.filter.SlamProcessor;
 import org.stormslam.core.filter.SlamProcessor.StepResult;
-import org.stormslam.core.input.LogReaders;
 import org.stormslam.core.sensor.LaserReading;
 import picocli.CommandLine.Command;
 import picocli.CommandLine.Mixin;
@@ -27,12 +25,13 @@ import picocli.CommandLine.Spec;
 @Command(
     name = "map",
     mixinStandardHelpOptions = true,
-    description = "Map a CARMEN log or Simbad CSV with the serial core.")
+    description = "Map a bag, CARMEN log, Simbad CSV or wire scan file with the serial core.")
 final class MapCommand implements Callable<Integer> {
 
   @Spec CommandSpec spec;
 
-  @Parameters(index = "0", paramLabel = "INPUT", description = "CARMEN log or Simbad CSV")
+  @Parameters(index = "0", paramLabel = "INPUT",
+      description = "ROS1/ROS2 bag, CARMEN log, Simbad CSV or wire scan file (recognised by content)")
   Path input;
 
   @Option(names = "--serial", description = "run the serial core (the only mode of this build)")
@@ -48,18 +47,16 @@ final class MapCommand implements Callable<Integer> {
   boolean noProgress;
 
   @Override
-  public Integer call() throws IOException {
+  public Integer call() throws IOException, InterruptedException {
     if (!serial) {
       spec.commandLine().getErr().println(
           "stormslam: this build has the serial core only; add --serial");
       return 2;
     }
     SlamConfig cfg = configOptions.effective();
-    List<LaserReading> readings = LogReaders.read(input);
-    if (readings.isEmpty()) {
-      throw new IOException(input + ": no laser readings in the file");
-    }
-    Files.createDirectories(out);
+    OutputDir.prepare(out);
+    List<LaserReading> readings =
+        InputFile.open(input, out, null, spec.commandLine().getErr()).readings();
     SlamProcessor processor = new SlamProcessor(cfg);
     RunOutputs outputs = new RunOutputs(out, readings);
     long t0 = System.nanoTime();

@@ -5,10 +5,8 @@ import java.io.UncheckedIOException;
 import java.nio.file.Files;
 import java.nio.file.Path;
 import java.util.List;
-import java.util.Locale;
 import java.util.Optional;
 import java.util.StringJoiner;
-import org.stormslam.core.config.Parameter;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.filter.StepReport;
 import org.stormslam.core.geometry.StampedPose;
@@ -78,14 +76,8 @@ public final class RunOutputs {
   public static void writeConfig(SlamConfig config, Path dir) throws IOException {
     StringJoiner yaml = new StringJoiner("\n", "", "\n");
     yaml.add("# parameters of this run");
-    config.asMap().forEach((p, v) -> yaml.add(p.name() + ": " + format(p, v)));
+    config.asMap().forEach(
+        (p, v) -> yaml.add(p.name() + ": " + (Double.isNaN(v) ? "null" : p.format(v))));
     Files.writeString(dir.resolve("config.yaml"), yaml.toString());
-  }
-
-  private static String format(Parameter p, double v) {
-    if (Double.isNaN(v)) {
-      return "null";
-    }
-    return p.integral() ? Long.toString((long) v) : String.format(Locale.ROOT, "%s", v);
   }
 }

@@ -3,16 +3,14 @@ package org.stormslam.cli;
 import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertTrue;
 
-import java.io.ByteArrayOutputStream;
 import java.io.IOException;
-import java.io.PrintStream;
-import java.nio.charset.StandardCharsets;
 import java.nio.file.Files;
 import java.nio.file.Path;
 import java.util.List;
 import org.junit.jupiter.api.BeforeAll;
 import org.junit.jupiter.api.Test;
 import org.junit.jupiter.api.io.TempDir;
+import org.stormslam.cli.Console.Outcome;
 import org.stormslam.core.testing.TestData;
 
 /**
@@ -25,27 +23,8 @@ class MainTest {
 
   private static Outcome mapRun;
 
-  /** Exit code and what the command printed. */
-  private record Outcome(int code, String out, String err) {}
-
-  /** Main.run with System.out/err captured (picocli's default writers wrap them). */
-  private static synchronized Outcome run(String... args) {
-    PrintStream oldOut = System.out;
-    PrintStream oldErr = System.err;
-    ByteArrayOutputStream o = new ByteArrayOutputStream();
-    ByteArrayOutputStream e = new ByteArrayOutputStream();
-    try {
-      System.setOut(new PrintStream(o, true, StandardCharsets.UTF_8));
-      System.setErr(new PrintStream(e, true, StandardCharsets.UTF_8));
-      int code = Main.run(args);
-      System.out.flush();
-      System.err.flush();
-      return new Outcome(code, o.toString(StandardCharsets.UTF_8),
-          e.toString(StandardCharsets.UTF_8));
-    } finally {
-      System.setOut(oldOut);
-      System.setErr(oldErr);
-    }
+  private static Outcome run(String... args) {
+    return Console.capture(() -> Main.run(args));
   }
 
   private static String aces() {
@@ -89,7 +68,7 @@ class MainTest {
   void anUnknownParameterFailsAndNamesTheKey() {
     Outcome r = run("map", aces(), "--serial", "--no-progress", "--set", "nosuchkey=1",
         "--out", out.resolve("bad").toString());
-    assertEquals(1, r.code());
+    assertEquals(2, r.code());
     assertTrue(r.err().contains("nosuchkey"), r.err());
     assertTrue(!r.err().contains("\tat "), "no stack trace: " + r.err());
   }
@@ -106,7 +85,7 @@ class MainTest {
   void aMissingInputFileFails() {
     Outcome r = run("map", out.resolve("nothere.clf").toString(), "--serial", "--no-progress",
         "--out", out.resolve("missing").toString());
-    assertEquals(1, r.code());
-    assertTrue(r.err().contains("nothere.clf"), r.err());
+    assertEquals(2, r.code());
+    assertEquals("stormslam: " + out.resolve("nothere.clf") + ": no such file", r.err().strip());
   }
 }

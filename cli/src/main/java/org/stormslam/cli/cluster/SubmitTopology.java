@@ -1,6 +1,5 @@
 package org.stormslam.cli.cluster;
 
-import java.time.Duration;
 import java.util.concurrent.Callable;
 import org.apache.storm.Config;
 import org.apache.storm.StormSubmitter;
@@ -10,6 +9,7 @@ import org.apache.storm.generated.InvalidTopologyException;
 import org.apache.storm.utils.NimbusClient;
 import org.apache.storm.utils.Utils;
 import org.stormslam.cli.ConfigOptions;
+import org.stormslam.cli.TopologyOptions;
 import org.stormslam.core.config.ConfigException;
 import org.stormslam.topology.SlamTopology;
 import org.stormslam.topology.TopologySettings;
@@ -42,25 +42,15 @@ public final class SubmitTopology implements Callable<Integer> {
 
   @Mixin ConfigOptions configOptions;
 
-  @Option(names = "--parallelism", paramLabel = "P", defaultValue = "1",
-      description = "ScanMatcher tasks (default: ${DEFAULT-VALUE})")
-  int parallelism;
+  @Mixin TopologyOptions topologyOptions;
 
   @Option(names = "--workers", paramLabel = "W", defaultValue = "1",
       description = "worker processes (default: ${DEFAULT-VALUE})")
   int workers;
 
-  @Option(names = "--zk", paramLabel = "CONNECT",
-      description = "ZooKeeper where gateways register, e.g. 127.0.0.1:2181")
-  String zk;
-
   @Option(names = "--session", paramLabel = "ID",
       description = "serve this one session (default: every gateway registered in ZooKeeper)")
   String session;
-
-  @Option(names = "--step-timeout", paramLabel = "SECONDS",
-      description = "longest wait of a step phase (default: the topology's)")
-  Long stepTimeoutSeconds;
 
   public static void main(String[] args) {
     System.exit(new CommandLine(new SubmitTopology()).execute(args));
@@ -87,10 +77,8 @@ public final class SubmitTopology implements Callable<Integer> {
     try {
       // the workers read the URL from their own environment: the credentials stay out of the
       // topology configuration, which Nimbus stores and logs
-      settings = new TopologySettings(TopologySettings.BROKER_FROM_WORKER_ENVIRONMENT, zk,
-          session, parallelism, configOptions.effective(),
-          stepTimeoutSeconds == null ? TopologySettings.DEFAULT_STEP_TIMEOUT
-              : Duration.ofSeconds(stepTimeoutSeconds));
+      settings = topologyOptions.settings(TopologySettings.BROKER_FROM_WORKER_ENVIRONMENT,
+          topologyOptions.zk(), session, configOptions.effective());
     } catch (ConfigException | IllegalArgumentException e) {
       return fail(2, e.getMessage());
     }
@@ -113,8 +101,9 @@ public final class SubmitTopology implements Callable<Integer> {
       return fail(1, "submission failed: " + e);
     }
     System.out.printf("submitted %s: %d ScanMatcher task(s) on %d worker(s), %d particles, %s%n",
-        name, parallelism, workers, settings.slam().particles(),
-        session != null ? "session " + session : "gateways discovered in ZooKeeper " + zk);
+        name, settings.scanMatchers(), workers, settings.slam().particles(),
+        session != null ? "session " + session
+            : "gateways discovered in ZooKeeper " + settings.zkConnect());
     return 0;
   }
 

@@ -2,9 +2,7 @@ package org.stormslam.cli.local;
 
 import java.io.IOException;
 import java.io.PrintWriter;
-import java.nio.file.Files;
 import java.nio.file.Path;
-import java.time.Duration;
 import java.time.ZoneOffset;
 import java.time.ZonedDateTime;
 import java.time.format.DateTimeFormatter;
@@ -14,15 +12,17 @@ import java.util.Locale;
 import java.util.Map;
 import java.util.concurrent.Callable;
 import java.util.concurrent.TimeUnit;
+import org.stormslam.cli.CommandLines;
 import org.stormslam.cli.ConfigOptions;
+import org.stormslam.cli.InputFile;
+import org.stormslam.cli.OutputDir;
+import org.stormslam.cli.ReplayOptions;
 import org.stormslam.cli.RunOutputs;
+import org.stormslam.cli.TopologyOptions;
 import org.stormslam.core.config.SlamConfig;
-import org.stormslam.core.input.LogReaders;
 import org.stormslam.core.input.TrajectoryReader;
-import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.topology.TopologySettings;
 import org.stormslam.topology.local.LocalStack;
-import picocli.CommandLine;
 import picocli.CommandLine.Command;
 import picocli.CommandLine.Mixin;
 import picocli.CommandLine.Option;
@@ -41,39 +41,18 @@ import picocli.CommandLine.Parameters;
 public final class LocalMapCommand implements Callable<Integer> {
 
   @Parameters(index = "0", paramLabel = "INPUT",
-      description = "ROS1/ROS2 bag, CARMEN log, Simbad CSV or wire scan file")
+      description = "ROS1/ROS2 bag, CARMEN log, Simbad CSV or wire scan file (recognised by content)")
   Path input;
 
   @Mixin ConfigOptions configOptions;
 
-  @Option(names = "--parallelism", paramLabel = "P", defaultValue = "2",
-      description = "ScanMatcher tasks (default: ${DEFAULT-VALUE})")
-  int parallelism;
+  @Mixin TopologyOptions topologyOptions;
 
-  @Option(names = "--rate", defaultValue = "lossless",
-      description = "lossless | realtime | max (default: ${DEFAULT-VALUE})")
-  String rate;
-
-  @Option(names = "--window", paramLabel = "N", defaultValue = "8",
-      description = "lossless: scans in flight at most (default: ${DEFAULT-VALUE}); gated scans"
-          + " are answered at once, so a few in flight keep the topology busy")
-  int window;
-
-  @Option(names = "--broker", paramLabel = "URL",
-      description = "a running AMQP broker (default: $STORMSLAM_BROKER_URL, else embedded)")
-  String broker;
-
-  @Option(names = "--zk", paramLabel = "CONNECT",
-      description = "a running ZooKeeper (default: embedded)")
-  String zk;
+  @Mixin ReplayOptions replayOptions;
 
   @Option(names = "--out", paramLabel = "DIR", defaultValue = "out",
       description = "output folder (default: ${DEFAULT-VALUE})")
   Path out;
-
-  @Option(names = "--step-timeout", paramLabel = "SECONDS", defaultValue = "10",
-      description = "longest wait of any step phase (default: ${DEFAULT-VALUE})")
-  int stepTimeoutSeconds;
 
   @Option(names = "--no-progress", description = "no progress bar")
   boolean noProgress;
@@ -81,39 +60,35 @@ public final class LocalMapCommand implements Callable<Integer> {
   @Override
   public Integer call() throws Exception {
     PrintWriter err = new PrintWriter(System.err, true);
+    // everything the user gave is checked before a server starts
     SlamConfig config = configOptions.effective();
-    Path root = Path.of(System.getProperty("stormslam.root", ".")).toAbsolutePath();
-    Path python = root.resolve(".venv/bin/python");
-    Files.createDirectories(out);
     String session = sessionId(input);
-    Path replayed = input;
-    if (!readableHere(input)) {
-      // a bag: the gateway converts it once, so that the replay and trajectory.clf see the
-      // same readings
-      replayed = out.resolve("input.bin");
-      run(List.of(python.toString(), "-m", "stormslam_gateway", "convert", input.toString(),
-          replayed.toString(), "--session", session), Map.of(), err);
-    }
-    List<LaserReading> readings = LogReaders.read(replayed);
-    if (broker == null) {
-      broker = System.getenv("STORMSLAM_BROKER_URL");
-    }
+    topologyOptions.settings(TopologySettings.BROKER_FROM_WORKER_ENVIRONMENT, null, session,
+        config);
+    String rate = replayOptions.rate();
+    int window = replayOptions.window();
+    OutputDir.prepare(out);
+    // a bag: the gateway converts it once, so that the replay and trajectory.clf see the same
+    // readings
+    InputFile replayed = InputFile.open(input, out, session, err);
+    String broker = replayOptions.broker();
     long t0 = System.nanoTime();
     err.println("stormslam: starting " + (broker == null ? "the embedded broker" : "the broker")
-        + ", " + (zk == null ? "an embedded ZooKeeper" : "ZooKeeper " + zk)
-        + " and a LocalCluster");
-    try (LocalStack stack = LocalStack.start(broker, zk)) {
-      TopologySettings settings = new TopologySettings(stack.amqpUrl(), stack.zkConnect(), null,
-          parallelism, config, Duration.ofSeconds(stepTimeoutSeconds));
+        + ", " + (topologyOptions.zk() == null ? "an embedded ZooKeeper"
+            : "ZooKeeper " + topologyOptions.zk()) + " and a LocalCluster");
+    int parallelism = topologyOptions.parallelism();
+    try (LocalStack stack = LocalStack.start(broker, topologyOptions.zk())) {
+      TopologySettings settings =
+          topologyOptions.settings(stack.amqpUrl(), stack.zkConnect(), null, config);
       String topology = "stormslam-" + session;
       stack.submit(topology, settings, Map.of());
       err.printf(Locale.ROOT, "stormslam: topology %s with %d ScanMatcher tasks, %d particles;"
           + " replaying %s (%s)%n", topology, parallelism, config.particles(), input, rate);
-      List<String> replay = new ArrayList<>(List.of(python.toString(), "-m", "stormslam_gateway",
-          "replay", replayed.toString(), "--zk", stack.zkConnect(), "--session", session,
-          "--rate", rate, "--window", Integer.toString(window), "--out", out.toString(),
-          "--timeout",
-          Integer.toString(Math.max(30, 4 * stepTimeoutSeconds))));
+      List<String> replay = new ArrayList<>(List.of(InputFile.gatewayPython().toString(), "-m",
+          "stormslam_gateway", "replay", replayed.file().toString(), "--zk", stack.zkConnect(),
+          "--session", session, "--rate", rate, "--window", Integer.toString(window), "--out",
+          out.toString(), "--timeout",
+          Integer.toString(Math.max(30, 4 * topologyOptions.stepTimeoutSeconds()))));
       if (noProgress) {
         replay.add("--no-progress");
       }
@@ -125,19 +100,14 @@ public final class LocalMapCommand implements Callable<Integer> {
         return code;
       }
     }
-    RunOutputs.writeCorrectedLog(readings, TrajectoryReader.readTum(out.resolve("trajectory.tum")),
-        out).ifPresent(why -> err.println("trajectory.clf not written: " + why));
+    RunOutputs.writeCorrectedLog(replayed.readings(),
+        TrajectoryReader.readTum(out.resolve("trajectory.tum")), out)
+        .ifPresent(why -> err.println("trajectory.clf not written: " + why));
     RunOutputs.writeConfig(config, out);
     err.printf(Locale.ROOT, "stormslam: %d readings, %d particles, %d ScanMatcher tasks, %.1f s;"
-        + " outputs in %s%n", readings.size(), config.particles(), parallelism,
+        + " outputs in %s%n", replayed.readings().size(), config.particles(), parallelism,
         (System.nanoTime() - t0) / 1e9, out);
     return 0;
-  }
-
-  private static boolean readableHere(Path input) {
-    String name = input.getFileName().toString().toLowerCase(Locale.ROOT);
-    return !Files.isDirectory(input) && !name.endsWith(".bag") && !name.endsWith(".mcap")
-        && !name.endsWith(".db3");
   }
 
   /** {@code <input stem>-<UTC time>-<pid>}, as the gateway names sessions. */
@@ -164,6 +134,6 @@ public final class LocalMapCommand implements Callable<Integer> {
   }
 
   public static void main(String[] args) {
-    System.exit(new CommandLine(new LocalMapCommand()).execute(args));
+    System.exit(CommandLines.execute(new LocalMapCommand(), args));
   }
 }

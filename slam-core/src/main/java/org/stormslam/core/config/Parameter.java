@@ -82,6 +82,15 @@ public enum Parameter {
     return integral;
   }
 
+  /**
+   * A value of this parameter as a person writes it: a whole number for an integral parameter
+   * (when the value is one), otherwise Java's shortest decimal.
+   */
+  public String format(double v) {
+    return integral && Double.isFinite(v) && v == Math.rint(v) ? Long.toString((long) v)
+        : Double.toString(v);
+  }
+
   /** Looks a parameter up by its exact (ROS) name; null when there is none. */
   public static Parameter byName(String name) {
     for (Parameter p : values()) {

@@ -28,7 +28,8 @@ public final class SlamConfig {
     boolean nanAllowed = Double.isNaN(p.defaultValue());
     if (Double.isNaN(value) ? !nanAllowed : (value < p.min() || value > p.max())) {
       throw new IllegalArgumentException(
-          p.name() + ": " + value + " is outside [" + p.min() + ", " + p.max() + "]");
+          p.name() + ": " + p.format(value) + " is outside [" + p.format(p.min()) + ", "
+              + p.format(p.max()) + "]");
     }
     if (p.integral() && !Double.isNaN(value) && value != Math.rint(value)) {
       throw new IllegalArgumentException(p.name() + ": " + value + " is not a whole number");
