@@ -89,3 +89,19 @@ def test_session_ids_are_unique_and_safe(tmp_path):
 def test_replay_unreachable_zookeeper(broker_url, tmp_path):
     proc = run("replay", ACES_300, "--broker", broker_url, "--zk", "127.0.0.1:1", "--out", tmp_path, timeout=30)
     assert_clear_error(proc, "cannot reach ZooKeeper at 127.0.0.1:1")
+
+
+def test_replay_checks_its_output_folder_before_anything_else(tmp_path):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("x")
+    # an unreachable broker: the folder is refused first, so no replay is lost to it
+    broker = "amqp://user:secret@127.0.0.1:1/%2F"
+    assert_clear_error(run("replay", ACES_300, "--broker", broker, "--out", blocker),
+                       f"{blocker}: exists and is not a directory")
+    assert_clear_error(run("replay", ACES_300, "--broker", broker, "--out", blocker / "out"),
+                       f"{blocker / 'out'}: cannot write there (not a directory)")
+
+
+def test_convert_checks_its_output_before_reading(tmp_path):
+    assert_clear_error(run("convert", ACES_300, tmp_path), f"{tmp_path}: is a directory")
+    assert_clear_error(run("convert", ACES_300, tmp_path / "no" / "x.bin"), "no folder")

@@ -11,6 +11,7 @@ from .bag import BagOptions
 from .carmen import write_carmen
 from .errors import GatewayError
 from .inputs import InputOptions, load_readings
+from .outputs import check_output_file, prepare_directory
 from .pairing import MODES
 from .replay import RATES, ReplayOptions, replay, write_outputs
 from .session import check_session, new_session
@@ -36,8 +37,9 @@ def _load(args):
 
 
 def cmd_convert(args) -> None:
-    readings = _load(args)
     out: Path = args.out
+    check_output_file(out)
+    readings = _load(args)
     if out.suffix.lower() in WIRE_SUFFIXES:
         session = check_session(args.session or new_session(args.input))
         try:
@@ -54,9 +56,11 @@ def cmd_replay(args) -> None:
     url = args.broker or os.environ.get("STORMSLAM_BROKER_URL")
     if not url:
         raise GatewayError("no broker: give --broker amqp://USER:PASS@HOST:PORT/VHOST or set STORMSLAM_BROKER_URL")
-    readings = _load(args)
+    # the outputs are checked before the replay, which may take long and cannot be repeated live
+    prepare_directory(args.out)
     if args.ros_bag is not None and args.ros_bag.exists():
         raise GatewayError(f"{args.ros_bag} exists: the output bag must be a new path")
+    readings = _load(args)
     session = check_session(args.session or new_session(args.input))
     opt = ReplayOptions(broker_url=url, session=session, zk=args.zk, rate=args.rate, window=args.window,
                         timeout=args.timeout, linger=args.linger,

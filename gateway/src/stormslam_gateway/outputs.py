@@ -3,11 +3,13 @@
 import csv
 import math
 import struct
+import tempfile
 import zlib
 from pathlib import Path
 
 import numpy as np
 
+from .errors import GatewayError
 from .geometry import Pose, yaw_to_quaternion
 from .wire import MapReply
 
@@ -15,6 +17,32 @@ from .wire import MapReply
 OCCUPIED_THRESH = 0.65
 FREE_THRESH = 0.196
 PIXEL_OCCUPIED, PIXEL_FREE, PIXEL_UNKNOWN = 0, 254, 205
+
+
+def prepare_directory(directory: Path) -> None:
+    """Creates the output folder if needed and makes sure a file can be written there, before any
+    work starts (the Java commands' OutputDir does the same)."""
+    if directory.exists() and not directory.is_dir():
+        raise GatewayError(f"{directory}: exists and is not a directory (--out needs a folder)")
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=directory, prefix=".write-test"):
+            pass
+    except OSError as e:
+        raise GatewayError(f"{directory}: cannot write there ({(e.strerror or str(e)).lower()})") from None
+
+
+def check_output_file(path: Path) -> None:
+    """An output file must be a new or regular file in a folder that exists and can be written."""
+    if path.is_dir():
+        raise GatewayError(f"{path}: is a directory (the output is a file)")
+    if not path.parent.is_dir():
+        raise GatewayError(f"{path}: no folder {path.parent} to write it in")
+    try:
+        with tempfile.TemporaryFile(dir=path.parent, prefix=".write-test"):
+            pass
+    except OSError as e:
+        raise GatewayError(f"{path}: cannot write there ({(e.strerror or str(e)).lower()})") from None
 
 
 def write_tum(path: Path, stamps: list[float], poses: list[Pose]) -> None:
