@@ -47,13 +47,14 @@ def test_missing_input(tmp_path):
 
 def test_unknown_input_type(tmp_path):
     (tmp_path / "x.jpg").write_bytes(b"")
-    assert_clear_error(run("convert", tmp_path / "x.jpg", tmp_path / "x.clf"), "unknown input type")
+    assert_clear_error(run("convert", tmp_path / "x.jpg", tmp_path / "x.clf"),
+                       "x.jpg: empty file: not a bag, CARMEN log, Simbad CSV or wire file")
 
 
 def test_truncated_bag(tmp_path):
     cut = tmp_path / "cut.bag"
     cut.write_bytes(ACES_BAG.read_bytes()[:100_000])
-    assert_clear_error(run("convert", cut, tmp_path / "x.clf"), "cannot read the bag")
+    assert_clear_error(run("convert", cut, tmp_path / "x.clf"), "cut.bag: truncated or corrupt bag")
 
 
 def test_malformed_log(tmp_path):
@@ -88,3 +89,19 @@ def test_session_ids_are_unique_and_safe(tmp_path):
 def test_replay_unreachable_zookeeper(broker_url, tmp_path):
     proc = run("replay", ACES_300, "--broker", broker_url, "--zk", "127.0.0.1:1", "--out", tmp_path, timeout=30)
     assert_clear_error(proc, "cannot reach ZooKeeper at 127.0.0.1:1")
+
+
+def test_replay_checks_its_output_folder_before_anything_else(tmp_path):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("x")
+    # an unreachable broker: the folder is refused first, so no replay is lost to it
+    broker = "amqp://user:secret@127.0.0.1:1/%2F"
+    assert_clear_error(run("replay", ACES_300, "--broker", broker, "--out", blocker),
+                       f"{blocker}: exists and is not a directory")
+    assert_clear_error(run("replay", ACES_300, "--broker", broker, "--out", blocker / "out"),
+                       f"{blocker / 'out'}: cannot write there (not a directory)")
+
+
+def test_convert_checks_its_output_before_reading(tmp_path):
+    assert_clear_error(run("convert", ACES_300, tmp_path), f"{tmp_path}: is a directory")
+    assert_clear_error(run("convert", ACES_300, tmp_path / "no" / "x.bin"), "no folder")

@@ -6,7 +6,7 @@ import java.util.Map;
 import org.stormslam.core.config.Parameter;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.filter.ParticleUpdater;
-import org.stormslam.core.io.LogReaders;
+import org.stormslam.core.input.LogReaders;
 import org.stormslam.core.map.PatchIds;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;

@@ -24,7 +24,7 @@ import org.stormslam.core.filter.Particle;
 import org.stormslam.core.filter.ParticleUpdater;
 import org.stormslam.core.filter.SlamProcessor;
 import org.stormslam.core.filter.SlamProcessor.StepResult;
-import org.stormslam.core.io.LogReaders;
+import org.stormslam.core.input.LogReaders;
 import org.stormslam.core.map.PatchIds;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;
