@@ -40,7 +40,8 @@ public final class SlamTopology {
     b.setBolt(Components.DISPATCHER, new DispatcherBolt(), 1)
         .globalGrouping(Components.SPOUT)
         .globalGrouping(Components.SCAN_MATCHER, Streams.READY)
-        .globalGrouping(Components.RESAMPLER, Streams.OUTCOMES);
+        .globalGrouping(Components.RESAMPLER, Streams.OUTCOMES)
+        .globalGrouping(Components.RESAMPLER, Streams.REWINDS);
     b.setBolt(Components.SCAN_MATCHER, new ScanMatcherBolt(), settings.scanMatchers())
         .allGrouping(Components.DISPATCHER, Streams.READINGS);
     b.setBolt(Components.RESAMPLER, new ResamplingBolt(), 1)

@@ -42,6 +42,29 @@ public final class UpdateGate {
     this.temporalUpdate = config.temporalUpdate();
   }
 
+  /** A gate in this one's state that goes on independently (a checkpoint of the gate). */
+  public UpdateGate copy() {
+    UpdateGate c = new UpdateGate(motion, linearUpdate, angularUpdate, temporalUpdate);
+    c.lastOdometry = lastOdometry;
+    c.lastProcessedStamp = lastProcessedStamp;
+    c.linear = linear;
+    c.angular = angular;
+    c.started = started;
+    c.varX = varX;
+    c.varY = varY;
+    c.varTheta = varTheta;
+    c.noise = noise;
+    return c;
+  }
+
+  private UpdateGate(MotionModel motion, double linearUpdate, double angularUpdate,
+      double temporalUpdate) {
+    this.motion = motion;
+    this.linearUpdate = linearUpdate;
+    this.angularUpdate = angularUpdate;
+    this.temporalUpdate = temporalUpdate;
+  }
+
   /** Whether {@code reading} is to be processed; call once per reading, in order. */
   public boolean accept(LaserReading reading) {
     Pose2D odom = reading.odometry();

@@ -30,6 +30,24 @@ class UpdateGateTest {
   }
 
   @Test
+  void aCopyGoesOnExactlyAsTheOriginalAndIndependentlyOfIt() {
+    UpdateGate gate = new UpdateGate(SlamConfig.defaults());
+    feed(gate, xy(0, 0), xy(0.4, 0), th(0.3));
+    UpdateGate copy = gate.copy();
+    Pose2D[] rest = {xy(0.8, 0), xy(1.3, 0.1), th(0.9), xy(2, 0)};
+    boolean[] original = new boolean[rest.length];
+    Pose2D[] noises = new Pose2D[rest.length];
+    for (int k = 0; k < rest.length; k++) {
+      original[k] = gate.accept(Scans.odometryOnly(3 + k, rest[k]));
+      noises[k] = gate.motionNoise();
+    }
+    for (int k = 0; k < rest.length; k++) {
+      assertEquals(original[k], copy.accept(Scans.odometryOnly(3 + k, rest[k])), "reading " + k);
+      assertEquals(noises[k], copy.motionNoise(), "noise of reading " + k);
+    }
+  }
+
+  @Test
   void theFirstReadingIsAcceptedEvenWithoutMotion() {
     UpdateGate gate = new UpdateGate(SlamConfig.defaults());
     assertTrue(gate.accept(Scans.odometryOnly(0, new Pose2D(5, 5, 1))));

@@ -17,10 +17,12 @@ import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.ScanFrame;
 import org.stormslam.core.wire.WireCodec;
 import org.stormslam.core.wire.WireFormatException;
+import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.ids.Components;
 import org.stormslam.topology.ids.Streams;
 import org.stormslam.topology.messages.ReadingMessage;
 import org.stormslam.topology.messages.ReadyMessage;
+import org.stormslam.topology.messages.RewindMessage;
 import org.stormslam.topology.messages.StepOutcome;
 import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.spout.LaserScanSpout;
@@ -41,6 +43,7 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
   private transient int scanMatchers;
   private transient DispatchSession state;
   private transient Counters counters;
+  private transient Checkpoints checkpoints;
 
   @Override
   public void prepare(Map<String, Object> conf, TopologyContext context, OutputCollector out) {
@@ -48,7 +51,8 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
     this.settings = TopologySettings.fromStormConf(conf);
     this.scanMatchers = context.getComponentTasks(Components.SCAN_MATCHER).size();
     this.counters = new Counters(context, "dispatcher",
-        "rejected", "dropped", "gated", "processed", "stale", "abandoned");
+        "rejected", "dropped", "gated", "processed", "stale", "abandoned", "rewinds");
+    this.checkpoints = Checkpoints.fromStormConf(conf);
   }
 
   @Override
@@ -66,6 +70,8 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
       state.ready((ReadyMessage) t.getValueByField(Streams.MESSAGE));
     } else if (t.getSourceStreamId().equals(Streams.OUTCOMES)) {
       state.outcome((StepOutcome) t.getValueByField(Streams.MESSAGE));
+    } else if (t.getSourceStreamId().equals(Streams.REWINDS)) {
+      state.rewind((RewindMessage) t.getValueByField(Streams.MESSAGE));
     }
     if (state != null) {
       state.drain(this);
@@ -90,7 +96,7 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
             session);
       }
       state = new DispatchSession(session, !"lossless".equals(rate), settings.slam(),
-          settings.stepTimeout(), counters::inc);
+          settings.stepTimeout(), counters::inc, checkpoints);
     }
     state.scan(frame);
   }

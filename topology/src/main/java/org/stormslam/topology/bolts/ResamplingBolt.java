@@ -14,6 +14,7 @@ import org.apache.storm.utils.TupleUtils;
 import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
 import org.stormslam.topology.broker.TransportException;
+import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.ids.Components;
 import org.stormslam.topology.ids.Streams;
 import org.stormslam.topology.messages.TaskStepReport;
@@ -37,6 +38,7 @@ public final class ResamplingBolt extends BaseRichBolt {
   private transient int taskCount;
   private transient ParticleTransport.Opener transports;
   private transient Counters counters;
+  private transient Checkpoints checkpoints;
   private transient ResamplerSession session;
 
   @Override
@@ -46,7 +48,8 @@ public final class ResamplingBolt extends BaseRichBolt {
     this.taskCount = context.getComponentTasks(Components.SCAN_MATCHER).size();
     this.transports = ParticleTransports.opener(conf, settings.amqpUrl(), -1);
     this.counters = new Counters(context, "resampler", "stale", "invalid", "resamplings",
-        "broker_errors", "tasks_lost");
+        "broker_errors", "tasks_lost", "rewinds");
+    this.checkpoints = Checkpoints.fromStormConf(conf);
   }
 
   @Override
@@ -67,10 +70,14 @@ public final class ResamplingBolt extends BaseRichBolt {
     emit(session.offer(r));
   }
 
-  private void emit(Optional<ResamplerSession.Completed> step) {
-    step.ifPresent(c -> {
-      collector.emit(Streams.OUTCOMES, new Values(c.outcome()));
-      collector.emit(Streams.PATHS, new Values(c.path()));
+  private void emit(Optional<? extends ResamplerSession.StepEnd> end) {
+    end.ifPresent(e -> {
+      if (e instanceof ResamplerSession.Completed c) {
+        collector.emit(Streams.OUTCOMES, new Values(c.outcome()));
+        collector.emit(Streams.PATHS, new Values(c.path()));
+      } else if (e instanceof ResamplerSession.Rewound r) {
+        collector.emit(Streams.REWINDS, new Values(r.rewind()));
+      }
     });
   }
 
@@ -82,7 +89,7 @@ public final class ResamplingBolt extends BaseRichBolt {
     }
     try {
       session = ResamplerSession.open(id, taskCount, settings.slam(), transports,
-          settings.stepTimeout(), counters::inc);
+          settings.stepTimeout(), counters::inc, checkpoints);
       return true;
     } catch (TransportException e) {
       counters.inc("broker_errors");
@@ -107,5 +114,6 @@ public final class ResamplingBolt extends BaseRichBolt {
   public void declareOutputFields(OutputFieldsDeclarer d) {
     d.declareStream(Streams.OUTCOMES, new Fields(Streams.MESSAGE));
     d.declareStream(Streams.PATHS, new Fields(Streams.MESSAGE));
+    d.declareStream(Streams.REWINDS, new Fields(Streams.MESSAGE));
   }
 }

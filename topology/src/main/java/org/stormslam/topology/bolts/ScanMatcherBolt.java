@@ -13,6 +13,7 @@ import org.slf4j.LoggerFactory;
 import org.stormslam.core.filter.ParticleUpdater;
 import org.stormslam.core.map.PatchIds;
 import org.stormslam.topology.broker.TransportException;
+import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.ids.Streams;
 import org.stormslam.topology.messages.ReadingMessage;
 import org.stormslam.topology.settings.TopologySettings;
@@ -41,6 +42,7 @@ public final class ScanMatcherBolt extends BaseRichBolt {
   private transient int taskCount;
   private transient ParticleUpdater updater;
   private transient ParticleTransport.Opener transports;
+  private transient Checkpoints checkpoints;
   private transient Counters counters;
   private transient TaskPartition partition;
   private transient long silentFromStep;
@@ -54,8 +56,9 @@ public final class ScanMatcherBolt extends BaseRichBolt {
     // patch ids are unique across tasks: namespace 0 is the serial core's, task t uses t + 1
     this.updater = new ParticleUpdater(settings.slam(), new PatchIds(taskId + 1));
     this.transports = ParticleTransports.opener(conf, settings.amqpUrl(), taskId);
+    this.checkpoints = Checkpoints.fromStormConf(conf);
     this.counters = new Counters(context, "scanmatcher." + taskId,
-        "stale", "undecodable", "timeouts", "substituted");
+        "stale", "undecodable", "timeouts", "substituted", "restored");
     this.silentFromStep = Long.MAX_VALUE;
     if (conf.get(SILENT_TASK) instanceof String f && f.startsWith(taskId + ":")) {
       silentFromStep = Long.parseLong(f.substring(f.indexOf(':') + 1));
@@ -93,7 +96,7 @@ public final class ScanMatcherBolt extends BaseRichBolt {
     }
     try {
       partition = TaskPartition.open(session, taskId, taskCount, settings.slam(), updater,
-          transports, settings.stepTimeout(), counters::inc);
+          transports, settings.stepTimeout(), counters::inc, checkpoints);
       return true;
     } catch (TransportException e) {
       LOG.error("task {}: cannot serve session {}: {}", taskId, session, e.getMessage());

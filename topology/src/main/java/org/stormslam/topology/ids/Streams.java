@@ -15,6 +15,8 @@ public final class Streams {
   public static final String READY = "ready";
   /** Resampler → dispatcher: StepOutcome. */
   public static final String OUTCOMES = "outcomes";
+  /** Resampler → dispatcher: RewindMessage (a step aborted, back to a checkpoint). */
+  public static final String REWINDS = "rewinds";
   /** Resampler → MapBuilding: BestPathMessage. */
   public static final String PATHS = "paths";
   /** MapBuilding → MapSend: a MapReply and the TrajectoryReply of the same step. */

@@ -23,6 +23,8 @@ import org.stormslam.topology.messages.MapTransferMessage;
 import org.stormslam.topology.messages.ParticleValuesMessage;
 import org.stormslam.topology.messages.ReadingMessage;
 import org.stormslam.topology.messages.ReadyMessage;
+import org.stormslam.topology.messages.RewindMessage;
+import org.stormslam.topology.messages.TaskCheckpoint;
 
 /**
  * The Kryo of the topology: registration required, every type with an explicit serializer and
@@ -34,7 +36,7 @@ public final class SlamKryo {
   /** Ids below this are Kryo's own defaults (primitives, String). */
   public static final int FIRST_ID = 100;
   /** The last registered id; ids FIRST_ID … LAST_ID are all taken. */
-  public static final int LAST_ID = 116;
+  public static final int LAST_ID = 118;
 
   /** Largest encoded message: the bound of the output buffer. */
   public static final int MAX_MESSAGE_BYTES = 256 << 20;
@@ -62,7 +64,9 @@ public final class SlamKryo {
       new Registration(BestPathMessage.class, BestPathMessageSerializer.class, 113),
       new Registration(PoseReply.class, WireMessageSerializer.class, 114),
       new Registration(MapReply.class, WireMessageSerializer.class, 115),
-      new Registration(TrajectoryReply.class, WireMessageSerializer.class, 116));
+      new Registration(TrajectoryReply.class, WireMessageSerializer.class, 116),
+      new Registration(RewindMessage.class, RewindMessageSerializer.class, 117),
+      new Registration(TaskCheckpoint.class, TaskCheckpointSerializer.class, 118));
 
   public static Kryo create() {
     Kryo kryo = new Kryo();

@@ -5,8 +5,10 @@ import java.util.ArrayDeque;
 import java.util.ArrayList;
 import java.util.Deque;
 import java.util.HashMap;
+import java.util.HashSet;
 import java.util.List;
 import java.util.Map;
+import java.util.Set;
 import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
 import org.stormslam.core.config.SlamConfig;
@@ -17,8 +19,10 @@ import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.PoseReply.Timing;
 import org.stormslam.core.wire.ScanFrame;
+import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.messages.ReadingMessage;
 import org.stormslam.topology.messages.ReadyMessage;
+import org.stormslam.topology.messages.RewindMessage;
 import org.stormslam.topology.messages.StepOutcome;
 
 /**
@@ -48,11 +52,28 @@ public final class DispatchSession {
     void answer(PoseReply reply);
   }
 
+  /**
+   * The dispatcher's state after a checkpoint step (or at the start), and the scans it took
+   * since: a rewind to that checkpoint takes them again.
+   */
+  private record Snapshot(UpdateGate gate, int nextReadingIndex, long step,
+      Pose2D previousOdometry, Pose2D lastBest, Pose2D lastBestOdometry, double[] lastCovariance,
+      long lastStep) {}
+
   private final String session;
   private final boolean realtime;
   private final Duration stepTimeout;
   private final StepEvents events;
-  private final UpdateGate gate;
+  private final Checkpoints checkpoints;
+  private UpdateGate gate;
+  private Snapshot snapshot;
+  private final List<ScanFrame> takenSinceSnapshot = new ArrayList<>();
+  /** The highest sequence answered: scans taken again after a rewind are not answered twice. */
+  private long answeredThrough = -1;
+  /** The rewind under way: waiting for every live task to have gone back. */
+  private RewindMessage rewinding;
+  private long rewindingSince;
+  private final Set<Integer> rewound = new HashSet<>();
   private final Deque<ScanFrame> pending = new ArrayDeque<>();
   private LaserParams laser;
   private long lastSequence = -1;
@@ -70,13 +91,27 @@ public final class DispatchSession {
   private double[] lastCovariance;
   private long lastStep;
 
+  /**
+   * @param checkpoints the session's checkpoints (this session marks each one complete when
+   *     its step is over, and keeps the scans since the last for a rewind); null: none
+   */
   public DispatchSession(String session, boolean realtime, SlamConfig config,
-      Duration stepTimeout, StepEvents events) {
+      Duration stepTimeout, StepEvents events, Checkpoints checkpoints) {
     this.session = session;
     this.realtime = realtime;
     this.stepTimeout = stepTimeout;
     this.events = events;
+    this.checkpoints = checkpoints;
     this.gate = new UpdateGate(config);
+    if (checkpoints != null) {
+      takeSnapshot();
+    }
+  }
+
+  private void takeSnapshot() {
+    snapshot = new Snapshot(gate.copy(), nextReadingIndex, step, previousOdometry, lastBest,
+        lastBestOdometry, lastCovariance, lastStep);
+    takenSinceSnapshot.clear();
   }
 
   public String session() {
@@ -122,6 +157,11 @@ public final class DispatchSession {
   }
 
   public void ready(ReadyMessage m) {
+    if (rewinding != null && m.session().equals(session)
+        && m.step() == rewinding.abortedStep()) {
+      rewound.add(m.taskId());
+      return;
+    }
     if (!inFlight(m.session(), m.step())) {
       events.count("stale");
       return;
@@ -143,8 +183,65 @@ public final class DispatchSession {
     return busy() && session.equals(s) && step == st;
   }
 
+  /**
+   * The resampler gave up the step in flight: once every live task has gone back to the
+   * checkpoint, this session goes back too and takes the scans since again.
+   */
+  public void rewind(RewindMessage r) {
+    if (!r.session().equals(session) || checkpoints == null || !busy()
+        || r.abortedStep() != step || r.toStep() != snapshot.step() - 1) {
+      events.count("stale");
+      LOG.warn("session {}: rewind of step {} to {} does not match step {} / checkpoint {}",
+          session, r.abortedStep(), r.toStep(), step, snapshot == null ? "-" : snapshot.step() - 1);
+      return;
+    }
+    rewinding = r;
+    rewindingSince = System.nanoTime();
+    rewound.clear();
+    // a task's ready may come before the resampler's word: for an aborted step it can only be
+    // the task's confirmation that it went back
+    rewound.addAll(ready.keySet());
+  }
+
+  private boolean rewoundEverywhere() {
+    for (int t : rewinding.liveTasks()) {
+      if (!rewound.contains(t)) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  private void goBack() {
+    LOG.warn("session {}: step {} given up, back to checkpoint {}: {} scans taken again",
+        session, step, snapshot.step() - 1, takenSinceSnapshot.size());
+    events.count("rewinds");
+    gate = snapshot.gate().copy();
+    nextReadingIndex = snapshot.nextReadingIndex();
+    step = snapshot.step();
+    previousOdometry = snapshot.previousOdometry();
+    lastBest = snapshot.lastBest();
+    lastBestOdometry = snapshot.lastBestOdometry();
+    lastCovariance = snapshot.lastCovariance();
+    lastStep = snapshot.lastStep();
+    for (int k = takenSinceSnapshot.size() - 1; k >= 0; k--) {
+      pending.addFirst(takenSinceSnapshot.get(k));
+    }
+    takenSinceSnapshot.clear();
+    current = null;
+    outcome = null;
+    ready.clear();
+    rewinding = null;
+  }
+
   /** Finishes the step in flight when it is complete, then takes waiting scans. */
   public void drain(Out out) {
+    if (rewinding != null) {
+      if (!rewoundEverywhere()) {
+        return;
+      }
+      goBack();
+    }
     if (busy() && outcome != null && allLiveReady()) {
       finishStep(out);
     }
@@ -164,14 +261,17 @@ public final class DispatchSession {
   }
 
   private void take(ScanFrame frame, Out out) {
+    if (checkpoints != null) {
+      takenSinceSnapshot.add(frame);
+    }
     int index = nextReadingIndex++;
     LaserReading reading = frame.reading();
     out.odometry(session, index, frame.sequence(), reading);
     if (!gate.accept(reading)) {
       events.count("gated");
       Pose2D since = reading.odometry().ominus(lastBestOdometry);
-      out.answer(new PoseReply(session, lastStep, frame.sequence(), lastBest.oplus(since),
-          lastCovariance, List.of()));
+      answer(new PoseReply(session, lastStep, frame.sequence(), lastBest.oplus(since),
+          lastCovariance, List.of()), out);
       return;
     }
     events.count("processed");
@@ -212,7 +312,7 @@ public final class DispatchSession {
 
   /** The step in flight is over (finished or abandoned): answer it and move on. */
   private void completeStep(PoseReply reply, Out out) {
-    out.answer(reply);
+    answer(reply, out);
     lastBest = reply.pose();
     lastBestOdometry = current.reading().odometry();
     lastCovariance = reply.covariance();
@@ -222,6 +322,18 @@ public final class DispatchSession {
     current = null;
     outcome = null;
     ready.clear();
+    if (checkpoints != null && checkpoints.isCheckpoint(step - 1)) {
+      // every task wrote its part before its ready, the resampler before its outcome
+      checkpoints.complete(session, step - 1);
+      takeSnapshot();
+    }
+  }
+
+  private void answer(PoseReply reply, Out out) {
+    if (reply.sequence() > answeredThrough) {
+      answeredThrough = reply.sequence();
+      out.answer(reply);
+    }
   }
 
   /**
@@ -232,6 +344,14 @@ public final class DispatchSession {
    * a step that loses a task still completes.)
    */
   public void checkTimeout(long nowNanos, int scanMatchers, Out out) {
+    if (rewinding != null) {
+      if (nowNanos - rewindingSince > 3 * stepTimeout.toNanos()) {
+        LOG.warn("session {}: tasks {} did not confirm the rewind; going back without them",
+            session, rewound);
+        goBack();
+      }
+      return;
+    }
     if (!busy()) {
       return;
     }

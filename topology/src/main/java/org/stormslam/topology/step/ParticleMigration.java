@@ -15,13 +15,13 @@ import org.slf4j.LoggerFactory;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.filter.Particle;
 import org.stormslam.core.filter.ParticleValue;
-import org.stormslam.core.map.PatchedGrid;
 import org.stormslam.core.map.PatchedGrid.PlacedPatch;
 import org.stormslam.topology.broker.TransportException;
 import org.stormslam.topology.kryo.SlamKryo;
 import org.stormslam.topology.messages.AssignmentMessage;
 import org.stormslam.topology.messages.MapTransferMessage;
 import org.stormslam.topology.messages.ParticleValuesMessage;
+import org.stormslam.topology.messages.RewindMessage;
 
 /**
  * A task's part in one step's reassignment: wait for the resampler's assignment, send the maps
@@ -39,8 +39,11 @@ final class ParticleMigration {
 
   private static final Logger LOG = LoggerFactory.getLogger(ParticleMigration.class);
 
-  /** What the task did: bytes of maps sent, and whether the step went as assigned. */
-  record Result(long bytesSent, boolean completed) {}
+  /**
+   * What the task did: bytes of maps sent, and whether the step went as assigned; or, instead
+   * of an assignment, the resampler's order to go back to a checkpoint.
+   */
+  record Result(long bytesSent, boolean completed, RewindMessage rewind) {}
 
   private final TaskPartition p;
   private final SlamConfig config;
@@ -54,16 +57,20 @@ final class ParticleMigration {
 
   Result run(long step) {
     long timeout = p.timeout.toNanos();
-    AssignmentMessage a = awaitAssignment(step, System.nanoTime() + 2 * timeout);
+    Object answer = awaitAssignment(step, System.nanoTime() + 2 * timeout);
     long deadline = System.nanoTime() + timeout;
-    if (a == null) {
+    if (answer == null) {
       p.events.count("timeouts");
       LOG.warn("task {}: no assignment for step {} of {} within {}: particles kept",
           p.taskId, step, p.session, p.timeout);
-      return new Result(0, false);
+      return new Result(0, false, null);
     }
+    if (answer instanceof RewindMessage r) {
+      return new Result(0, false, r);
+    }
+    AssignmentMessage a = (AssignmentMessage) answer;
     if (!a.resampled()) {
-      return new Result(0, true);
+      return new Result(0, true, null);
     }
     int[] taskOf = a.taskOfParticle();
     int[] parentOf = a.parentOfParticle();
@@ -126,19 +133,25 @@ final class ParticleMigration {
     }
     p.indices = indices;
     p.particles = particles;
-    return new Result(bytesSent, completed);
+    return new Result(bytesSent, completed, null);
   }
 
-  private AssignmentMessage awaitAssignment(long step, long deadline) {
+  /** The step's {@link AssignmentMessage}, a {@link RewindMessage} instead, or null. */
+  private Object awaitAssignment(long step, long deadline) {
     while (true) {
       byte[] bytes = poll(p.assignments, deadline);
       if (bytes == null) {
         return null;
       }
       try {
-        AssignmentMessage a = SlamKryo.decode(kryo, bytes, AssignmentMessage.class);
-        if (a.session().equals(p.session) && a.step() == step) {
+        Object o = SlamKryo.decode(kryo, bytes, Object.class);
+        if (o instanceof AssignmentMessage a && a.session().equals(p.session)
+            && a.step() == step) {
           return a;
+        }
+        if (o instanceof RewindMessage r && r.session().equals(p.session)
+            && r.abortedStep() == step) {
+          return r;
         }
         p.events.count("stale");
       } catch (KryoException e) {
@@ -216,23 +229,8 @@ final class ParticleMigration {
 
   /** The particle that moved in, or null when its map cannot be completed here. */
   private Particle arrived(ParticleValue v, MapTransferMessage m, Map<Long, PlacedPatch> held) {
-    Map<Long, PlacedPatch> sent = new HashMap<>();
-    for (PlacedPatch pp : m.patchesNotAlreadyThere()) {
-      sent.put(pp.patch().id(), pp);
-    }
-    List<PlacedPatch> patches = new ArrayList<>();
-    for (long id : m.allPatchIds()) {
-      PlacedPatch pp = sent.containsKey(id) ? sent.get(id) : held.get(id);
-      if (pp == null) {
-        LOG.warn("task {}: patch {} of particle {} was neither sent nor held here",
-            p.taskId, id, v.index());
-        return null;
-      }
-      patches.add(pp);
-    }
-    PatchedGrid grid = PatchedGrid.fromPatches(config.delta(), config.xmin(), config.ymin(),
-        config.xmax(), config.ymax(), patches);
-    return new Particle(v.pose(), 0, v.weightSum(), grid, v.node());
+    // a particle moves only after resampling: its log-weight starts again
+    return p.rebuild(new ParticleValue(v.index(), v.pose(), 0, v.weightSum(), v.node()), m, held);
   }
 
   private void substitute(long step, int[] indices, Particle[] particles, List<Integer> missing) {

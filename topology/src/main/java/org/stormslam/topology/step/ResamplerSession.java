@@ -1,6 +1,8 @@
 package org.stormslam.topology.step;
 
 import com.esotericsoftware.kryo.Kryo;
+import com.esotericsoftware.kryo.io.Input;
+import com.esotericsoftware.kryo.io.Output;
 import java.time.Duration;
 import java.util.ArrayList;
 import java.util.HashMap;
@@ -15,10 +17,12 @@ import org.stormslam.core.filter.FilterStep;
 import org.stormslam.core.filter.ParticleValue;
 import org.stormslam.core.wire.PoseReply.Timing;
 import org.stormslam.topology.broker.TransportException;
+import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.kryo.SlamKryo;
 import org.stormslam.topology.messages.AssignmentMessage;
 import org.stormslam.topology.messages.BestPathMessage;
 import org.stormslam.topology.messages.ParticleValuesMessage;
+import org.stormslam.topology.messages.RewindMessage;
 import org.stormslam.topology.messages.StepOutcome;
 import org.stormslam.topology.messages.TaskStepReport;
 import org.stormslam.topology.transport.ParticleTransport;
@@ -38,8 +42,14 @@ public final class ResamplerSession implements AutoCloseable {
 
   private static final Logger LOG = LoggerFactory.getLogger(ResamplerSession.class);
 
+  /** How a step ended. */
+  public sealed interface StepEnd permits Completed, Rewound {}
+
   /** A finished step: the answer for the dispatcher and the best path for the map builder. */
-  public record Completed(StepOutcome outcome, BestPathMessage path) {}
+  public record Completed(StepOutcome outcome, BestPathMessage path) implements StepEnd {}
+
+  /** A step given up: every participant goes back to a checkpoint. */
+  public record Rewound(RewindMessage rewind) implements StepEnd {}
 
   private final String id;
   private final int taskCount;
@@ -49,7 +59,8 @@ public final class ResamplerSession implements AutoCloseable {
   private final Duration timeout;
   private final StepEvents events;
   private final Kryo kryo = SlamKryo.create();
-  private final TrajectoryTree tree = new TrajectoryTree();
+  private final Checkpoints checkpoints;
+  private TrajectoryTree tree = new TrajectoryTree();
   private final Map<Integer, TaskStepReport> reports = new HashMap<>();
   /** The tasks taking part, ascending; a task that stopped answering is removed. */
   private final TreeSet<Integer> live = new TreeSet<>();
@@ -57,8 +68,9 @@ public final class ResamplerSession implements AutoCloseable {
   private long firstReportAt;
 
   private ResamplerSession(String id, int taskCount, SlamConfig config,
-      ParticleTransport transport, Duration timeout, StepEvents events) {
+      ParticleTransport transport, Duration timeout, StepEvents events, Checkpoints checkpoints) {
     this.id = id;
+    this.checkpoints = checkpoints;
     this.taskCount = taskCount;
     this.config = config;
     this.filterStep = new FilterStep(config);
@@ -70,11 +82,12 @@ public final class ResamplerSession implements AutoCloseable {
     }
   }
 
+  /** @param checkpoints the session's checkpoints; null: none (lost tasks are dropped) */
   public static ResamplerSession open(String id, int taskCount, SlamConfig config,
-      ParticleTransport.Opener opener, Duration timeout, StepEvents events)
-      throws TransportException {
+      ParticleTransport.Opener opener, Duration timeout, StepEvents events,
+      Checkpoints checkpoints) throws TransportException {
     return new ResamplerSession(id, taskCount, config, opener.open(id, taskCount, timeout),
-        timeout, events);
+        timeout, events, checkpoints);
   }
 
   public String id() {
@@ -104,9 +117,12 @@ public final class ResamplerSession implements AutoCloseable {
 
   /**
    * A step whose reports are not all in within the step timeout goes on without the tasks
-   * that did not report: they are lost for the session.
+   * that did not report: they are lost for the session. With checkpoints, every participant
+   * goes back to the last complete one, and the live tasks share the N particles and do the
+   * steps since again — the run ends as if nothing had happened. Without, the lost tasks'
+   * particles are dropped and the step resamples from the live tasks'.
    */
-  public Optional<Completed> checkTimeout(long nowNanos) {
+  public Optional<StepEnd> checkTimeout(long nowNanos) {
     if (reports.isEmpty() || nowNanos - firstReportAt < timeout.toNanos()) {
       return Optional.empty();
     }
@@ -114,10 +130,40 @@ public final class ResamplerSession implements AutoCloseable {
     lost.removeAll(reports.keySet());
     lost.forEach(t -> events.count("tasks_lost"));
     live.removeAll(lost);
+    if (checkpoints != null) {
+      return Optional.of(rewind(lost));
+    }
     LOG.warn("session {}: step {}: ScanMatcher tasks {} did not report within {}: their"
         + " particles are dropped and the step resamples from the {} live tasks", id, step, lost,
         timeout, live.size());
-    return complete(true);
+    return complete(true).map(c -> c);
+  }
+
+  private Rewound rewind(List<Integer> lost) {
+    long to = checkpoints.lastComplete(id);
+    RewindMessage r = new RewindMessage(id, step, to,
+        live.stream().mapToInt(Integer::intValue).toArray());
+    LOG.warn("session {}: step {}: ScanMatcher tasks {} did not report within {}: back to "
+        + "checkpoint {}, the {} live tasks take their particles and redo the steps since", id,
+        step, lost, timeout, to, live.size());
+    events.count("rewinds");
+    if (to == Checkpoints.START) {
+      tree = new TrajectoryTree();
+    } else {
+      byte[] state = checkpoints.store().get(id, Checkpoints.resamplerKey(to));
+      tree = TrajectoryTree.read(new Input(state));
+    }
+    reports.clear();
+    step = to + 1;
+    try {
+      transport.broadcastAssignment(SlamKryo.encode(kryo, r));
+    } catch (TransportException e) {
+      // the tasks keep waiting for an assignment, time out and keep their particles: the
+      // dispatcher then abandons the replayed step (no recovery without the broker)
+      events.count("broker_errors");
+      LOG.error("session {}: rewind not delivered: {}", id, e.getMessage());
+    }
+    return new Rewound(r);
   }
 
   private Optional<Completed> complete(boolean tasksLost) {
@@ -176,6 +222,11 @@ public final class ResamplerSession implements AutoCloseable {
       tree.resampled(d.parents());
     }
     send(broadcast, plan);
+    if (checkpoints != null && checkpoints.isCheckpoint(step)) {
+      Output out = new Output(4096, SlamKryo.MAX_MESSAGE_BYTES);
+      tree.write(out);
+      checkpoints.store().put(id, Checkpoints.resamplerKey(step), out.toBytes());
+    }
     double resampleMs = (System.nanoTime() - t0) / 1e6;
     List<Timing> timings = costs.timings(taskCount, resampleMs, d,
         plan == null ? 0 : plan.assignmentMs(), plan == null ? 0 : plan.particlesMoved(),
@@ -203,9 +254,12 @@ public final class ResamplerSession implements AutoCloseable {
     }
   }
 
-  /** The session is over: its queues go. */
+  /** The session is over: its queues and checkpoints go. */
   public void end() {
     transport.deleteSession();
+    if (checkpoints != null) {
+      checkpoints.store().deleteSession(id);
+    }
     close();
   }
 

@@ -3,7 +3,11 @@ package org.stormslam.topology.step;
 import com.esotericsoftware.kryo.Kryo;
 import java.time.Duration;
 import java.util.ArrayList;
+import java.util.HashMap;
+import java.util.HashSet;
 import java.util.List;
+import java.util.Map;
+import java.util.Set;
 import java.util.concurrent.BlockingQueue;
 import java.util.concurrent.LinkedBlockingQueue;
 import org.stormslam.core.config.SlamConfig;
@@ -11,10 +15,20 @@ import org.stormslam.core.filter.Particle;
 import org.stormslam.core.filter.ParticleUpdater;
 import org.stormslam.core.filter.ParticleValue;
 import org.stormslam.core.filter.TrajectoryNode;
+import org.stormslam.core.map.PatchedGrid;
+import org.stormslam.core.map.PatchedGrid.PlacedPatch;
+import org.slf4j.Logger;
+import org.slf4j.LoggerFactory;
 import org.stormslam.topology.broker.TransportException;
+import org.stormslam.topology.checkpoint.CheckpointStore;
+import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.kryo.SlamKryo;
+import org.stormslam.topology.messages.MapTransferMessage;
+import org.stormslam.topology.messages.ParticleValuesMessage;
 import org.stormslam.topology.messages.ReadingMessage;
 import org.stormslam.topology.messages.ReadyMessage;
+import org.stormslam.topology.messages.RewindMessage;
+import org.stormslam.topology.messages.TaskCheckpoint;
 import org.stormslam.topology.messages.TaskStepReport;
 import org.stormslam.topology.transport.ParticleTransport;
 
@@ -26,6 +40,8 @@ import org.stormslam.topology.transport.ParticleTransport;
  * threads only fill the two queues.
  */
 public final class TaskPartition implements AutoCloseable {
+
+  private static final Logger LOG = LoggerFactory.getLogger(TaskPartition.class);
 
   final String session;
   final int taskId;
@@ -39,13 +55,24 @@ public final class TaskPartition implements AutoCloseable {
   private final List<ParticleTransport.Subscription> subscriptions = new ArrayList<>();
   private final ParticleUpdater updater;
   private final int taskCount;
+  private final Checkpoints checkpoints;
+  /** Patch ids this task knows to be in the checkpoint store. */
+  private final Set<Long> checkpointed = new HashSet<>();
+  /** The tasks taking part, ascending (all at first; fewer after a rewind without one). */
+  private int[] live;
   int[] indices = new int[0];
   Particle[] particles = new Particle[0];
   private long nextStep;
 
   private TaskPartition(String session, int taskId, int taskCount, SlamConfig config,
-      ParticleUpdater updater, ParticleTransport transport, Duration timeout, StepEvents events) {
+      ParticleUpdater updater, ParticleTransport transport, Duration timeout, StepEvents events,
+      Checkpoints checkpoints) {
     this.session = session;
+    this.checkpoints = checkpoints;
+    this.live = new int[taskCount];
+    for (int t = 0; t < taskCount; t++) {
+      live[t] = t;
+    }
     this.taskId = taskId;
     this.taskCount = taskCount;
     this.config = config;
@@ -55,13 +82,17 @@ public final class TaskPartition implements AutoCloseable {
     this.events = events;
   }
 
-  /** Joins session {@code session} as task {@code taskId} of {@code taskCount}. */
+  /**
+   * Joins session {@code session} as task {@code taskId} of {@code taskCount}.
+   *
+   * @param checkpoints where to write this task's part of each checkpoint; null: none
+   */
   public static TaskPartition open(String session, int taskId, int taskCount, SlamConfig config,
       ParticleUpdater updater, ParticleTransport.Opener opener, Duration timeout,
-      StepEvents events) throws TransportException {
+      StepEvents events, Checkpoints checkpoints) throws TransportException {
     ParticleTransport transport = opener.open(session, taskCount, timeout);
-    TaskPartition p =
-        new TaskPartition(session, taskId, taskCount, config, updater, transport, timeout, events);
+    TaskPartition p = new TaskPartition(session, taskId, taskCount, config, updater, transport,
+        timeout, events, checkpoints);
     try {
       p.subscriptions.add(transport.subscribeAssignments(p.assignments));
       p.subscriptions.add(transport.subscribeTask(taskId, p.inbox));
@@ -76,17 +107,22 @@ public final class TaskPartition implements AutoCloseable {
     return session;
   }
 
-  /** Whether {@code m} is the next reading of this session (older ones are stale). */
+  /**
+   * Whether {@code m} is the next reading of this session for this task (older ones are stale,
+   * and a task the resampler gave up on takes no part any more).
+   */
   public boolean expects(ReadingMessage m) {
-    return m.session().equals(session) && m.step() >= nextStep;
+    return m.session().equals(session) && m.step() >= nextStep && position(live, taskId) >= 0;
   }
+
+
 
   /** Runs the step's particle updates; the values go to the resampler. */
   public TaskStepReport update(ReadingMessage m) {
     long gc0 = gcMillis();
     long t0 = System.nanoTime();
     if (m.step() == 0) {
-      indices = initialPartition(config.particles(), taskCount, taskId);
+      indices = initialPartition(config.particles(), live.length, position(live, taskId));
       particles = new Particle[indices.length];
       for (int k = 0; k < particles.length; k++) {
         particles[k] = ParticleUpdater.initialParticle(config, m.reading().odometry());
@@ -107,13 +143,126 @@ public final class TaskPartition implements AutoCloseable {
         computeMs, gcMillis() - gc0);
   }
 
-  /** The step's reassignment; the answer is this task's ready. */
+  /**
+   * The step's reassignment — or, when the resampler gave the step up, the rewind to its last
+   * checkpoint; then, at a checkpoint step, this task's part of the checkpoint. The answer is
+   * this task's ready.
+   */
   public ReadyMessage migrate(long step) {
     long t0 = System.nanoTime();
     ParticleMigration.Result r = new ParticleMigration(this).run(step);
     headOnly();
+    if (r.rewind() != null) {
+      restore(r.rewind());
+    } else if (checkpoints != null && checkpoints.isCheckpoint(step)) {
+      checkpoint(step);
+    }
     return new ReadyMessage(session, step, taskId, (System.nanoTime() - t0) / 1e6, r.bytesSent(),
         r.completed());
+  }
+
+  /**
+   * Writes this task's partition after step {@code step}: the particles' values and the ids of
+   * their maps' patches, and every patch not yet in the store. Exporting freezes the patches, so
+   * what the store holds under an id never changes (a later write copies the patch first).
+   */
+  private void checkpoint(long step) {
+    CheckpointStore store = checkpoints.store();
+    List<ParticleValue> values = new ArrayList<>(particles.length);
+    List<MapTransferMessage> maps = new ArrayList<>(particles.length);
+    for (int k = 0; k < particles.length; k++) {
+      List<PlacedPatch> patches = particles[k].grid().export();
+      long[] ids = new long[patches.size()];
+      for (int i = 0; i < ids.length; i++) {
+        PlacedPatch pp = patches.get(i);
+        ids[i] = pp.patch().id();
+        if (checkpointed.add(ids[i])) {
+          store.put(session, Checkpoints.patchKey(ids[i]), SlamKryo.encode(kryo, pp));
+        }
+      }
+      values.add(particles[k].value(indices[k]));
+      maps.add(new MapTransferMessage(session, step, taskId, indices[k], List.of(), ids));
+    }
+    store.put(session, Checkpoints.taskKey(step, taskId), SlamKryo.encode(kryo,
+        new TaskCheckpoint(new ParticleValuesMessage(session, step, taskId, values), maps)));
+  }
+
+  /**
+   * Goes back to the state after step {@code r.toStep()}: this task's share of the live tasks'
+   * partition of the N particles, read from every task's part of that checkpoint (the lost
+   * tasks' particles too), their maps from the store.
+   */
+  private void restore(RewindMessage r) {
+    live = r.liveTasks();
+    nextStep = r.toStep() + 1;
+    if (r.toStep() == Checkpoints.START) {
+      // the session starts over: step 0 makes the particles again
+      indices = new int[0];
+      particles = new Particle[0];
+      return;
+    }
+    CheckpointStore store = checkpoints.store();
+    Map<Integer, ParticleValue> values = new HashMap<>();
+    Map<Integer, MapTransferMessage> maps = new HashMap<>();
+    for (int t = 0; t < taskCount; t++) {
+      byte[] bytes = store.get(session, Checkpoints.taskKey(r.toStep(), t));
+      if (bytes == null) {
+        continue;
+      }
+      TaskCheckpoint part = SlamKryo.decode(kryo, bytes, TaskCheckpoint.class);
+      part.values().values().forEach(v -> values.put(v.index(), v));
+      part.maps().forEach(m -> maps.put(m.particleIndex(), m));
+    }
+    indices = initialPartition(config.particles(), live.length, position(live, taskId));
+    particles = new Particle[indices.length];
+    Map<Long, PlacedPatch> patches = new HashMap<>();
+    for (int k = 0; k < indices.length; k++) {
+      MapTransferMessage m = maps.get(indices[k]);
+      for (long id : m.allPatchIds()) {
+        patches.computeIfAbsent(id, i -> {
+          // decoded patches are frozen: the particles sharing one copy it before writing
+          checkpointed.add(i);
+          return SlamKryo.decode(kryo, store.get(session, Checkpoints.patchKey(i)),
+              PlacedPatch.class);
+        });
+      }
+      particles[k] = rebuild(values.get(indices[k]), m, patches);
+    }
+    events.count("restored");
+  }
+
+  /**
+   * A particle from its value and the ids of its map's patches, each one either sent with
+   * {@code m} or held here; null when a patch is neither.
+   */
+  Particle rebuild(ParticleValue v, MapTransferMessage m, Map<Long, PlacedPatch> held) {
+    Map<Long, PlacedPatch> sent = new HashMap<>();
+    for (PlacedPatch pp : m.patchesNotAlreadyThere()) {
+      sent.put(pp.patch().id(), pp);
+    }
+    List<PlacedPatch> patches = new ArrayList<>();
+    for (long id : m.allPatchIds()) {
+      PlacedPatch pp = sent.containsKey(id) ? sent.get(id) : held.get(id);
+      if (pp == null) {
+        LOG.warn("task {}: patch {} of particle {} was neither sent nor held here",
+            taskId, id, v.index());
+        return null;
+      }
+      patches.add(pp);
+    }
+    PatchedGrid grid = PatchedGrid.fromPatches(config.delta(), config.xmin(), config.ymin(),
+        config.xmax(), config.ymax(), patches);
+    return new Particle(v.pose(), v.logWeight(), v.weightSum(), grid, v.node());
+  }
+
+  /** Where {@code taskId} stands among {@code tasks}, or −1. */
+  private static int position(int[] tasks, int taskId) {
+    for (int k = 0; k < tasks.length; k++) {
+      if (tasks[k] == taskId) {
+        return k;
+      }
+    }
+    return -1;
   }
 
   /** Particles {@code [t·N/p, (t+1)·N/p)}: balanced, N/p ± 1 per task. */

@@ -1,8 +1,12 @@
 package org.stormslam.topology.step;
 
+import com.esotericsoftware.kryo.io.Input;
+import com.esotericsoftware.kryo.io.Output;
 import java.util.ArrayList;
 import java.util.Collections;
+import java.util.IdentityHashMap;
 import java.util.List;
+import java.util.Map;
 import org.stormslam.core.filter.ParticleValue;
 import org.stormslam.core.filter.TrajectoryNode;
 import org.stormslam.core.geometry.Pose2D;
@@ -40,6 +44,62 @@ final class TrajectoryTree {
       next[j] = nodes[parents[j]];
     }
     nodes = next;
+  }
+
+  /**
+   * The tree as a checkpoint holds it: every node reachable from a current particle once,
+   * parents before children, then each particle's node.
+   */
+  void write(Output out) {
+    Map<TrajectoryNode, Integer> ids = new IdentityHashMap<>();
+    List<TrajectoryNode> order = new ArrayList<>();
+    for (TrajectoryNode leaf : nodes == null ? new TrajectoryNode[0] : nodes) {
+      List<TrajectoryNode> up = new ArrayList<>();
+      for (TrajectoryNode n = leaf; n != null && !ids.containsKey(n); n = n.parent()) {
+        up.add(n);
+      }
+      for (int k = up.size() - 1; k >= 0; k--) {
+        ids.put(up.get(k), order.size());
+        order.add(up.get(k));
+      }
+    }
+    out.writeVarInt(order.size(), true);
+    for (TrajectoryNode n : order) {
+      out.writeVarInt(n.parent() == null ? 0 : ids.get(n.parent()) + 1, true);
+      out.writeVarInt(n.readingIndex(), true);
+      out.writeDouble(n.stamp());
+      out.writeDouble(n.pose().x());
+      out.writeDouble(n.pose().y());
+      out.writeDouble(n.pose().theta());
+    }
+    out.writeVarInt(nodes == null ? -1 : nodes.length, false);
+    for (TrajectoryNode leaf : nodes == null ? new TrajectoryNode[0] : nodes) {
+      out.writeVarInt(leaf == null ? 0 : ids.get(leaf) + 1, true);
+    }
+  }
+
+  /** The tree {@link #write} wrote; the next best path goes whole to the map builder. */
+  static TrajectoryTree read(Input in) {
+    int m = in.readVarInt(true);
+    TrajectoryNode[] table = new TrajectoryNode[m];
+    for (int k = 0; k < m; k++) {
+      int parent = in.readVarInt(true);
+      int readingIndex = in.readVarInt(true);
+      double stamp = in.readDouble();
+      Pose2D pose = new Pose2D(in.readDouble(), in.readDouble(), in.readDouble());
+      table[k] = new TrajectoryNode(parent == 0 ? null : table[parent - 1], readingIndex, stamp,
+          pose);
+    }
+    TrajectoryTree tree = new TrajectoryTree();
+    int n = in.readVarInt(false);
+    if (n >= 0) {
+      tree.nodes = new TrajectoryNode[n];
+      for (int i = 0; i < n; i++) {
+        int id = in.readVarInt(true);
+        tree.nodes[i] = id == 0 ? null : table[id - 1];
+      }
+    }
+    return tree;
   }
 
   /** The path to particle {@code leaf} as a change of the one sent last: the common prefix is kept. */

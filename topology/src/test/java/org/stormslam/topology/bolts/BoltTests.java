@@ -41,7 +41,7 @@ final class BoltTests {
   static TaskPartition task(String session, int t, Map<String, Object> conf) throws Exception {
     return TaskPartition.open(session, t, 2, config(),
         new ParticleUpdater(config(), new PatchIds(t + 1)),
-        ParticleTransports.opener(conf, "unused", t), TIMEOUT, StepEvents.NONE);
+        ParticleTransports.opener(conf, "unused", t), TIMEOUT, StepEvents.NONE, null);
   }
 
   static List<LaserReading> aces() throws Exception {

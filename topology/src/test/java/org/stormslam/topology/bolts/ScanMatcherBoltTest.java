@@ -34,7 +34,7 @@ class ScanMatcherBoltTest {
         Pose2D.ZERO);
     var opener = ParticleTransports.opener(h.conf, "unused", -1);
     try (ResamplerSession resampler = ResamplerSession.open(session, 2, BoltTests.config(),
-            opener, BoltTests.TIMEOUT, StepEvents.NONE);
+            opener, BoltTests.TIMEOUT, StepEvents.NONE, null);
         TaskPartition task0 = BoltTests.task(session, 0, h.conf)) {
       // execute blocks in the reassignment until the resampler broadcasts: run it aside
       CompletableFuture<Void> step = CompletableFuture.runAsync(

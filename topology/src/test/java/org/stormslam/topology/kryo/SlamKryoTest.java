@@ -38,6 +38,8 @@ import org.stormslam.topology.messages.MapTransferMessage;
 import org.stormslam.topology.messages.ParticleValuesMessage;
 import org.stormslam.topology.messages.ReadingMessage;
 import org.stormslam.topology.messages.ReadyMessage;
+import org.stormslam.topology.messages.RewindMessage;
+import org.stormslam.topology.messages.TaskCheckpoint;
 
 class SlamKryoTest {
 
@@ -211,6 +213,20 @@ class SlamKryoTest {
     ReadyMessage ready = new ReadyMessage("s-1", 18, 3, 4.5, 123_456, true);
     assertEquals(ready, roundTrip(ready, ReadyMessage.class));
     covered.add(ReadyMessage.class);
+
+    RewindMessage rewind = new RewindMessage("s-1", 18, -1, new int[] {0, 2});
+    RewindMessage rewindBack = roundTrip(rewind, RewindMessage.class);
+    assertEquals(List.of(18L, -1L), List.of(rewindBack.abortedStep(), rewindBack.toStep()));
+    assertArrayEquals(rewind.liveTasks(), rewindBack.liveTasks());
+    covered.add(RewindMessage.class);
+
+    TaskCheckpoint part = new TaskCheckpoint(
+        new ParticleValuesMessage("s-1", 19, 2, List.of(rooted)),
+        List.of(new MapTransferMessage("s-1", 19, 2, rooted.index(), List.of(), allIds)));
+    TaskCheckpoint partBack = roundTrip(part, TaskCheckpoint.class);
+    assertEquals(part.values().values(), partBack.values().values());
+    assertArrayEquals(allIds, partBack.maps().get(0).allPatchIds());
+    covered.add(TaskCheckpoint.class);
 
     Set<Class<?>> registered = new HashSet<>();
     for (int id = SlamKryo.FIRST_ID; id <= SlamKryo.LAST_ID; id++) {

@@ -30,6 +30,7 @@ import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;
 import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.ScanFrame;
+import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.messages.ReadingMessage;
 import org.stormslam.topology.messages.ReadyMessage;
 import org.stormslam.topology.messages.TaskStepReport;
@@ -56,17 +57,35 @@ class StepProtocolEqualsSerialTest {
     TASK_THREADS.shutdownNow();
   }
 
+  /** No task goes silent. */
+  private static final int NONE = -1;
+
   @ParameterizedTest(name = "ACES excerpt, p = {0}")
   @ValueSource(ints = {1, 2, 3, 4})
   void theProtocolOverTheInMemoryTransportEqualsSerial(int p) throws Exception {
-    Run run = run(p, null);
+    Run run = run(p, null, null, NONE, 0);
     run.assertEqualsSerial();
+  }
+
+  @ParameterizedTest(name = "task 2 of 3 silent from step {0}")
+  @ValueSource(ints = {3, 8, 19})
+  void aTaskThatFallsSilentCostsARewindNotTheResult(int silentFrom) throws Exception {
+    // checkpoints after steps 4, 9, 14, …: silent from step 3, the run starts over; from 8,
+    // it goes back to 4; from 19, to 14
+    Checkpoints checkpoints = Checkpoints.fromStormConf(
+        Map.of(Checkpoints.KEY_STORE, "memory", Checkpoints.KEY_INTERVAL, 5));
+    Run run = run(3, null, checkpoints, 2, silentFrom);
+    run.assertEqualsSerial();
+    assertEquals(2L, run.counted.get("rewinds"),
+        "one rewind, counted by the resampler and by the dispatcher: " + run.counted);
+    assertEquals(silentFrom < 5 ? null : 2L, run.counted.get("restored"),
+        "the two live tasks restored their share from the checkpoint");
   }
 
   @Test
   void duplicatedDelayedAndReorderedMessagesChangeNothing() throws Exception {
     FaultPlan plan = FaultPlan.parse("seed=3,duplicate=0.2,delay=0.2,delayMs=15,reorder=0.2");
-    Run run = run(3, plan);
+    Run run = run(3, plan, null, NONE, 0);
     run.assertEqualsSerial();
     long[] faults = run.faults();
     assertTrue(faults[1] > 0 && faults[2] > 0 && faults[3] > 0,
@@ -84,6 +103,7 @@ class StepProtocolEqualsSerialTest {
     final Map<String, Long> counted = new ConcurrentHashMap<>();
     final List<TaskPartition> tasks = new ArrayList<>();
     final List<FaultInjectingTransport> faulty = new ArrayList<>();
+    int silent = NONE;
 
     Run(List<LaserReading> readings, SlamConfig config) {
       this.readings = readings;
@@ -124,6 +144,9 @@ class StepProtocolEqualsSerialTest {
       List<Particle> expected = serial.particles();
       int held = 0;
       for (TaskPartition t : tasks) {
+        if (t.taskId == silent) {
+          continue;
+        }
         for (int k = 0; k < t.indices.length; k++) {
           Particle e = expected.get(t.indices[k]);
           Particle got = t.particles[k];
@@ -137,10 +160,15 @@ class StepProtocolEqualsSerialTest {
     }
   }
 
-  private static Run run(int p, FaultPlan plan) throws Exception {
+  /**
+   * @param silent the task that stops answering from step {@code silentFrom} on, or NONE
+   */
+  private static Run run(int p, FaultPlan plan, Checkpoints checkpoints, int silent,
+      long silentFrom) throws Exception {
     SlamConfig config = TestConfigs.acesExcerpt();
     List<LaserReading> readings = LogReaders.read(TestData.shipped("aces_300.clf"));
     Run run = new Run(readings, config);
+    run.silent = silent;
     String session = "protocol-" + p + "-" + SESSIONS.incrementAndGet();
     StepEvents events = e -> run.counted.merge(e, 1L, Long::sum);
     ParticleTransport.Opener[] openers = new ParticleTransport.Opener[p + 1];
@@ -159,12 +187,12 @@ class StepProtocolEqualsSerialTest {
       };
     }
     ResamplerSession resampler =
-        ResamplerSession.open(session, p, config, openers[0], TIMEOUT, events);
+        ResamplerSession.open(session, p, config, openers[0], TIMEOUT, events, checkpoints);
     for (int t = 0; t < p; t++) {
       run.tasks.add(TaskPartition.open(session, t, p, config,
-          new ParticleUpdater(config, new PatchIds(t + 1)), openers[t + 1], TIMEOUT, events));
+          new ParticleUpdater(config, new PatchIds(t + 1)), openers[t + 1], TIMEOUT, events, checkpoints));
     }
-    DispatchSession dispatcher = new DispatchSession(session, false, config, TIMEOUT, events);
+    DispatchSession dispatcher = new DispatchSession(session, false, config, TIMEOUT, events, checkpoints);
     List<ReadingMessage> toTasks = new ArrayList<>();
     DispatchSession.Out out = new DispatchSession.Out() {
       @Override
@@ -186,7 +214,11 @@ class StepProtocolEqualsSerialTest {
         dispatcher.drain(out);
         while (!toTasks.isEmpty()) {
           ReadingMessage m = toTasks.remove(0);
-          step(m, run.tasks, resampler, dispatcher);
+          List<TaskPartition> answering = new ArrayList<>(run.tasks);
+          if (m.step() >= silentFrom) {
+            answering.removeIf(t -> t.taskId == silent);
+          }
+          step(m, answering, resampler, dispatcher);
           dispatcher.drain(out);
         }
       }
@@ -203,25 +235,36 @@ class StepProtocolEqualsSerialTest {
       DispatchSession dispatcher) throws Exception {
     List<TaskStepReport> reports = new ArrayList<>();
     for (TaskPartition t : tasks) {
-      reports.add(t.update(m));
+      if (t.expects(m)) {
+        reports.add(t.update(m));
+      }
     }
-    ResamplerSession.Completed done = null;
+    ResamplerSession.StepEnd end = null;
     for (TaskStepReport r : reports) {
       Optional<ResamplerSession.Completed> c = resampler.offer(r);
       if (c.isPresent()) {
-        done = c.get();
+        end = c.get();
       }
     }
-    assertTrue(done != null, "the resampler completed step " + m.step());
+    if (end == null) {
+      // a task is silent: the step timeout passes
+      end = resampler.checkTimeout(System.nanoTime() + 2 * TIMEOUT.toNanos()).orElseThrow();
+    }
     List<Future<ReadyMessage>> ready = new ArrayList<>();
     for (TaskPartition t : tasks) {
-      ready.add(TASK_THREADS.submit(() -> t.migrate(m.step())));
+      if (reports.stream().anyMatch(r -> r.taskId() == t.taskId)) {
+        ready.add(TASK_THREADS.submit(() -> t.migrate(m.step())));
+      }
     }
-    dispatcher.outcome(done.outcome());
+    if (end instanceof ResamplerSession.Completed done) {
+      dispatcher.outcome(done.outcome());
+    } else {
+      dispatcher.rewind(((ResamplerSession.Rewound) end).rewind());
+    }
     for (Future<ReadyMessage> f : ready) {
       ReadyMessage r = f.get();
-      assertTrue(r.completed(), "task " + r.taskId() + " completed the exchange of step "
-          + m.step());
+      assertEquals(end instanceof ResamplerSession.Completed, r.completed(),
+          "task " + r.taskId() + " completed the exchange of step " + m.step());
       dispatcher.ready(r);
     }
   }

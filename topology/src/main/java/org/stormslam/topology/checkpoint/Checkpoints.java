@@ -1,0 +1,76 @@
+package org.stormslam.topology.checkpoint;
+
+import java.nio.ByteBuffer;
+import java.util.Map;
+
+/**
+ * The checkpoints of a topology, from its Storm configuration: {@code stormslam.checkpoint.store}
+ * = {@code memory} (the JVM's store: local mode) or {@code none} (no checkpoints: a lost task's
+ * particles are dropped, as without recovery), and {@code stormslam.checkpoint.interval} = K,
+ * a checkpoint after every K-th step. Also the store's key names, so every participant agrees.
+ */
+public final class Checkpoints {
+
+  public static final String KEY_STORE = "stormslam.checkpoint.store";
+  public static final String KEY_INTERVAL = "stormslam.checkpoint.interval";
+  public static final int DEFAULT_INTERVAL = 10;
+  /** The step "before step 0": rewinding to it starts the session over. */
+  public static final long START = -1;
+
+  private static final String COMPLETE = "complete";
+
+  private final CheckpointStore store;
+  private final int interval;
+
+  private Checkpoints(CheckpointStore store, int interval) {
+    this.store = store;
+    this.interval = interval;
+  }
+
+  /** The topology's checkpoints, or null when they are off. */
+  public static Checkpoints fromStormConf(Map<String, Object> conf) {
+    Object kind = conf.getOrDefault(KEY_STORE, "none");
+    int interval = ((Number) conf.getOrDefault(KEY_INTERVAL, DEFAULT_INTERVAL)).intValue();
+    if (interval < 1) {
+      throw new IllegalArgumentException(KEY_INTERVAL + " must be ≥ 1: " + interval);
+    }
+    return switch (String.valueOf(kind)) {
+      case "none" -> null;
+      case "memory" -> new Checkpoints(InMemoryCheckpointStore.JVM, interval);
+      default -> throw new IllegalArgumentException(KEY_STORE + ": unknown store '" + kind
+          + "' (memory or none)");
+    };
+  }
+
+  public CheckpointStore store() {
+    return store;
+  }
+
+  /** Whether the state after step {@code step} is checkpointed. */
+  public boolean isCheckpoint(long step) {
+    return (step + 1) % interval == 0;
+  }
+
+  public static String patchKey(long patchId) {
+    return "patch." + patchId;
+  }
+
+  public static String taskKey(long step, int taskId) {
+    return "task." + step + "." + taskId;
+  }
+
+  public static String resamplerKey(long step) {
+    return "resampler." + step;
+  }
+
+  /** Checkpoint {@code step} is complete: every part of it is written. */
+  public void complete(String session, long step) {
+    store.put(session, COMPLETE, ByteBuffer.allocate(8).putLong(step).array());
+  }
+
+  /** The last complete checkpoint, or {@link #START} when there is none yet. */
+  public long lastComplete(String session) {
+    byte[] v = store.get(session, COMPLETE);
+    return v == null ? START : ByteBuffer.wrap(v).getLong();
+  }
+}
