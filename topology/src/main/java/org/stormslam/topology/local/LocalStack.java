@@ -11,6 +11,7 @@ import org.apache.storm.utils.Utils;
 import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
 import org.stormslam.topology.SlamTopology;
+import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.broker.EmbeddedBroker;
 
@@ -82,10 +83,15 @@ public final class LocalStack implements AutoCloseable {
     return zkConnect;
   }
 
-  /** Submits the stormslam topology under {@code name}; {@code extra} goes into its config. */
+  /**
+   * Submits the stormslam topology under {@code name}; {@code extra} goes into its config.
+   * Local mode checkpoints into the JVM's memory (the whole topology is this JVM) unless
+   * {@code extra} says otherwise.
+   */
   public void submit(String name, TopologySettings settings, Map<String, Object> extra)
       throws Exception {
     Config conf = SlamTopology.config(settings);
+    conf.put(Checkpoints.KEY_STORE, "memory");
     conf.putAll(extra);
     cluster.submitTopology(name, conf, SlamTopology.build(settings));
   }

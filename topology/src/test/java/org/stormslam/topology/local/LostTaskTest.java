@@ -10,7 +10,10 @@ import org.apache.curator.framework.CuratorFramework;
 import org.apache.curator.framework.CuratorFrameworkFactory;
 import org.apache.curator.retry.RetryNTimes;
 import org.apache.storm.Config;
+import org.junit.jupiter.api.AfterAll;
+import org.junit.jupiter.api.BeforeAll;
 import org.junit.jupiter.api.Test;
+import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.input.LogReaders;
@@ -27,30 +30,74 @@ import org.stormslam.topology.testing.WireGateway.Replies;
 
 /**
  * Still mapping when a worker dies: one of three ScanMatcher tasks stops answering in the
- * middle of the run. Its particles are dropped, the survivors resampled back to N over the two
- * live tasks, and every later step completes with them — no scan unanswered, no step
- * abandoned, and the trajectory stays with the serial core's.
+ * middle of the run. With checkpoints (local mode's default) the run goes back to the last one,
+ * the two live tasks share the particles and redo the steps since, and the run ends exactly as
+ * the serial core's. Without, the silent task's particles are dropped, the survivors resampled
+ * back to N over the two live tasks, and every later step completes with them — no scan
+ * unanswered, no step abandoned, and the trajectory stays near the serial core's.
  */
 class LostTaskTest {
 
   private static final int SILENT_FROM_STEP = 8;
+  private static LocalStack stack;
+  private static CuratorFramework zk;
+  private static final List<LaserReading> READINGS = readings();
+  private static final SlamConfig CONFIG = TestConfigs.acesExcerpt();
+
+  private static List<LaserReading> readings() {
+    try {
+      return LogReaders.read(TestData.shipped("aces_300.clf"));
+    } catch (java.io.IOException e) {
+      throw new java.io.UncheckedIOException(e);
+    }
+  }
+
+  @BeforeAll
+  static void startStack() throws Exception {
+    stack = LocalStack.start(null, null);
+    zk = CuratorFrameworkFactory.newClient(stack.zkConnect(), new RetryNTimes(3, 200));
+    zk.start();
+  }
+
+  @AfterAll
+  static void stopStack() {
+    zk.close();
+    stack.close();
+  }
+
+  private static Replies runWithSilentTask(String name, Map<String, Object> checkpoints)
+      throws Exception {
+    Map<String, Object> conf = new java.util.HashMap<>(checkpoints);
+    conf.put(Config.TOPOLOGY_TESTING_ALWAYS_TRY_SERIALIZE, true);
+    conf.put(ScanMatcherBolt.SILENT_TASK, "1:" + SILENT_FROM_STEP);
+    stack.submit(name, new TopologySettings(stack.amqpUrl(), stack.zkConnect(), null, 3, CONFIG,
+        Duration.ofSeconds(2)), conf);
+    try {
+      return WireGateway.replay(stack.amqpUrl(), zk, name + "-" + System.nanoTime(), READINGS,
+          2, Duration.ofSeconds(120));
+    } finally {
+      stack.kill(name);
+    }
+  }
 
   @Test
-  void theRunGoesOnWithTheLiveTasksWhenOneStopsAnswering() throws Exception {
-    List<LaserReading> readings = LogReaders.read(TestData.shipped("aces_300.clf"));
-    SlamConfig config = TestConfigs.acesExcerpt();
-    Replies replies;
-    try (LocalStack stack = LocalStack.start(null, null);
-        CuratorFramework zk = CuratorFrameworkFactory.newClient(stack.zkConnect(),
-            new RetryNTimes(3, 200))) {
-      zk.start();
-      stack.submit("lost-task", new TopologySettings(stack.amqpUrl(), stack.zkConnect(), null, 3,
-              config, Duration.ofSeconds(2)),
-          Map.of(Config.TOPOLOGY_TESTING_ALWAYS_TRY_SERIALIZE, true,
-              ScanMatcherBolt.SILENT_TASK, "1:" + SILENT_FROM_STEP));
-      replies = WireGateway.replay(stack.amqpUrl(), zk, "lost-task-" + System.nanoTime(),
-          readings, 2, Duration.ofSeconds(120));
+  void withCheckpointsTheRunEndsAsIfNothingHadHappened() throws Exception {
+    Replies replies = runWithSilentTask("recovered-task",
+        Map.of(Checkpoints.KEY_STORE, "memory", Checkpoints.KEY_INTERVAL, 5));
+    SerialReference.run(CONFIG, READINGS).assertSameAs(replies);
+    for (PoseReply r : replies.poses().values()) {
+      if (!r.timings().isEmpty() && r.step() > SILENT_FROM_STEP) {
+        assertEquals(2, SerialReference.timing(r, "live_tasks"), "live tasks at " + r.step());
+      }
     }
+  }
+
+  @Test
+  void withoutCheckpointsTheRunGoesOnWithTheLiveTasks() throws Exception {
+    Replies replies = runWithSilentTask("lost-task",
+        Map.of(Checkpoints.KEY_STORE, "none"));
+    List<LaserReading> readings = READINGS;
+    SlamConfig config = CONFIG;
     assertEquals(readings.size(), replies.poses().size(), "every scan answered");
     int afterLoss = 0;
     for (PoseReply r : replies.poses().values()) {
