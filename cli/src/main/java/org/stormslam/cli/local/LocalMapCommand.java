@@ -19,8 +19,10 @@ import org.stormslam.cli.OutputDir;
 import org.stormslam.cli.ReplayOptions;
 import org.stormslam.cli.RunOutputs;
 import org.stormslam.cli.TopologyOptions;
+import org.stormslam.cli.UsageException;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.input.TrajectoryReader;
+import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.local.LocalStack;
 import org.stormslam.topology.settings.TopologySettings;
 import picocli.CommandLine.Command;
@@ -57,6 +59,13 @@ public final class LocalMapCommand implements Callable<Integer> {
   @Option(names = "--no-progress", description = "no progress bar")
   boolean noProgress;
 
+  @Option(names = "--checkpoint-interval", paramLabel = "K",
+      defaultValue = "" + Checkpoints.DEFAULT_INTERVAL,
+      description = "checkpoint the filter after every K-th step, in memory: a task that stops"
+          + " answering then costs a rewind, not the result; 0: no checkpoints (its particles"
+          + " are dropped) (default: ${DEFAULT-VALUE})")
+  int checkpointInterval;
+
   @Override
   public Integer call() throws Exception {
     PrintWriter err = new PrintWriter(System.err, true);
@@ -67,6 +76,9 @@ public final class LocalMapCommand implements Callable<Integer> {
         config);
     String rate = replayOptions.rate();
     int window = replayOptions.window();
+    if (checkpointInterval < 0) {
+      throw new UsageException("--checkpoint-interval " + checkpointInterval + ": 0 or more");
+    }
     OutputDir.prepare(out);
     // a bag: the gateway converts it once, so that the replay and trajectory.clf see the same
     // readings
@@ -81,7 +93,9 @@ public final class LocalMapCommand implements Callable<Integer> {
       TopologySettings settings =
           topologyOptions.settings(stack.amqpUrl(), stack.zkConnect(), null, config);
       String topology = "stormslam-" + session;
-      stack.submit(topology, settings, Map.of());
+      stack.submit(topology, settings, checkpointInterval == 0
+          ? Map.of(Checkpoints.KEY_STORE, "none")
+          : Map.of(Checkpoints.KEY_STORE, "memory", Checkpoints.KEY_INTERVAL, checkpointInterval));
       err.printf(Locale.ROOT, "stormslam: topology %s with %d ScanMatcher tasks, %d particles;"
           + " replaying %s (%s)%n", topology, parallelism, config.particles(), input, rate);
       List<String> replay = new ArrayList<>(List.of(InputFile.gatewayPython().toString(), "-m",

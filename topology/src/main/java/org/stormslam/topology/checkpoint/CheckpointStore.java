@@ -1,5 +1,7 @@
 package org.stormslam.topology.checkpoint;
 
+import java.util.Set;
+
 /**
  * Where the filter's state of a session is kept at step boundaries, outside the bolts that hold
  * it: a key → bytes table per session. Keys (see {@link Checkpoints}): every map patch once by
@@ -15,6 +17,11 @@ public interface CheckpointStore {
   byte[] get(String session, String key);
 
   boolean has(String session, String key);
+
+  void delete(String session, String key);
+
+  /** Every key of the session. */
+  Set<String> keys(String session);
 
   /** Bytes held for the session (for the checkpoint cost in the timings). */
   long bytes(String session);

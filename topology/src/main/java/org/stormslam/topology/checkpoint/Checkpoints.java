@@ -1,7 +1,13 @@
 package org.stormslam.topology.checkpoint;
 
+import com.esotericsoftware.kryo.Kryo;
 import java.nio.ByteBuffer;
+import java.util.HashSet;
 import java.util.Map;
+import java.util.Set;
+import org.stormslam.topology.kryo.SlamKryo;
+import org.stormslam.topology.messages.MapTransferMessage;
+import org.stormslam.topology.messages.TaskCheckpoint;
 
 /**
  * The checkpoints of a topology, from its Storm configuration: {@code stormslam.checkpoint.store}
@@ -63,9 +69,36 @@ public final class Checkpoints {
     return "resampler." + step;
   }
 
-  /** Checkpoint {@code step} is complete: every part of it is written. */
-  public void complete(String session, long step) {
+  /**
+   * Checkpoint {@code step} is complete: every part of it is written. What only older
+   * checkpoints needed goes: their parts, and the patches no particle of this one holds (a
+   * patch id never comes back once no particle holds it).
+   *
+   * @return the bytes the store holds for the session now
+   */
+  public long complete(String session, long step) {
     store.put(session, COMPLETE, ByteBuffer.allocate(8).putLong(step).array());
+    Kryo kryo = SlamKryo.create();
+    Set<String> keep = new HashSet<>();
+    keep.add(COMPLETE);
+    keep.add(resamplerKey(step));
+    for (String key : store.keys(session)) {
+      if (key.startsWith("task." + step + ".")) {
+        keep.add(key);
+        TaskCheckpoint part = SlamKryo.decode(kryo, store.get(session, key), TaskCheckpoint.class);
+        for (MapTransferMessage m : part.maps()) {
+          for (long id : m.allPatchIds()) {
+            keep.add(patchKey(id));
+          }
+        }
+      }
+    }
+    for (String key : store.keys(session)) {
+      if (!keep.contains(key)) {
+        store.delete(session, key);
+      }
+    }
+    return store.bytes(session);
   }
 
   /** The last complete checkpoint, or {@link #START} when there is none yet. */

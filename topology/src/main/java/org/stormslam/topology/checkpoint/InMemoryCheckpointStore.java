@@ -1,6 +1,7 @@
 package org.stormslam.topology.checkpoint;
 
 import java.util.Map;
+import java.util.Set;
 import java.util.concurrent.ConcurrentHashMap;
 import java.util.concurrent.atomic.AtomicLong;
 
@@ -35,6 +36,19 @@ public final class InMemoryCheckpointStore implements CheckpointStore {
   @Override
   public boolean has(String session, String key) {
     return sessions.getOrDefault(session, Map.of()).containsKey(key);
+  }
+
+  @Override
+  public void delete(String session, String key) {
+    byte[] old = sessions.getOrDefault(session, Map.of()).remove(key);
+    if (old != null) {
+      sizes.get(session).addAndGet(-old.length);
+    }
+  }
+
+  @Override
+  public Set<String> keys(String session) {
+    return Set.copyOf(sessions.getOrDefault(session, Map.of()).keySet());
   }
 
   @Override

@@ -74,6 +74,8 @@ public final class DispatchSession {
   private RewindMessage rewinding;
   private long rewindingSince;
   private final Set<Integer> rewound = new HashSet<>();
+  /** The step being completed is a complete checkpoint: snapshot once it is over. */
+  private boolean checkpointed;
   private final Deque<ScanFrame> pending = new ArrayDeque<>();
   private LaserParams laser;
   private long lastSequence = -1;
@@ -297,6 +299,14 @@ public final class DispatchSession {
     double computeMax = value(outcome.timings(), "compute_max_ms");
     double resampleMs = value(outcome.timings(), "resample_ms");
     timings.add(new Timing("io_ms", Math.max(0, totalMs - computeMax - resampleMs)));
+    if (checkpoints != null && checkpoints.isCheckpoint(step)) {
+      // every task wrote its part before its ready, the resampler before its outcome
+      long c0 = System.nanoTime();
+      long stored = checkpoints.complete(session, step);
+      timings.add(new Timing("checkpoint_ms", (System.nanoTime() - c0) / 1e6));
+      timings.add(new Timing("checkpoint_bytes", stored));
+      checkpointed = true;
+    }
     completeStep(new PoseReply(session, step, current.sequence(), outcome.bestPose(),
         outcome.covariance(), timings), out);
   }
@@ -322,10 +332,9 @@ public final class DispatchSession {
     current = null;
     outcome = null;
     ready.clear();
-    if (checkpoints != null && checkpoints.isCheckpoint(step - 1)) {
-      // every task wrote its part before its ready, the resampler before its outcome
-      checkpoints.complete(session, step - 1);
+    if (checkpointed) {
       takeSnapshot();
+      checkpointed = false;
     }
   }
 

@@ -170,12 +170,14 @@ public final class TaskPartition implements AutoCloseable {
     CheckpointStore store = checkpoints.store();
     List<ParticleValue> values = new ArrayList<>(particles.length);
     List<MapTransferMessage> maps = new ArrayList<>(particles.length);
+    Set<Long> held = new HashSet<>();
     for (int k = 0; k < particles.length; k++) {
       List<PlacedPatch> patches = particles[k].grid().export();
       long[] ids = new long[patches.size()];
       for (int i = 0; i < ids.length; i++) {
         PlacedPatch pp = patches.get(i);
         ids[i] = pp.patch().id();
+        held.add(ids[i]);
         if (checkpointed.add(ids[i])) {
           store.put(session, Checkpoints.patchKey(ids[i]), SlamKryo.encode(kryo, pp));
         }
@@ -185,6 +187,8 @@ public final class TaskPartition implements AutoCloseable {
     }
     store.put(session, Checkpoints.taskKey(step, taskId), SlamKryo.encode(kryo,
         new TaskCheckpoint(new ParticleValuesMessage(session, step, taskId, values), maps)));
+    // a patch no particle holds any more never comes back: the store drops it too
+    checkpointed.retainAll(held);
   }
 
   /**
