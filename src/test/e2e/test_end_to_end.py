@@ -1,7 +1,8 @@
 """End to end across the modules: the Python gateway replays the shipped ACES bag into
 the Storm topology (local mode: embedded ZooKeeper, Qpid broker and LocalCluster, launched by
 `./stormslam map`), and the outputs equal the serial core's on the same readings, byte for
-byte. This is the README's main job."""
+byte. This is the README's main job. The serial core maps the bag itself (the launcher has the
+gateway convert it), and a bad input stops either mode with one line and exit status 2."""
 
 import os
 import subprocess
@@ -32,8 +33,8 @@ def distributed(tmp_path_factory) -> Path:
 @pytest.fixture(scope="module")
 def serial(distributed, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("serial")
-    # the readings the topology saw: the runner converted the bag once (input.bin)
-    r = run("map", str(distributed / "input.bin"), "--serial", "--particles", "10",
+    # the same bag: both paths have the gateway convert it (one bag reader, pairing and tf)
+    r = run("map", "data/aces.orig.bag", "--serial", "--particles", "10",
             "--no-progress", "--out", str(out), timeout=900)
     assert r.returncode == 0, r.stdout + r.stderr
     return out
@@ -59,3 +60,25 @@ def test_the_map_is_a_map(distributed):
     assert pgm.startswith(b"P5")
     occupied = pgm.count(0)
     assert occupied > 100, "walls were mapped"
+
+
+def bad_inputs(tmp: Path) -> list[tuple[Path, str]]:
+    cut = tmp / "cut.bag"
+    cut.write_bytes((ROOT / "data" / "aces.orig.bag").read_bytes()[:300_000])
+    empty = tmp / "empty.clf"
+    empty.write_bytes(b"")
+    return [(tmp / "nothere.clf", "nothere.clf: no such file"),
+            (tmp, f"{tmp}: is a directory"),
+            (empty, "empty.clf: empty file: not a bag, CARMEN log, Simbad CSV or wire file"),
+            (cut, "cut.bag: truncated or corrupt bag")]
+
+
+@pytest.mark.parametrize("mode", [["--serial"], []], ids=["serial", "local"])
+def test_a_bad_input_stops_with_one_line(mode, tmp_path):
+    for path, message in bad_inputs(tmp_path):
+        r = run("map", str(path), *mode, "--no-progress", "--out", str(tmp_path / "out"), timeout=120)
+        last = r.stderr.strip().splitlines()[-1]
+        assert r.returncode == 2, r.stderr
+        assert last.startswith("stormslam: ") and message in last, r.stderr
+        assert "\tat " not in r.stderr and "Traceback" not in r.stderr, r.stderr
+        assert not (tmp_path / "out" / "map.pgm").exists()
