@@ -18,7 +18,6 @@ import picocli.CommandLine.Command;
 import picocli.CommandLine.Mixin;
 import picocli.CommandLine.Model.CommandSpec;
 import picocli.CommandLine.Option;
-import picocli.CommandLine.Parameters;
 import picocli.CommandLine.Spec;
 
 /** {@code stormslam map INPUT --serial}: maps a log with the serial core and writes the outputs. */
@@ -30,21 +29,12 @@ final class MapCommand implements Callable<Integer> {
 
   @Spec CommandSpec spec;
 
-  @Parameters(index = "0", paramLabel = "INPUT",
-      description = "ROS1/ROS2 bag, CARMEN log, Simbad CSV or wire scan file (recognised by content)")
-  Path input;
+  @Mixin RunFiles files;
 
   @Option(names = "--serial", description = "run the serial core (the only mode of this build)")
   boolean serial;
 
   @Mixin ConfigOptions configOptions;
-
-  @Option(names = "--out", paramLabel = "DIR", defaultValue = "out",
-      description = "output folder (default: ${DEFAULT-VALUE})")
-  Path out;
-
-  @Option(names = "--no-progress", description = "no progress bar")
-  boolean noProgress;
 
   @Override
   public Integer call() throws IOException, InterruptedException {
@@ -53,6 +43,8 @@ final class MapCommand implements Callable<Integer> {
           "stormslam: this build has the serial core only; add --serial");
       return 2;
     }
+    Path input = files.input();
+    Path out = files.out();
     SlamConfig cfg = configOptions.effective();
     OutputDir.prepare(out);
     List<LaserReading> readings =
@@ -85,7 +77,7 @@ final class MapCommand implements Callable<Integer> {
   }
 
   private ProgressBar progressBar(int total) {
-    if (noProgress) {
+    if (!files.progress()) {
       return null;
     }
     return new ProgressBarBuilder()

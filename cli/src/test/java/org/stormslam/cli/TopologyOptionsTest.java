@@ -10,7 +10,7 @@ import org.stormslam.topology.TopologySettings;
 import picocli.CommandLine;
 import picocli.CommandLine.Model.OptionSpec;
 
-/** The topology's options mean the same, with the same type and default, for every command. */
+/** Each option means the same, with the same type and default, for every command that has it. */
 class TopologyOptionsTest {
 
   private static OptionSpec option(Object command, String name) {
@@ -27,6 +27,17 @@ class TopologyOptionsTest {
       assertEquals(local.defaultValue(), submit.defaultValue(), name);
     }
     assertEquals("2", option(new SubmitTopology(), "--parallelism").defaultValue());
+  }
+
+  @Test
+  void serialAndLocalMapShareTheirFilesAndParameters() {
+    for (String name : List.of("--out", "--no-progress", "--config", "--particles", "--seed",
+        "--set")) {
+      OptionSpec serial = option(new MapCommand(), name);
+      OptionSpec local = option(new LocalMapCommand(), name);
+      assertEquals(serial.type(), local.type(), name);
+      assertEquals(serial.defaultValue(), local.defaultValue(), name);
+    }
   }
 
   @Test

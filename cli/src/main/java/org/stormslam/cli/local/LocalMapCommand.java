@@ -17,6 +17,7 @@ import org.stormslam.cli.ConfigOptions;
 import org.stormslam.cli.InputFile;
 import org.stormslam.cli.OutputDir;
 import org.stormslam.cli.ReplayOptions;
+import org.stormslam.cli.RunFiles;
 import org.stormslam.cli.RunOutputs;
 import org.stormslam.cli.TopologyOptions;
 import org.stormslam.core.config.SlamConfig;
@@ -26,7 +27,6 @@ import org.stormslam.topology.local.LocalStack;
 import picocli.CommandLine.Command;
 import picocli.CommandLine.Mixin;
 import picocli.CommandLine.Option;
-import picocli.CommandLine.Parameters;
 
 /**
  * {@code stormslam map INPUT}: the local runner. Starts the embedded default (ZooKeeper,
@@ -40,9 +40,7 @@ import picocli.CommandLine.Parameters;
     description = "Map a bag, CARMEN log or Simbad CSV with the Storm topology (local mode).")
 public final class LocalMapCommand implements Callable<Integer> {
 
-  @Parameters(index = "0", paramLabel = "INPUT",
-      description = "ROS1/ROS2 bag, CARMEN log, Simbad CSV or wire scan file (recognised by content)")
-  Path input;
+  @Mixin RunFiles files;
 
   @Mixin ConfigOptions configOptions;
 
@@ -50,16 +48,11 @@ public final class LocalMapCommand implements Callable<Integer> {
 
   @Mixin ReplayOptions replayOptions;
 
-  @Option(names = "--out", paramLabel = "DIR", defaultValue = "out",
-      description = "output folder (default: ${DEFAULT-VALUE})")
-  Path out;
-
-  @Option(names = "--no-progress", description = "no progress bar")
-  boolean noProgress;
-
   @Override
   public Integer call() throws Exception {
     PrintWriter err = new PrintWriter(System.err, true);
+    Path input = files.input();
+    Path out = files.out();
     // everything the user gave is checked before a server starts
     SlamConfig config = configOptions.effective();
     String session = sessionId(input);
@@ -89,7 +82,7 @@ public final class LocalMapCommand implements Callable<Integer> {
           "--session", session, "--rate", rate, "--window", Integer.toString(window), "--out",
           out.toString(), "--timeout",
           Integer.toString(Math.max(30, 4 * topologyOptions.stepTimeoutSeconds()))));
-      if (noProgress) {
+      if (!files.progress()) {
         replay.add("--no-progress");
       }
       // the password travels in the environment, never on a command line
