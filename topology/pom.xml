@@ -128,16 +128,6 @@
         <artifactId>maven-dependency-plugin</artifactId>
         <executions>
           <execution>
-            <!-- the local runner's classpath: compile and provided (Storm, LocalCluster) -->
-            <id>runner-classpath</id>
-            <phase>package</phase>
-            <goals><goal>build-classpath</goal></goals>
-            <configuration>
-              <outputFile>${project.build.directory}/runner-classpath.txt</outputFile>
-              <includeScope>compile</includeScope>
-            </configuration>
-          </execution>
-          <execution>
             <id>bench-classpath</id>
             <phase>package</phase>
             <goals><goal>build-classpath</goal></goals>
@@ -149,7 +139,7 @@
         </executions>
       </plugin>
       <plugin>
-        <!-- topology-VERSION-storm.jar, the jar for `storm jar` (docs/cluster.md): our classes and
+        <!-- topology-VERSION-storm.jar, the jar uploaded to Storm (docs/cluster.md): our classes and
              what a worker lacks; never Storm, Kryo, logging bindings, the embedded broker or
              the embedded ZooKeeper. tools/check-storm-jar.sh verifies the contents. -->
         <groupId>org.apache.maven.plugins</groupId>
@@ -203,8 +193,9 @@
                   <shadedPattern>org.stormslam.shaded.com.fasterxml.jackson</shadedPattern>
                 </relocation>
                 <relocation>
-                  <!-- `storm jar` runs SubmitTopology with Storm's lib/ first, which has
-                       SnakeYAML 2.2 (storm-server); slam-core reads the config with its own -->
+                  <!-- a cluster client (`storm jar`, or SubmitTopology on Storm's classpath) may
+                       put Storm's lib/ first, which has SnakeYAML 2.2 (storm-server); slam-core
+                       reads the config with its own -->
                   <pattern>org.yaml.snakeyaml</pattern>
                   <shadedPattern>org.stormslam.shaded.org.yaml.snakeyaml</shadedPattern>
                 </relocation>

@@ -105,3 +105,15 @@ def test_replay_checks_its_output_folder_before_anything_else(tmp_path):
 def test_convert_checks_its_output_before_reading(tmp_path):
     assert_clear_error(run("convert", ACES_300, tmp_path), f"{tmp_path}: is a directory")
     assert_clear_error(run("convert", ACES_300, tmp_path / "no" / "x.bin"), "no folder")
+
+
+def test_bag_without_a_laser_scan_topic(tmp_path):
+    from rosbags.rosbag1 import Writer
+    from bags import STORE1, odom_msg
+    bag = tmp_path / "odometry-only.bag"
+    with Writer(bag) as w:
+        odom = w.add_connection("/odom", "nav_msgs/msg/Odometry", typestore=STORE1)
+        for i in range(3):
+            w.write(odom, (1 + i) * 10**9, STORE1.serialize_ros1(odom_msg(STORE1, 1.0 + i, 0.1 * i, 0, 0),
+                                                                  "nav_msgs/msg/Odometry"))
+    assert_clear_error(run("convert", bag, tmp_path / "x.bin"), "odometry-only.bag: no sensor_msgs/LaserScan topic")

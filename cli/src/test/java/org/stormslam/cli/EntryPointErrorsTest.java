@@ -81,6 +81,8 @@ class EntryPointErrorsTest {
     Path truncated = TestData.write(dir, "truncated.clf", "# cut short\nFLASER 3 1 2\n");
     assertRefused(map(map, truncated, out), out,
         truncated + ":2: FLASER with 3 beams: expected 14 fields, found 4");
+    Path noBeams = TestData.write(dir, "no-beams.clf", "FLASER 0 0 0 0 0 0 0 1 nohost 1\n");
+    assertRefused(map(map, noBeams, out), out, noBeams + ":1: beam count 0 outside [1, 8192]");
   }
 
   @ParameterizedTest(name = "{0}")

@@ -19,7 +19,7 @@ import picocli.CommandLine.Mixin;
 import picocli.CommandLine.Option;
 
 /**
- * The {@code storm jar} entry point: builds the topology from a GMapping parameter file and
+ * The cluster client's entry point: builds the topology from a GMapping parameter file and
  * submits it to the Nimbus of the Storm configuration on the classpath ({@code storm.yaml}).
  * The broker URL carries credentials, so it comes from {@value #BROKER_URL_ENV} only and is
  * never printed; it is not put into the topology's configuration either: each worker reads it
@@ -28,8 +28,9 @@ import picocli.CommandLine.Option;
 @Command(
     name = "SubmitTopology",
     mixinStandardHelpOptions = true,
-    description = {"Submit the stormslam topology to a Storm cluster (run through `storm jar`,"
-        + " or with -Dstorm.jar=JAR).",
+    description = {"Submit the stormslam topology to a Storm cluster: run with Storm's client"
+        + " classpath, the shaded topology jar and cli-VERSION-submit.jar on the classpath and"
+        + " -Dstorm.jar=TOPOLOGY-JAR (docs/cluster.md).",
         "The broker URL (amqp://USER:PASSWORD@HOST:PORT/VHOST) is read from "
         + SubmitTopology.BROKER_URL_ENV + ", here and in every worker (start the supervisors"
         + " with it)."})
@@ -67,8 +68,7 @@ public final class SubmitTopology implements Callable<Integer> {
       return fail(2, BROKER_URL_ENV + " is not an amqp:// or amqps:// URL");
     }
     if (System.getProperty("storm.jar") == null) {
-      return fail(2, "no topology jar to upload: run through `storm jar`"
-          + " or give -Dstorm.jar=topology-VERSION-storm.jar");
+      return fail(2, "no topology jar to upload: give -Dstorm.jar=topology-VERSION-storm.jar");
     }
     if (workers < 1) {
       return fail(2, "--workers must be ≥ 1: " + workers);
