@@ -8,7 +8,8 @@ import picocli.CommandLine.Parameters;
 public final class RunFiles {
 
   @Parameters(index = "0", paramLabel = "INPUT",
-      description = "ROS1/ROS2 bag, CARMEN log, Simbad CSV or wire scan file (recognised by content)")
+      description = "ROS1/ROS2 bag, CARMEN log, Simbad CSV or wire scan file"
+          + " (recognised by content)")
   Path input;
 
   @Option(names = "--out", paramLabel = "DIR", defaultValue = "out",
