@@ -3,16 +3,16 @@ package org.stormslam.topology;
 import org.apache.storm.Config;
 import org.apache.storm.generated.StormTopology;
 import org.apache.storm.topology.TopologyBuilder;
-import org.stormslam.topology.settings.TopologySettings;
-import org.stormslam.topology.ids.Components;
-import org.stormslam.topology.ids.Streams;
 import org.stormslam.topology.bolts.BestParticleSendBolt;
 import org.stormslam.topology.bolts.DispatcherBolt;
 import org.stormslam.topology.bolts.MapBuildingBolt;
 import org.stormslam.topology.bolts.MapSendBolt;
 import org.stormslam.topology.bolts.ResamplingBolt;
 import org.stormslam.topology.bolts.ScanMatcherBolt;
+import org.stormslam.topology.ids.Components;
+import org.stormslam.topology.ids.Streams;
 import org.stormslam.topology.kryo.SlamKryo;
+import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.spout.LaserScanSpout;
 
 /**
@@ -43,9 +43,11 @@ public final class SlamTopology {
         .globalGrouping(Components.RESAMPLER, Streams.OUTCOMES)
         .globalGrouping(Components.RESAMPLER, Streams.REWINDS);
     b.setBolt(Components.SCAN_MATCHER, new ScanMatcherBolt(), settings.scanMatchers())
-        .allGrouping(Components.DISPATCHER, Streams.READINGS);
+        .allGrouping(Components.DISPATCHER, Streams.READINGS)
+        .allGrouping(Components.SPOUT, Streams.ENDS);
     b.setBolt(Components.RESAMPLER, new ResamplingBolt(), 1)
-        .globalGrouping(Components.SCAN_MATCHER, Streams.REPORTS);
+        .globalGrouping(Components.SCAN_MATCHER, Streams.REPORTS)
+        .globalGrouping(Components.SPOUT, Streams.ENDS);
     b.setBolt(Components.MAP_BUILDER, new MapBuildingBolt(), 1)
         .globalGrouping(Components.DISPATCHER, Streams.READINGS)
         .globalGrouping(Components.DISPATCHER, Streams.ODOMETRY)

@@ -21,15 +21,15 @@ import org.stormslam.core.filter.ParticleUpdater;
 import org.stormslam.core.filter.SlamProcessor;
 import org.stormslam.core.filter.UpdateGate;
 import org.stormslam.core.geometry.Pose2D;
-import org.stormslam.core.map.PatchIds;
 import org.stormslam.core.input.LogReaders;
+import org.stormslam.core.map.PatchIds;
 import org.stormslam.core.sensor.LaserReading;
-import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.PoseReply.Timing;
-import org.stormslam.topology.settings.TopologySettings;
+import org.stormslam.core.wire.PoseReply;
 import org.stormslam.topology.local.LocalStack;
-import org.stormslam.topology.testing.WireGateway;
+import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.testing.WireGateway.Replies;
+import org.stormslam.topology.testing.WireGateway;
 
 /**
  * The paper's speed-up experiment in local mode: the serial core and then the topology at

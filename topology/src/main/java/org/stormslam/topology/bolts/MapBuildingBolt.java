@@ -27,9 +27,9 @@ import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.wire.MapReply;
 import org.stormslam.core.wire.TrajectoryReply;
 import org.stormslam.topology.ids.Streams;
-import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.messages.BestPathMessage;
 import org.stormslam.topology.messages.ReadingMessage;
+import org.stormslam.topology.settings.TopologySettings;
 
 /**
  * The renderable map and the corrected trajectory, as the serial core makes them at the end

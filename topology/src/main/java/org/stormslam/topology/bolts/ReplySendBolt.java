@@ -9,9 +9,9 @@ import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
 import org.stormslam.core.wire.WireCodec;
 import org.stormslam.core.wire.WireMessage;
-import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.broker.ReplyPublisher;
 import org.stormslam.topology.broker.TransportException;
+import org.stormslam.topology.settings.TopologySettings;
 
 /**
  * What the two send bolts share: publishing wire replies on the reply queue of the session they

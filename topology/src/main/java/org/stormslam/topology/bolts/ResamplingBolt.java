@@ -60,6 +60,14 @@ public final class ResamplingBolt extends BaseRichBolt {
       }
       return;
     }
+    if (t.getSourceStreamId().equals(Streams.ENDS)) {
+      if (session != null && session.id().equals(t.getString(0))) {
+        // the tasks have the same word: nothing of the session is used any more
+        session.end();
+        session = null;
+      }
+      return;
+    }
     TaskStepReport r = (TaskStepReport) t.getValueByField(Streams.MESSAGE);
     if (session == null || !session.id().equals(r.session())) {
       if (r.step() != 0 || !startSession(r.session())) {

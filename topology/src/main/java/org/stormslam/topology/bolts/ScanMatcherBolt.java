@@ -68,6 +68,13 @@ public final class ScanMatcherBolt extends BaseRichBolt {
 
   @Override
   public void execute(Tuple t) {
+    if (t.getSourceStreamId().equals(Streams.ENDS)) {
+      if (partition != null && partition.session().equals(t.getString(0))) {
+        partition.close();
+        partition = null;
+      }
+      return;
+    }
     ReadingMessage m = (ReadingMessage) t.getValueByField(Streams.MESSAGE);
     if (partition == null || !partition.session().equals(m.session())) {
       if (m.step() != 0) {

@@ -3,6 +3,8 @@ package org.stormslam.topology.ids;
 /** The topology's stream ids; each carries one message record in a field of the same name. */
 public final class Streams {
 
+  /** Spout → ScanMatchers (all) and resampler: a session whose gateway is gone (its id). */
+  public static final String ENDS = "ends";
   /** Dispatcher → ScanMatchers (all) and MapBuilding: processed readings (ReadingMessage). */
   public static final String READINGS = "readings";
   /** Dispatcher → MapBuilding: every reading's odometry (OdometryMessage fields). */

@@ -17,14 +17,14 @@ import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.TrajectoryReply;
 import org.stormslam.topology.messages.AssignmentMessage;
 import org.stormslam.topology.messages.BestPathMessage;
-import org.stormslam.topology.messages.StepOutcome;
-import org.stormslam.topology.messages.TaskStepReport;
 import org.stormslam.topology.messages.MapTransferMessage;
 import org.stormslam.topology.messages.ParticleValuesMessage;
 import org.stormslam.topology.messages.ReadingMessage;
 import org.stormslam.topology.messages.ReadyMessage;
 import org.stormslam.topology.messages.RewindMessage;
+import org.stormslam.topology.messages.StepOutcome;
 import org.stormslam.topology.messages.TaskCheckpoint;
+import org.stormslam.topology.messages.TaskStepReport;
 
 /**
  * The Kryo of the topology: registration required, every type with an explicit serializer and

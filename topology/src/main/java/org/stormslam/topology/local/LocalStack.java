@@ -11,9 +11,9 @@ import org.apache.storm.utils.Utils;
 import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
 import org.stormslam.topology.SlamTopology;
+import org.stormslam.topology.broker.EmbeddedBroker;
 import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.settings.TopologySettings;
-import org.stormslam.topology.broker.EmbeddedBroker;
 
 /**
  * The embedded default in one JVM: ZooKeeper (Curator's TestingServer, loopback), an AMQP

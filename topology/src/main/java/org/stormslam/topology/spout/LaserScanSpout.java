@@ -14,11 +14,12 @@ import org.apache.storm.tuple.Fields;
 import org.apache.storm.tuple.Values;
 import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
-import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.broker.ScanSource;
 import org.stormslam.topology.broker.TransportException;
-import org.stormslam.topology.discovery.GatewayDirectory;
 import org.stormslam.topology.discovery.GatewayDirectory.Gateway;
+import org.stormslam.topology.discovery.GatewayDirectory;
+import org.stormslam.topology.ids.Streams;
+import org.stormslam.topology.settings.TopologySettings;
 
 /**
  * Consumes the scans of one gateway session at a time and passes the frames on unchanged
@@ -80,6 +81,8 @@ public final class LaserScanSpout extends BaseRichSpout {
     }
     if (serving != null && directory != null && !directory.contains(serving.session())) {
       LOG.info("session {} is over", serving.session());
+      // its participants free what it held: task queues, checkpoints, particles
+      collector.emit(Streams.ENDS, new Values(serving.session()));
       stop();
     }
     if (System.nanoTime() < nextAttempt) {
@@ -140,5 +143,6 @@ public final class LaserScanSpout extends BaseRichSpout {
   @Override
   public void declareOutputFields(OutputFieldsDeclarer d) {
     d.declare(new Fields(SESSION, RATE, FRAME));
+    d.declareStream(Streams.ENDS, new Fields(SESSION));
   }
 }

@@ -1,6 +1,7 @@
 package org.stormslam.topology.bolts;
 
 import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertFalse;
 import static org.junit.jupiter.api.Assertions.assertTrue;
 
 import java.util.List;
@@ -15,6 +16,7 @@ import org.stormslam.topology.messages.StepOutcome;
 import org.stormslam.topology.messages.TaskStepReport;
 import org.stormslam.topology.step.TaskPartition;
 import org.stormslam.topology.testing.BoltHarness;
+import org.stormslam.topology.transport.InMemoryParticleTransport;
 
 class ResamplingBoltTest {
 
@@ -43,6 +45,10 @@ class ResamplingBoltTest {
     List<BestPathMessage> paths = h.collector.messages(Streams.PATHS, BestPathMessage.class);
     assertEquals(1, paths.size());
     assertEquals(1, paths.get(0).readingIndices().length, "the path of step 0 is one node");
+    assertTrue(InMemoryParticleTransport.exists(session));
+    // the gateway is gone: the session's queues go with it
+    bolt.execute(h.tuple(Components.SPOUT, 0, Streams.ENDS, session));
+    assertFalse(InMemoryParticleTransport.exists(session), "the session's queues are deleted");
     bolt.cleanup();
   }
 

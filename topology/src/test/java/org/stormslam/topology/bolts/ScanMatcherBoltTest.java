@@ -57,6 +57,11 @@ class ScanMatcherBoltTest {
     // the same reading again is stale: no second report
     bolt.execute(h.tuple(Components.DISPATCHER, 0, Streams.READINGS, m));
     assertEquals(1, h.collector.on(Streams.REPORTS).size());
+    // once the session is over, its next step is not taken (the task left it)
+    bolt.execute(h.tuple(Components.SPOUT, 0, Streams.ENDS, session));
+    bolt.execute(h.tuple(Components.DISPATCHER, 0, Streams.READINGS,
+        new ReadingMessage(session, 1, 5, first, first.odometry(), Pose2D.ZERO)));
+    assertEquals(1, h.collector.on(Streams.REPORTS).size());
     bolt.cleanup();
   }
 }

@@ -19,27 +19,27 @@ import org.junit.jupiter.api.Test;
 import org.stormslam.core.filter.ParticleValue;
 import org.stormslam.core.filter.TrajectoryNode;
 import org.stormslam.core.geometry.Pose2D;
+import org.stormslam.core.map.OccupancyMap;
 import org.stormslam.core.map.Patch;
 import org.stormslam.core.map.PatchIds;
-import org.stormslam.core.map.PatchedGrid;
 import org.stormslam.core.map.PatchedGrid.PlacedPatch;
+import org.stormslam.core.map.PatchedGrid;
 import org.stormslam.core.sensor.LaserParams;
 import org.stormslam.core.sensor.LaserReading;
-import org.stormslam.core.map.OccupancyMap;
 import org.stormslam.core.wire.MapReply;
-import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.PoseReply.Timing;
+import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.TrajectoryReply;
 import org.stormslam.topology.messages.AssignmentMessage;
 import org.stormslam.topology.messages.BestPathMessage;
-import org.stormslam.topology.messages.StepOutcome;
-import org.stormslam.topology.messages.TaskStepReport;
 import org.stormslam.topology.messages.MapTransferMessage;
 import org.stormslam.topology.messages.ParticleValuesMessage;
 import org.stormslam.topology.messages.ReadingMessage;
 import org.stormslam.topology.messages.ReadyMessage;
 import org.stormslam.topology.messages.RewindMessage;
+import org.stormslam.topology.messages.StepOutcome;
 import org.stormslam.topology.messages.TaskCheckpoint;
+import org.stormslam.topology.messages.TaskStepReport;
 
 class SlamKryoTest {
 

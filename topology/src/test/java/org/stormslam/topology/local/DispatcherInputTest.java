@@ -24,8 +24,8 @@ import org.stormslam.core.wire.WireCodec;
 import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.testing.SerialReference;
 import org.stormslam.topology.testing.TestConfigs;
-import org.stormslam.topology.testing.WireGateway;
 import org.stormslam.topology.testing.WireGateway.Replies;
+import org.stormslam.topology.testing.WireGateway;
 
 /**
  * What the topology does with what comes from outside: bad frames (undecodable, truncated,

@@ -1,7 +1,11 @@
 package org.stormslam.topology.local;
 
+import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertTrue;
 
+import com.rabbitmq.client.Channel;
+import com.rabbitmq.client.Connection;
+import com.rabbitmq.client.ConnectionFactory;
 import java.nio.file.Path;
 import java.time.Duration;
 import java.util.List;
@@ -19,11 +23,13 @@ import org.stormslam.core.config.SlamConfigLoader;
 import org.stormslam.core.input.LogReaders;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;
+import org.stormslam.topology.checkpoint.InMemoryCheckpointStore;
 import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.testing.SerialReference;
 import org.stormslam.topology.testing.TestConfigs;
-import org.stormslam.topology.testing.WireGateway;
 import org.stormslam.topology.testing.WireGateway.Replies;
+import org.stormslam.topology.testing.WireGateway;
+import org.stormslam.topology.transport.AmqpParticleTransport;
 
 /**
  * The invariant that proves the topology: for a lossless replay with the same seed and
@@ -101,12 +107,40 @@ abstract class DistributedEqualsSerial {
         p, config, Duration.ofSeconds(60));
     stack.submit(name, settings, Map.of(Config.TOPOLOGY_TESTING_ALWAYS_TRY_SERIALIZE, true));
     Replies replies;
+    String session = name + "-" + System.nanoTime();
     try {
-      replies = WireGateway.replay(stack.amqpUrl(), zk, name + "-" + System.nanoTime(),
-          readings, 2, Duration.ofSeconds(120));
+      replies = WireGateway.replay(stack.amqpUrl(), zk, session, readings, 2,
+          Duration.ofSeconds(120));
+      assertLeavesNothingBehind(session, p);
     } finally {
       stack.kill(name);
     }
     serial.assertSameAs(replies);
+  }
+
+  /** Once its gateway is gone, a session's task queues and checkpoints are deleted. */
+  private void assertLeavesNothingBehind(String session, int p) throws Exception {
+    ConnectionFactory f = new ConnectionFactory();
+    f.setUri(stack().amqpUrl());
+    try (Connection c = f.newConnection()) {
+      long deadline = System.nanoTime() + Duration.ofSeconds(20).toNanos();
+      for (int t = 0; t < p; t++) {
+        while (queueExists(c, AmqpParticleTransport.taskQueue(session, t))) {
+          assertTrue(System.nanoTime() < deadline, "task queue " + t + " of " + session
+              + " still there 20 s after the session ended");
+          Thread.sleep(200);
+        }
+      }
+    }
+    assertEquals(0, InMemoryCheckpointStore.JVM.bytes(session), "checkpoints of " + session);
+  }
+
+  private static boolean queueExists(Connection c, String queue) throws Exception {
+    try (Channel ch = c.createChannel()) {
+      ch.queueDeclarePassive(queue);
+      return true;
+    } catch (java.io.IOException e) {
+      return false; // 404: the channel is closed by the broker
+    }
   }
 }

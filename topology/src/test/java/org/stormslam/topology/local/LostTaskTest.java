@@ -13,7 +13,6 @@ import org.apache.storm.Config;
 import org.junit.jupiter.api.AfterAll;
 import org.junit.jupiter.api.BeforeAll;
 import org.junit.jupiter.api.Test;
-import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.input.LogReaders;
@@ -21,12 +20,13 @@ import org.stormslam.core.map.OccupancyMap;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;
 import org.stormslam.core.wire.PoseReply;
-import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.bolts.ScanMatcherBolt;
+import org.stormslam.topology.checkpoint.Checkpoints;
+import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.testing.SerialReference;
 import org.stormslam.topology.testing.TestConfigs;
-import org.stormslam.topology.testing.WireGateway;
 import org.stormslam.topology.testing.WireGateway.Replies;
+import org.stormslam.topology.testing.WireGateway;
 
 /**
  * Still mapping when a worker dies: one of three ScanMatcher tasks stops answering in the

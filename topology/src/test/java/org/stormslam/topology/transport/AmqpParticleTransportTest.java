@@ -19,12 +19,12 @@ import java.util.concurrent.BlockingQueue;
 import java.util.concurrent.LinkedBlockingQueue;
 import java.util.concurrent.TimeUnit;
 import org.junit.jupiter.api.AfterAll;
-import org.stormslam.topology.broker.EmbeddedBroker;
-import org.stormslam.topology.broker.TransportException;
 import org.junit.jupiter.api.AfterEach;
 import org.junit.jupiter.api.BeforeAll;
 import org.junit.jupiter.api.Test;
 import org.junit.jupiter.api.TestInfo;
+import org.stormslam.topology.broker.EmbeddedBroker;
+import org.stormslam.topology.broker.TransportException;
 
 class AmqpParticleTransportTest {
 
