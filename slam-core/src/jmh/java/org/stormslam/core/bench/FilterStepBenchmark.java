@@ -12,6 +12,7 @@ import org.openjdk.jmh.annotations.Param;
 import org.openjdk.jmh.annotations.Scope;
 import org.openjdk.jmh.annotations.Setup;
 import org.openjdk.jmh.annotations.State;
+import org.openjdk.jmh.annotations.TearDown;
 import org.openjdk.jmh.annotations.Warmup;
 import org.stormslam.core.config.Parameter;
 import org.stormslam.core.config.SlamConfig;
@@ -26,6 +27,8 @@ import org.stormslam.core.sensor.LaserReading;
  * over on a fresh processor (the first reading of a run only registers the scan).
  *
  * <p>{@code config=ros} with the default gate gives the ROS defaults on ACES (30 particles).
+ * {@code threads} spreads the particle updates of a step over that many threads
+ * ({@code -p threads=1,2} compares them in one run).
  */
 @State(Scope.Benchmark)
 @BenchmarkMode(Mode.AverageTime)
@@ -52,6 +55,10 @@ public class FilterStepBenchmark {
   @Param({"-1"})
   int improvedProposal;
 
+  /** Threads for the particle updates (the output is the same for any number). */
+  @Param({"1"})
+  int threads;
+
   private List<LaserReading> readings;
   private SlamConfig slamConfig;
   private SlamProcessor processor;
@@ -69,7 +76,12 @@ public class FilterStepBenchmark {
     if (improvedProposal >= 0) {
       slamConfig = slamConfig.with(Parameter.improvedProposal, improvedProposal);
     }
-    processor = new SlamProcessor(slamConfig);
+    processor = new SlamProcessor(slamConfig, threads);
+  }
+
+  @TearDown
+  public void tearDown() {
+    processor.close();
   }
 
   /** Feeds readings until one is processed (every one, except under the ROS gate). */
@@ -78,7 +90,8 @@ public class FilterStepBenchmark {
     while (true) {
       if (next == readings.size()) {
         next = 0;
-        processor = new SlamProcessor(slamConfig);
+        processor.close();
+        processor = new SlamProcessor(slamConfig, threads);
       }
       var step = processor.process(readings.get(next++));
       if (step.isPresent()) {

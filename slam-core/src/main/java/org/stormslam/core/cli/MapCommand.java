@@ -30,6 +30,8 @@ import picocli.CommandLine.Spec;
     description = "Map a CARMEN log or Simbad CSV with the serial core.")
 final class MapCommand implements Callable<Integer> {
 
+  private static final int MAX_THREADS = 1024;
+
   @Spec CommandSpec spec;
 
   @Parameters(index = "0", paramLabel = "INPUT", description = "CARMEN log or Simbad CSV")
@@ -47,11 +49,21 @@ final class MapCommand implements Callable<Integer> {
   @Option(names = "--no-progress", description = "no progress bar")
   boolean noProgress;
 
+  @Option(names = "--threads", paramLabel = "T",
+      description = "threads for the particle updates (default: all available cores, here "
+          + "${DEFAULT-VALUE}); the output is the same for any T")
+  int threads = Runtime.getRuntime().availableProcessors();
+
   @Override
   public Integer call() throws IOException {
     if (!serial) {
       spec.commandLine().getErr().println(
           "stormslam: this build has the serial core only; add --serial");
+      return 2;
+    }
+    if (threads < 1 || threads > MAX_THREADS) {
+      spec.commandLine().getErr().println(
+          "stormslam: --threads " + threads + ": expected 1 … " + MAX_THREADS);
       return 2;
     }
     SlamConfig cfg = configOptions.effective();
@@ -60,10 +72,10 @@ final class MapCommand implements Callable<Integer> {
       throw new IOException(input + ": no laser readings in the file");
     }
     Files.createDirectories(out);
-    SlamProcessor processor = new SlamProcessor(cfg);
     RunOutputs outputs = new RunOutputs(out, readings);
     long t0 = System.nanoTime();
-    try (ProgressBar bar = progressBar(readings.size())) {
+    try (SlamProcessor processor = new SlamProcessor(cfg, threads);
+        ProgressBar bar = progressBar(readings.size())) {
       for (LaserReading reading : readings) {
         Optional<StepResult> step = processor.process(reading);
         if (step.isPresent()) {
@@ -77,13 +89,13 @@ final class MapCommand implements Callable<Integer> {
           bar.step();
         }
       }
+      double seconds = (System.nanoTime() - t0) / 1e9;
+      PrintWriter o = spec.commandLine().getOut();
+      outputs.finish(processor.trajectory(), processor.map(), cfg)
+          .ifPresent(why -> o.println("trajectory.clf not written: " + why));
+      o.printf(Locale.ROOT, "%d readings, %d processed, %d particles, %.1f s; outputs in %s%n",
+          readings.size(), processor.steps(), cfg.particles(), seconds, out);
     }
-    double seconds = (System.nanoTime() - t0) / 1e9;
-    PrintWriter o = spec.commandLine().getOut();
-    outputs.finish(processor.trajectory(), processor.map(), cfg)
-        .ifPresent(why -> o.println("trajectory.clf not written: " + why));
-    o.printf(Locale.ROOT, "%d readings, %d processed, %d particles, %.1f s; outputs in %s%n",
-        readings.size(), processor.steps(), cfg.particles(), seconds, out);
     return 0;
   }
 

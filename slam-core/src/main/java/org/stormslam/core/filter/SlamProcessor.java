@@ -11,22 +11,22 @@ import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.geometry.StampedPose;
 import org.stormslam.core.map.MapBuilder;
 import org.stormslam.core.map.OccupancyMap;
-import org.stormslam.core.map.PatchIds;
 import org.stormslam.core.random.CounterRng;
 import org.stormslam.core.sensor.LaserReading;
 
 /**
  * The serial filter: every reading in, in order; the gated ones run a full step over all
  * particles — the paper's serial baseline, and the reference the distributed topology must
- * equal bit for bit (it composes the same {@link ParticleUpdater} and {@link Resampling}).
+ * equal bit for bit (it composes the same {@link ParticleUpdater} and {@link Resampling}). The
+ * particle updates of a step may run on several threads ({@link ParallelUpdate}); the result is
+ * the same for any number.
  */
-public final class SlamProcessor {
+public final class SlamProcessor implements AutoCloseable {
 
   private final SlamConfig config;
   private final UpdateGate gate;
-  private final ParticleUpdater updater;
+  private final ParallelUpdate updater;
   private final int n;
-  private final int[] indices;
   private Particle[] particles;
   private Pose2D previousOdometry;
   private long step;
@@ -35,15 +35,17 @@ public final class SlamProcessor {
   private final List<StampedPose> odometry = new ArrayList<>();
   private final Map<Integer, LaserReading> processed = new HashMap<>();
 
+  /** A processor that updates the particles on the calling thread. */
   public SlamProcessor(SlamConfig config) {
+    this(config, 1);
+  }
+
+  /** A processor whose particle updates run on {@code threads} threads (≥ 1); close it after. */
+  public SlamProcessor(SlamConfig config, int threads) {
     this.config = config.validated();
     this.gate = new UpdateGate(config);
-    this.updater = new ParticleUpdater(config, new PatchIds(0));
+    this.updater = new ParallelUpdate(this.config, threads);
     this.n = config.particles();
-    this.indices = new int[n];
-    for (int i = 0; i < n; i++) {
-      indices[i] = i;
-    }
   }
 
   /** The outcome of one processed reading. */
@@ -65,8 +67,7 @@ public final class SlamProcessor {
       }
     }
     ParticleUpdater.Work work =
-        updater.update(
-            step, readingIndex, reading, previousOdometry, gate.motionNoise(), indices, particles);
+        updater.update(step, readingIndex, reading, previousOdometry, gate.motionNoise(), particles);
     long t1 = System.nanoTime();
     double[] logWeights = new double[n];
     double[] weightSums = new double[n];
@@ -116,6 +117,12 @@ public final class SlamProcessor {
       next[j] = old[parents[j]].descendant(copies[parents[j]] == 1);
     }
     return next;
+  }
+
+  /** Stops the update threads (a processor on one thread has none). */
+  @Override
+  public void close() {
+    updater.close();
   }
 
   private void requireStarted() {

@@ -103,6 +103,29 @@ class MainTest {
   }
 
   @Test
+  void theOutputsDoNotDependOnTheThreads() throws IOException {
+    for (String t : List.of("1", "3")) {
+      Outcome r = run("map", aces(), "--serial", "--no-progress", "--particles", "5",
+          "--threads", t, "--out", out.resolve("threads" + t).toString());
+      assertEquals(0, r.code(), r.err());
+    }
+    for (String f : List.of("trajectory.tum", "trajectory.clf", "map.pgm", "map.yaml",
+        "config.yaml")) {
+      assertEquals(-1L, Files.mismatch(out.resolve("threads1").resolve(f),
+          out.resolve("threads3").resolve(f)), f + " differs between --threads 1 and 3");
+    }
+  }
+
+  @Test
+  void zeroThreadsIsAUsageError() {
+    Outcome r = run("map", aces(), "--serial", "--no-progress", "--threads", "0",
+        "--out", out.resolve("nothreads").toString());
+    assertEquals(2, r.code());
+    assertTrue(r.err().contains("--threads"), r.err());
+    assertTrue(Files.notExists(out.resolve("nothreads")));
+  }
+
+  @Test
   void aMissingInputFileFails() {
     Outcome r = run("map", out.resolve("nothere.clf").toString(), "--serial", "--no-progress",
         "--out", out.resolve("missing").toString());
