@@ -189,24 +189,37 @@ public final class PatchedGrid {
     return best;
   }
 
-  /** {@link #nearestHit} for a window that spans patches: a lookup per cell. */
+  /**
+   * {@link #nearestHit} for a window that spans patches (about one beam in eight with kernel
+   * 1): row by row, each row's run of cells split at the patch border and scanned in the
+   * occupancy bits of each patch, looked up once per run. The same candidates and distances as
+   * a cell-by-cell search, so the same minimum.
+   */
   private double nearestHitAcrossPatches(double px, double py, int gi, int gj, int kernel) {
     double best = Double.POSITIVE_INFINITY;
     for (int j = gj - kernel; j <= gj + kernel; j++) {
-      for (int i = gi - kernel; i <= gi + kernel; i++) {
+      int y = j & Patch.MASK;
+      double cy = py - cellCentre(j);
+      for (int i = gi - kernel; i <= gi + kernel; ) {
+        int runEnd = Math.min(gi + kernel, i | Patch.MASK); // the last cell of this patch's run
         Patch p = patchAt(i, j);
-        if (p == null) {
-          continue;
-        }
-        int c = Patch.cellIndex(i, j);
-        if (p.isOccupied(c)) {
-          double mx = px - cellCentre(i) - p.mean[2 * c];
-          double my = py - cellCentre(j) - p.mean[2 * c + 1];
-          double d2 = mx * mx + my * my;
-          if (d2 < best) {
-            best = d2;
+        if (p != null) {
+          int li = i & Patch.MASK;
+          int runMask = (int) ((1L << (runEnd - i + 1)) - 1);
+          int bits = (int) (p.occupiedRow(y) >>> li) & runMask;
+          while (bits != 0) {
+            int dx = Integer.numberOfTrailingZeros(bits);
+            bits &= bits - 1;
+            int c = (li + dx) | (y << Patch.BITS);
+            double mx = px - cellCentre(i + dx) - p.mean[2 * c];
+            double my = cy - p.mean[2 * c + 1];
+            double d2 = mx * mx + my * my;
+            if (d2 < best) {
+              best = d2;
+            }
           }
         }
+        i = runEnd + 1;
       }
     }
     return best;

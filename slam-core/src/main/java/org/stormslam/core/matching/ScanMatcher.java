@@ -43,6 +43,13 @@ public final class ScanMatcher {
   private final double minimumScore;
 
   private long evaluations;
+  /**
+   * cos and sin of the last heading scored: four of the climber's six moves keep the heading,
+   * so most score() calls reuse them (the bits of the heading, so that −0 is not taken for 0).
+   */
+  private long cachedThetaBits = Double.doubleToRawLongBits(Double.NaN);
+  private double cachedCos = Double.NaN;
+  private double cachedSin = Double.NaN;
 
   public ScanMatcher(SlamConfig config) {
     this.kernel = config.kernelSize();
@@ -63,8 +70,14 @@ public final class ScanMatcher {
   /** Σ exp(−μ²/sigma) over the matched beams that find a correspondence. */
   public double score(PatchedGrid grid, BeamSet beams, double x, double y, double theta) {
     evaluations++;
-    double c = Math.cos(theta);
-    double s = Math.sin(theta);
+    long bits = Double.doubleToRawLongBits(theta);
+    if (bits != cachedThetaBits) {
+      cachedThetaBits = bits;
+      cachedCos = Math.cos(theta);
+      cachedSin = Math.sin(theta);
+    }
+    double c = cachedCos;
+    double s = cachedSin;
     double sum = 0;
     for (int b = 0, n = beams.matchedBeams(); b < n; b++) {
       double mu2 = correspondence(grid, beams, b, x, y, c, s);

@@ -369,4 +369,49 @@ class PatchedGridTest {
     assertEquals(Double.POSITIVE_INFINITY, g.nearestHit(8.25, 8.25, 1));
     assertEquals(Double.POSITIVE_INFINITY, g.nearestHit(0.25, 0.25, 1));
   }
+
+  /** The definition nearestHit implements: every cell of the window looked at on its own. */
+  private static double nearestHitCellByCell(PatchedGrid g, double px, double py, int kernel) {
+    int gi = g.cellOf(px);
+    int gj = g.cellOf(py);
+    double best = Double.POSITIVE_INFINITY;
+    for (int j = gj - kernel; j <= gj + kernel; j++) {
+      for (int i = gi - kernel; i <= gi + kernel; i++) {
+        Patch p = g.patchAt(i, j);
+        int c = Patch.cellIndex(i, j);
+        if (p != null && p.isOccupied(c)) {
+          double mx = px - g.cellCentre(i) - p.meanX(c);
+          double my = py - g.cellCentre(j) - p.meanY(c);
+          best = Math.min(best, mx * mx + my * my);
+        }
+      }
+    }
+    return best;
+  }
+
+  @Test
+  void nearestHitEqualsTheCellByCellSearchBitForBitAlsoAcrossPatchBorders() {
+    PatchedGrid g = new PatchedGrid(0.05, -2, -2, 2, 2);
+    PatchIds ids = new PatchIds(0);
+    java.util.Random random = new java.util.Random(15);
+    for (int k = 0; k < 4000; k++) { // hits scattered over 2 × 2 patches and their borders
+      double x = -1.6 + 3.2 * random.nextDouble();
+      double y = -1.6 + 3.2 * random.nextDouble();
+      g.addHit(g.cellOf(x), g.cellOf(y), x, y, ids);
+    }
+    int acrossBorders = 0;
+    for (int k = 0; k < 20000; k++) {
+      double px = -1.7 + 3.4 * random.nextDouble();
+      double py = -1.7 + 3.4 * random.nextDouble();
+      int kernel = k % 3;
+      int li = g.cellOf(px) & Patch.MASK;
+      int lj = g.cellOf(py) & Patch.MASK;
+      acrossBorders += li < kernel || lj < kernel || li + kernel > Patch.MASK
+          || lj + kernel > Patch.MASK ? 1 : 0;
+      assertEquals(Double.doubleToRawLongBits(nearestHitCellByCell(g, px, py, kernel)),
+          Double.doubleToRawLongBits(g.nearestHit(px, py, kernel)),
+          "at (" + px + ", " + py + "), kernel " + kernel);
+    }
+    assertTrue(acrossBorders > 1000, acrossBorders + " windows across patch borders");
+  }
 }

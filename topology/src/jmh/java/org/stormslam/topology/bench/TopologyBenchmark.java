@@ -13,6 +13,7 @@ import java.util.concurrent.Future;
 import org.apache.curator.framework.CuratorFramework;
 import org.apache.curator.framework.CuratorFrameworkFactory;
 import org.apache.curator.retry.RetryNTimes;
+import org.stormslam.core.bench.CpuProbe;
 import org.stormslam.core.config.Parameter;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.config.SlamConfigLoader;
@@ -76,7 +77,7 @@ public final class TopologyBenchmark {
       System.out.printf(Locale.ROOT, "updates-only-%d-threads,,%.1f,,%.2f,,,,,,,%n", threads, ms,
           oneThread / ms);
     }
-    double probe = twoThreadProbe();
+    double probe = CpuProbe.twoThreadSpeedUp();
     System.out.printf(Locale.ROOT, "cpu-probe-2-threads,,,,%.2f,,,,,,,%n", probe);
     try (LocalStack stack = LocalStack.start(null, null);
         CuratorFramework zk = CuratorFrameworkFactory.newClient(stack.zkConnect(),
@@ -181,48 +182,6 @@ public final class TopologyBenchmark {
     }
     pool.shutdown();
     return median(ms);
-  }
-
-  /**
-   * How much two threads of pure arithmetic (no memory, nothing shared) get done here compared
-   * with one: the upper bound of any speed-up at p = 2 on this machine at this moment (a VM's
-   * two vCPUs need not be two free cores).
-   */
-  private static double twoThreadProbe() throws Exception {
-    ExecutorService pool = Executors.newFixedThreadPool(2);
-    long iterations = 100_000_000L;
-    for (int k = 0; k < 3; k++) { // until the JIT has compiled the loop
-      pool.submit(() -> arithmetic(iterations)).get();
-    }
-    long t0 = System.nanoTime();
-    pool.submit(() -> arithmetic(iterations)).get();
-    long one = System.nanoTime() - t0;
-    t0 = System.nanoTime();
-    Future<Double> a = pool.submit(() -> arithmetic(iterations));
-    Future<Double> b = pool.submit(() -> arithmetic(iterations));
-    a.get();
-    b.get();
-    long two = System.nanoTime() - t0;
-    pool.shutdown();
-    return 2.0 * one / two;
-  }
-
-  /** Eight independent multiply-add chains: keeps one core's floating-point units busy. */
-  private static double arithmetic(long n) {
-    double a0 = 1, a1 = 1, a2 = 1, a3 = 1, a4 = 1, a5 = 1, a6 = 1, a7 = 1;
-    double m = 0.9999999999;
-    double c = 1e-9;
-    for (long i = 0; i < n; i++) {
-      a0 = a0 * m + c;
-      a1 = a1 * m + c;
-      a2 = a2 * m + c;
-      a3 = a3 * m + c;
-      a4 = a4 * m + c;
-      a5 = a5 * m + c;
-      a6 = a6 * m + c;
-      a7 = a7 * m + c;
-    }
-    return a0 + a1 + a2 + a3 + a4 + a5 + a6 + a7;
   }
 
   private static double timing(PoseReply r, String name) {
