@@ -126,6 +126,11 @@ public final class PatchedGrid {
     patches = grown;
   }
 
+  /** Length of the window's patch-reference array (allocated or not): its memory. */
+  public int windowPatches() {
+    return patches.length;
+  }
+
   /** A beam ended at world point (x, y), inside cell (i, j) = (cellOf(x), cellOf(y)). */
   public void addHit(int i, int j, double x, double y, PatchIds ids) {
     patchForWrite(i, j, ids)
@@ -177,9 +182,9 @@ public final class PatchedGrid {
       do {
         int dx = Integer.numberOfTrailingZeros(bits) - kernel;
         bits &= bits - 1;
-        int c = (li + dx) | (y << Patch.BITS);
-        double mx = px - cellCentre(gi + dx) - mean[2 * c];
-        double my = cy - mean[2 * c + 1];
+        int k = 2 * p.slot((li + dx) | (y << Patch.BITS));
+        double mx = px - cellCentre(gi + dx) - mean[k];
+        double my = cy - mean[k + 1];
         double d2 = mx * mx + my * my;
         if (d2 < best) {
           best = d2;
@@ -210,9 +215,9 @@ public final class PatchedGrid {
           while (bits != 0) {
             int dx = Integer.numberOfTrailingZeros(bits);
             bits &= bits - 1;
-            int c = (li + dx) | (y << Patch.BITS);
-            double mx = px - cellCentre(i + dx) - p.mean[2 * c];
-            double my = cy - p.mean[2 * c + 1];
+            int k = 2 * p.slot((li + dx) | (y << Patch.BITS));
+            double mx = px - cellCentre(i + dx) - p.mean[k];
+            double my = cy - p.mean[k + 1];
             double d2 = mx * mx + my * my;
             if (d2 < best) {
               best = d2;
