@@ -140,4 +140,60 @@ class PatchTest {
         () -> Patch.of(8, visits, hits, f, f));
     assertTrue(e.getMessage().contains("cell 3"), e.getMessage());
   }
+
+  @Test
+  void aPatchOfHitsOnlyHoldsItsHitCellsAndNoVisitCounts() {
+    Patch p = new Patch(3);
+    for (int i = 0; i < Patch.SIZE; i++) { // a wall across the patch, hit twice
+      p.addHit(Patch.cellIndex(i, 7), 0.01f * i, 0);
+      p.addHit(Patch.cellIndex(i, 7), 0, 0.01f);
+    }
+    assertEquals(Patch.SIZE, p.hitCellCount());
+    assertTrue(p.heapBytes() < 1024, p.heapBytes() + " bytes");
+    Patch copy = p.copy(4);
+    assertTrue(copy.heapBytes() < 1024, copy.heapBytes() + " bytes");
+    for (int c = 0; c < Patch.CELLS; c++) {
+      assertEquals(p.hits(c), p.visits(c));
+      assertEquals(p.hits(c), copy.hits(c));
+      assertEquals(p.meanX(c), copy.meanX(c));
+      assertEquals(p.meanY(c), copy.meanY(c));
+    }
+    p.addVisit(Patch.cellIndex(0, 0)); // the published map's free space: visits of their own
+    assertEquals(1, p.visits(Patch.cellIndex(0, 0)));
+    assertEquals(2, p.visits(Patch.cellIndex(5, 7)));
+    assertTrue(p.heapBytes() > 4 * Patch.CELLS);
+  }
+
+  @Test
+  void hitCellsKeepTheirSlotsInCellOrderWhateverOrderTheyComeIn() {
+    Patch p = new Patch(5);
+    int[] cells = {1000, 3, 64, 63, 0, 1023, 500, 65, 127, 128};
+    for (int k = 0; k < cells.length; k++) {
+      p.addHit(cells[k], 0.001f * (k + 1), -0.001f * (k + 1));
+    }
+    for (int k = 0; k < cells.length; k++) {
+      assertEquals(1, p.hits(cells[k]));
+      assertEquals(0.001f * (k + 1), p.meanX(cells[k]));
+      assertEquals(-0.001f * (k + 1), p.meanY(cells[k]));
+      assertTrue(p.isOccupied(cells[k]));
+    }
+    assertEquals(0, p.hits(2));
+    assertEquals(0f, p.meanX(2));
+    Patch again = Patch.of(6, p.visitsCopy(), p.hitsCopy(), p.meanXCopy(), p.meanYCopy());
+    for (int c = 0; c < Patch.CELLS; c++) {
+      assertEquals(p.hits(c), again.hits(c));
+      assertEquals(p.meanX(c), again.meanX(c));
+      assertEquals(p.isOccupied(c), again.isOccupied(c));
+    }
+  }
+
+  @Test
+  void ofRejectsAMeanHitPointWithoutHits() {
+    int n = Patch.CELLS;
+    float[] mx = new float[n];
+    mx[9] = 0.5f;
+    IllegalArgumentException e = assertThrows(IllegalArgumentException.class,
+        () -> Patch.of(2, new int[n], new int[n], mx, new float[n]));
+    assertTrue(e.getMessage().contains("cell 9"), e.getMessage());
+  }
 }
