@@ -27,6 +27,8 @@ import picocli.CommandLine.Spec;
     description = "Map a bag, CARMEN log, Simbad CSV or wire scan file with the serial core.")
 final class MapCommand implements Callable<Integer> {
 
+  private static final int MAX_THREADS = 1024;
+
   @Spec CommandSpec spec;
 
   @Mixin RunFiles files;
@@ -36,6 +38,11 @@ final class MapCommand implements Callable<Integer> {
 
   @Mixin ConfigOptions configOptions;
 
+  @Option(names = "--threads", paramLabel = "T",
+      description = "threads for the particle updates (default: all available cores, here "
+          + "${DEFAULT-VALUE}); the output is the same for any T")
+  int threads = Runtime.getRuntime().availableProcessors();
+
   @Override
   public Integer call() throws IOException, InterruptedException {
     if (!serial) {
@@ -43,16 +50,19 @@ final class MapCommand implements Callable<Integer> {
           "stormslam: this build has the serial core only; add --serial");
       return 2;
     }
+    if (threads < 1 || threads > MAX_THREADS) {
+      throw new UsageException("--threads " + threads + ": expected 1 … " + MAX_THREADS);
+    }
     Path input = files.input();
     Path out = files.out();
     SlamConfig cfg = configOptions.effective();
     OutputDir.prepare(out);
     List<LaserReading> readings =
         InputFile.open(input, out, null, spec.commandLine().getErr()).readings();
-    SlamProcessor processor = new SlamProcessor(cfg);
     RunOutputs outputs = new RunOutputs(out, readings);
     long t0 = System.nanoTime();
-    try (ProgressBar bar = progressBar(readings.size())) {
+    try (SlamProcessor processor = new SlamProcessor(cfg, threads);
+        ProgressBar bar = progressBar(readings.size())) {
       for (LaserReading reading : readings) {
         Optional<StepResult> step = processor.process(reading);
         if (step.isPresent()) {
@@ -66,13 +76,13 @@ final class MapCommand implements Callable<Integer> {
           bar.step();
         }
       }
+      double seconds = (System.nanoTime() - t0) / 1e9;
+      PrintWriter o = spec.commandLine().getOut();
+      outputs.finish(processor.trajectory(), processor.map(), cfg)
+          .ifPresent(why -> o.println("trajectory.clf not written: " + why));
+      o.printf(Locale.ROOT, "%d readings, %d processed, %d particles, %.1f s; outputs in %s%n",
+          readings.size(), processor.steps(), cfg.particles(), seconds, out);
     }
-    double seconds = (System.nanoTime() - t0) / 1e9;
-    PrintWriter o = spec.commandLine().getOut();
-    outputs.finish(processor.trajectory(), processor.map(), cfg)
-        .ifPresent(why -> o.println("trajectory.clf not written: " + why));
-    o.printf(Locale.ROOT, "%d readings, %d processed, %d particles, %.1f s; outputs in %s%n",
-        readings.size(), processor.steps(), cfg.particles(), seconds, out);
     return 0;
   }
 

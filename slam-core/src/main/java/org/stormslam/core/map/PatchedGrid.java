@@ -126,6 +126,11 @@ public final class PatchedGrid {
     patches = grown;
   }
 
+  /** Length of the window's patch-reference array (allocated or not): its memory. */
+  public int windowPatches() {
+    return patches.length;
+  }
+
   /** A beam ended at world point (x, y), inside cell (i, j) = (cellOf(x), cellOf(y)). */
   public void addHit(int i, int j, double x, double y, PatchIds ids) {
     patchForWrite(i, j, ids)
@@ -177,9 +182,9 @@ public final class PatchedGrid {
       do {
         int dx = Integer.numberOfTrailingZeros(bits) - kernel;
         bits &= bits - 1;
-        int c = (li + dx) | (y << Patch.BITS);
-        double mx = px - cellCentre(gi + dx) - mean[2 * c];
-        double my = cy - mean[2 * c + 1];
+        int k = 2 * p.slot((li + dx) | (y << Patch.BITS));
+        double mx = px - cellCentre(gi + dx) - mean[k];
+        double my = cy - mean[k + 1];
         double d2 = mx * mx + my * my;
         if (d2 < best) {
           best = d2;
@@ -189,24 +194,37 @@ public final class PatchedGrid {
     return best;
   }
 
-  /** {@link #nearestHit} for a window that spans patches: a lookup per cell. */
+  /**
+   * {@link #nearestHit} for a window that spans patches (about one beam in eight with kernel
+   * 1): row by row, each row's run of cells split at the patch border and scanned in the
+   * occupancy bits of each patch, looked up once per run. The same candidates and distances as
+   * a cell-by-cell search, so the same minimum.
+   */
   private double nearestHitAcrossPatches(double px, double py, int gi, int gj, int kernel) {
     double best = Double.POSITIVE_INFINITY;
     for (int j = gj - kernel; j <= gj + kernel; j++) {
-      for (int i = gi - kernel; i <= gi + kernel; i++) {
+      int y = j & Patch.MASK;
+      double cy = py - cellCentre(j);
+      for (int i = gi - kernel; i <= gi + kernel; ) {
+        int runEnd = Math.min(gi + kernel, i | Patch.MASK); // the last cell of this patch's run
         Patch p = patchAt(i, j);
-        if (p == null) {
-          continue;
-        }
-        int c = Patch.cellIndex(i, j);
-        if (p.isOccupied(c)) {
-          double mx = px - cellCentre(i) - p.mean[2 * c];
-          double my = py - cellCentre(j) - p.mean[2 * c + 1];
-          double d2 = mx * mx + my * my;
-          if (d2 < best) {
-            best = d2;
+        if (p != null) {
+          int li = i & Patch.MASK;
+          int runMask = (int) ((1L << (runEnd - i + 1)) - 1);
+          int bits = (int) (p.occupiedRow(y) >>> li) & runMask;
+          while (bits != 0) {
+            int dx = Integer.numberOfTrailingZeros(bits);
+            bits &= bits - 1;
+            int k = 2 * p.slot((li + dx) | (y << Patch.BITS));
+            double mx = px - cellCentre(i + dx) - p.mean[k];
+            double my = cy - p.mean[k + 1];
+            double d2 = mx * mx + my * my;
+            if (d2 < best) {
+              best = d2;
+            }
           }
         }
+        i = runEnd + 1;
       }
     }
     return best;
