@@ -44,10 +44,12 @@ public final class SlamTopology {
         .globalGrouping(Components.RESAMPLER, Streams.REWINDS);
     b.setBolt(Components.SCAN_MATCHER, new ScanMatcherBolt(), settings.scanMatchers())
         .allGrouping(Components.DISPATCHER, Streams.READINGS)
-        .allGrouping(Components.SPOUT, Streams.ENDS);
+        .allGrouping(Components.SPOUT, Streams.ENDS)
+        .allGrouping(Components.DISPATCHER, Streams.REWINDS);
     b.setBolt(Components.RESAMPLER, new ResamplingBolt(), 1)
         .globalGrouping(Components.SCAN_MATCHER, Streams.REPORTS)
-        .globalGrouping(Components.SPOUT, Streams.ENDS);
+        .globalGrouping(Components.SPOUT, Streams.ENDS)
+        .globalGrouping(Components.SCAN_MATCHER, Streams.REWINDS);
     b.setBolt(Components.MAP_BUILDER, new MapBuildingBolt(), 1)
         .globalGrouping(Components.DISPATCHER, Streams.READINGS)
         .globalGrouping(Components.DISPATCHER, Streams.ODOMETRY)

@@ -13,7 +13,7 @@ import org.stormslam.core.eval.RelationsMetric;
 import org.stormslam.core.filter.Particle;
 import org.stormslam.core.filter.SlamProcessor;
 import org.stormslam.core.filter.TrajectoryNode;
-import org.stormslam.core.io.LogReaders;
+import org.stormslam.core.input.LogReaders;
 import org.stormslam.core.map.PatchedGrid;
 import org.stormslam.core.sensor.LaserReading;
 

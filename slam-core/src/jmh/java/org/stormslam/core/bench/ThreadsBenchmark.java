@@ -9,7 +9,7 @@ import org.stormslam.core.config.Parameter;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.config.SlamConfigLoader;
 import org.stormslam.core.filter.SlamProcessor;
-import org.stormslam.core.io.LogReaders;
+import org.stormslam.core.input.LogReaders;
 import org.stormslam.core.sensor.LaserReading;
 
 /**

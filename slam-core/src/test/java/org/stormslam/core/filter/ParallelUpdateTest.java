@@ -17,7 +17,7 @@ import org.stormslam.core.config.Parameter;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.config.SlamConfigLoader;
 import org.stormslam.core.geometry.StampedPose;
-import org.stormslam.core.io.LogReaders;
+import org.stormslam.core.input.LogReaders;
 import org.stormslam.core.map.OccupancyMap;
 import org.stormslam.core.map.Patch;
 import org.stormslam.core.map.PatchedGrid;

@@ -123,6 +123,11 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
   }
 
   @Override
+  public void rewind(RewindMessage r) {
+    collector.emit(Streams.REWINDS, new Values(r));
+  }
+
+  @Override
   public Map<String, Object> getComponentConfiguration() {
     return Map.of(Config.TOPOLOGY_TICK_TUPLE_FREQ_SECS, 1);
   }
@@ -133,5 +138,6 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
     d.declareStream(Streams.ODOMETRY,
         new Fields("session", "readingIndex", "sequence", "stamp", "odometry"));
     d.declareStream(Streams.POSES, new Fields(Streams.MESSAGE));
+    d.declareStream(Streams.REWINDS, new Fields(Streams.MESSAGE));
   }
 }

@@ -17,6 +17,7 @@ import org.stormslam.topology.broker.TransportException;
 import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.ids.Components;
 import org.stormslam.topology.ids.Streams;
+import org.stormslam.topology.messages.RewindMessage;
 import org.stormslam.topology.messages.TaskStepReport;
 import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.step.ResamplerSession;
@@ -57,6 +58,13 @@ public final class ResamplingBolt extends BaseRichBolt {
     if (TupleUtils.isTick(t)) {
       if (session != null) {
         emit(session.checkTimeout(System.nanoTime()));
+      }
+      return;
+    }
+    if (t.getSourceStreamId().equals(Streams.REWINDS)) {
+      RewindMessage r = (RewindMessage) t.getValueByField(Streams.MESSAGE);
+      if (session != null && session.id().equals(r.session())) {
+        session.rewind(r);
       }
       return;
     }

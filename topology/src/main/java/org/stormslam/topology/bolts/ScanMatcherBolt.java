@@ -16,6 +16,7 @@ import org.stormslam.topology.broker.TransportException;
 import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.ids.Streams;
 import org.stormslam.topology.messages.ReadingMessage;
+import org.stormslam.topology.messages.RewindMessage;
 import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.step.TaskPartition;
 import org.stormslam.topology.transport.ParticleTransport;
@@ -75,6 +76,16 @@ public final class ScanMatcherBolt extends BaseRichBolt {
       }
       return;
     }
+    if (t.getSourceStreamId().equals(Streams.REWINDS)) {
+      RewindMessage r = (RewindMessage) t.getValueByField(Streams.MESSAGE);
+      if (partition != null && partition.session().equals(r.session())
+          && r.abortedStep() < silentFromStep) {
+        partition.rewind(r);
+        // the resampler goes back on the first task's word, before any report done again
+        collector.emit(Streams.REWINDS, new Values(r));
+      }
+      return;
+    }
     ReadingMessage m = (ReadingMessage) t.getValueByField(Streams.MESSAGE);
     if (partition == null || !partition.session().equals(m.session())) {
       if (m.step() != 0) {
@@ -122,5 +133,6 @@ public final class ScanMatcherBolt extends BaseRichBolt {
   public void declareOutputFields(OutputFieldsDeclarer d) {
     d.declareStream(Streams.REPORTS, new Fields(Streams.MESSAGE));
     d.declareStream(Streams.READY, new Fields(Streams.MESSAGE));
+    d.declareStream(Streams.REWINDS, new Fields(Streams.MESSAGE));
   }
 }

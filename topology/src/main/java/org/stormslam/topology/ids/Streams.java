@@ -17,7 +17,11 @@ public final class Streams {
   public static final String READY = "ready";
   /** Resampler → dispatcher: StepOutcome. */
   public static final String OUTCOMES = "outcomes";
-  /** Resampler → dispatcher: RewindMessage (a step aborted, back to a checkpoint). */
+  /**
+   * RewindMessage (a step given up, back to a checkpoint): resampler → dispatcher (a task was
+   * lost); dispatcher → every ScanMatcher (before the readings done again); ScanMatcher →
+   * resampler (forwarded, ahead of the task's next report).
+   */
   public static final String REWINDS = "rewinds";
   /** Resampler → MapBuilding: BestPathMessage. */
   public static final String PATHS = "paths";

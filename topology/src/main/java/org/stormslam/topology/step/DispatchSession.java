@@ -50,6 +50,12 @@ public final class DispatchSession {
 
     /** The answer to one scan. */
     void answer(PoseReply reply);
+
+    /**
+     * Every participant goes back to a checkpoint; sent to every ScanMatcher task before the
+     * readings done again (which follow it in order).
+     */
+    void rewind(RewindMessage r);
   }
 
   /**
@@ -214,7 +220,13 @@ public final class DispatchSession {
     return true;
   }
 
-  private void goBack() {
+  /**
+   * Goes back to the snapshot of the last complete checkpoint and tells every task (again: a
+   * task that missed the resampler's word goes back now; one that did not changes nothing);
+   * the scans taken since are taken again.
+   */
+  private void goBack(RewindMessage r, Out out) {
+    out.rewind(r);
     LOG.warn("session {}: step {} given up, back to checkpoint {}: {} scans taken again",
         session, step, snapshot.step() - 1, takenSinceSnapshot.size());
     events.count("rewinds");
@@ -242,14 +254,33 @@ public final class DispatchSession {
       if (!rewoundEverywhere()) {
         return;
       }
-      goBack();
+      goBack(rewinding, out);
     }
     if (busy() && outcome != null && allLiveReady()) {
-      finishStep(out);
+      if (checkpoints != null && !allCompleted()) {
+        // a message of the step's reassignment was lost: a task kept or substituted particles
+        // the resampler had moved; going back to the checkpoint keeps the result exact
+        RewindMessage r = new RewindMessage(session, step, snapshot.step() - 1,
+            outcome.liveTasks());
+        LOG.warn("session {}: step {} incomplete on tasks {}: back to checkpoint {}", session,
+            step, incomplete(), r.toStep());
+        goBack(r, out);
+      } else {
+        finishStep(out);
+      }
     }
     while (!busy() && !pending.isEmpty()) {
       take(pending.poll(), out);
     }
+  }
+
+  private boolean allCompleted() {
+    return ready.values().stream().allMatch(ReadyMessage::completed);
+  }
+
+  private List<Integer> incomplete() {
+    return ready.values().stream().filter(r -> !r.completed()).map(ReadyMessage::taskId)
+        .sorted().toList();
   }
 
   /** Whether every task the resampler still counts on has reported ready. */
@@ -355,9 +386,9 @@ public final class DispatchSession {
   public void checkTimeout(long nowNanos, int scanMatchers, Out out) {
     if (rewinding != null) {
       if (nowNanos - rewindingSince > 3 * stepTimeout.toNanos()) {
-        LOG.warn("session {}: tasks {} did not confirm the rewind; going back without them",
+        LOG.warn("session {}: only tasks {} confirmed the rewind; going back all the same",
             session, rewound);
-        goBack();
+        goBack(rewinding, out);
       }
       return;
     }

@@ -66,6 +66,8 @@ public final class ResamplerSession implements AutoCloseable {
   private final TreeSet<Integer> live = new TreeSet<>();
   private long step;
   private long firstReportAt;
+  /** The last rewind applied. */
+  private RewindMessage applied;
 
   private ResamplerSession(String id, int taskCount, SlamConfig config,
       ParticleTransport transport, Duration timeout, StepEvents events, Checkpoints checkpoints) {
@@ -146,15 +148,7 @@ public final class ResamplerSession implements AutoCloseable {
     LOG.warn("session {}: step {}: ScanMatcher tasks {} did not report within {}: back to "
         + "checkpoint {}, the {} live tasks take their particles and redo the steps since", id,
         step, lost, timeout, to, live.size());
-    events.count("rewinds");
-    if (to == Checkpoints.START) {
-      tree = new TrajectoryTree();
-    } else {
-      byte[] state = checkpoints.store().get(id, Checkpoints.resamplerKey(to));
-      tree = TrajectoryTree.read(new Input(state));
-    }
-    reports.clear();
-    step = to + 1;
+    goBack(r);
     try {
       transport.broadcastAssignment(SlamKryo.encode(kryo, r));
     } catch (TransportException e) {
@@ -164,6 +158,34 @@ public final class ResamplerSession implements AutoCloseable {
       LOG.error("session {}: rewind not delivered: {}", id, e.getMessage());
     }
     return new Rewound(r);
+  }
+
+  /**
+   * A rewind the dispatcher decided (a step's reassignment did not complete), as a task
+   * forwards it before its next report; applied once, whichever task's copy comes first.
+   */
+  public void rewind(RewindMessage r) {
+    if (checkpoints != null && (applied == null || applied.abortedStep() != r.abortedStep()
+        || applied.toStep() != r.toStep())) {
+      goBack(r);
+    }
+  }
+
+  private void goBack(RewindMessage r) {
+    applied = r;
+    events.count("rewinds");
+    if (r.toStep() == Checkpoints.START) {
+      tree = new TrajectoryTree();
+    } else {
+      byte[] state = checkpoints.store().get(id, Checkpoints.resamplerKey(r.toStep()));
+      tree = TrajectoryTree.read(new Input(state));
+    }
+    live.clear();
+    for (int t : r.liveTasks()) {
+      live.add(t);
+    }
+    reports.clear();
+    step = r.toStep() + 1;
   }
 
   private Optional<Completed> complete(boolean tasksLost) {

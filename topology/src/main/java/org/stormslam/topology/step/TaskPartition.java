@@ -60,6 +60,8 @@ public final class TaskPartition implements AutoCloseable {
   private final Set<Long> checkpointed = new HashSet<>();
   /** The tasks taking part, ascending (all at first; fewer after a rewind without one). */
   private int[] live;
+  /** The last rewind this task applied. */
+  private RewindMessage applied;
   int[] indices = new int[0];
   Particle[] particles = new Particle[0];
   private long nextStep;
@@ -192,15 +194,28 @@ public final class TaskPartition implements AutoCloseable {
   }
 
   /**
+   * The dispatcher's word to go back (before the readings done again): applied unless this
+   * task went back for the same reason already (the resampler's broadcast came first).
+   */
+  public void rewind(RewindMessage r) {
+    if (applied == null || applied.abortedStep() != r.abortedStep()
+        || applied.toStep() != r.toStep()) {
+      restore(r);
+    }
+  }
+
+  /**
    * Goes back to the state after step {@code r.toStep()}: this task's share of the live tasks'
    * partition of the N particles, read from every task's part of that checkpoint (the lost
    * tasks' particles too), their maps from the store.
    */
   private void restore(RewindMessage r) {
+    applied = r;
     live = r.liveTasks();
     nextStep = r.toStep() + 1;
-    if (r.toStep() == Checkpoints.START) {
-      // the session starts over: step 0 makes the particles again
+    if (r.toStep() == Checkpoints.START || position(live, taskId) < 0) {
+      // the session starts over (step 0 makes the particles again), or goes on without this
+      // task (the resampler gave up on it)
       indices = new int[0];
       particles = new Particle[0];
       return;

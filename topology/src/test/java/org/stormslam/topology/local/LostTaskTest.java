@@ -27,6 +27,7 @@ import org.stormslam.topology.testing.SerialReference;
 import org.stormslam.topology.testing.TestConfigs;
 import org.stormslam.topology.testing.WireGateway.Replies;
 import org.stormslam.topology.testing.WireGateway;
+import org.stormslam.topology.transport.ParticleTransports;
 
 /**
  * Still mapping when a worker dies: one of three ScanMatcher tasks stops answering in the
@@ -68,8 +69,13 @@ class LostTaskTest {
   private static Replies runWithSilentTask(String name, Map<String, Object> checkpoints)
       throws Exception {
     Map<String, Object> conf = new java.util.HashMap<>(checkpoints);
-    conf.put(Config.TOPOLOGY_TESTING_ALWAYS_TRY_SERIALIZE, true);
     conf.put(ScanMatcherBolt.SILENT_TASK, "1:" + SILENT_FROM_STEP);
+    return run(name, conf);
+  }
+
+  private static Replies run(String name, Map<String, Object> extra) throws Exception {
+    Map<String, Object> conf = new java.util.HashMap<>(extra);
+    conf.put(Config.TOPOLOGY_TESTING_ALWAYS_TRY_SERIALIZE, true);
     stack.submit(name, new TopologySettings(stack.amqpUrl(), stack.zkConnect(), null, 3, CONFIG,
         Duration.ofSeconds(2)), conf);
     try {
@@ -90,6 +96,14 @@ class LostTaskTest {
         assertEquals(2, SerialReference.timing(r, "live_tasks"), "live tasks at " + r.step());
       }
     }
+  }
+
+  @Test
+  void lostReassignmentMessagesCostARewindNotTheResult() throws Exception {
+    // the AMQP transport of every participant loses some of the messages it sends
+    Replies replies = run("lost-messages", Map.of(Checkpoints.KEY_STORE, "memory",
+        Checkpoints.KEY_INTERVAL, 5, ParticleTransports.KEY_FAULTS, "seed=5,drop=0.05"));
+    SerialReference.run(CONFIG, READINGS).assertSameAs(replies);
   }
 
   @Test

@@ -33,6 +33,7 @@ import org.stormslam.core.wire.ScanFrame;
 import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.messages.ReadingMessage;
 import org.stormslam.topology.messages.ReadyMessage;
+import org.stormslam.topology.messages.RewindMessage;
 import org.stormslam.topology.messages.TaskStepReport;
 import org.stormslam.topology.testing.TestConfigs;
 import org.stormslam.topology.transport.FaultInjectingTransport;
@@ -80,6 +81,19 @@ class StepProtocolEqualsSerialTest {
         "one rewind, counted by the resampler and by the dispatcher: " + run.counted);
     assertEquals(silentFrom < 5 ? null : 2L, run.counted.get("restored"),
         "the two live tasks restored their share from the checkpoint");
+  }
+
+  @Test
+  void lostReassignmentMessagesCostARewindNotTheResult() throws Exception {
+    // with checkpoints, a step whose reassignment lost a message (a task kept or substituted
+    // particles) is done again from the last checkpoint
+    Checkpoints checkpoints = Checkpoints.fromStormConf(
+        Map.of(Checkpoints.KEY_STORE, "memory", Checkpoints.KEY_INTERVAL, 4));
+    FaultPlan plan = FaultPlan.parse("seed=11,drop=0.08");
+    Run run = run(3, plan, checkpoints, NONE, 0, Duration.ofMillis(700));
+    run.assertEqualsSerial();
+    assertTrue(run.faults()[0] > 0, "messages were dropped");
+    assertTrue(run.counted.getOrDefault("rewinds", 0L) > 0, "rewinds: " + run.counted);
   }
 
   @Test
@@ -165,6 +179,11 @@ class StepProtocolEqualsSerialTest {
    */
   private static Run run(int p, FaultPlan plan, Checkpoints checkpoints, int silent,
       long silentFrom) throws Exception {
+    return run(p, plan, checkpoints, silent, silentFrom, TIMEOUT);
+  }
+
+  private static Run run(int p, FaultPlan plan, Checkpoints checkpoints, int silent,
+      long silentFrom, Duration timeout) throws Exception {
     SlamConfig config = TestConfigs.acesExcerpt();
     List<LaserReading> readings = LogReaders.read(TestData.shipped("aces_300.clf"));
     Run run = new Run(readings, config);
@@ -174,7 +193,7 @@ class StepProtocolEqualsSerialTest {
     ParticleTransport.Opener[] openers = new ParticleTransport.Opener[p + 1];
     for (int k = 0; k <= p; k++) {
       long participant = k - 1;
-      openers[k] = (s, n, timeout) -> {
+      openers[k] = (s, n, wait) -> {
         ParticleTransport t = InMemoryParticleTransport.open(s, n);
         if (plan == null) {
           return t;
@@ -187,13 +206,15 @@ class StepProtocolEqualsSerialTest {
       };
     }
     ResamplerSession resampler =
-        ResamplerSession.open(session, p, config, openers[0], TIMEOUT, events, checkpoints);
+        ResamplerSession.open(session, p, config, openers[0], timeout, events, checkpoints);
     for (int t = 0; t < p; t++) {
       run.tasks.add(TaskPartition.open(session, t, p, config,
-          new ParticleUpdater(config, new PatchIds(t + 1)), openers[t + 1], TIMEOUT, events, checkpoints));
+          new ParticleUpdater(config, new PatchIds(t + 1)), openers[t + 1], timeout, events, checkpoints));
     }
-    DispatchSession dispatcher = new DispatchSession(session, false, config, TIMEOUT, events, checkpoints);
-    List<ReadingMessage> toTasks = new ArrayList<>();
+    DispatchSession dispatcher = new DispatchSession(session, false, config, timeout, events, checkpoints);
+    // what the dispatcher sends every task, in order: readings, and rewinds before readings
+    // done again
+    List<Object> toTasks = new ArrayList<>();
     DispatchSession.Out out = new DispatchSession.Out() {
       @Override
       public void odometry(String s, int readingIndex, long sequence, LaserReading reading) {}
@@ -207,18 +228,33 @@ class StepProtocolEqualsSerialTest {
       public void answer(PoseReply reply) {
         run.answers.put(reply.sequence(), reply);
       }
+
+      @Override
+      public void rewind(RewindMessage r) {
+        toTasks.add(r);
+      }
     };
     try {
       for (int i = 0; i < readings.size(); i++) {
         dispatcher.scan(new ScanFrame(session, i, readings.get(i)));
         dispatcher.drain(out);
         while (!toTasks.isEmpty()) {
-          ReadingMessage m = toTasks.remove(0);
+          Object next = toTasks.remove(0);
+          if (next instanceof RewindMessage r) {
+            for (TaskPartition t : run.tasks) {
+              if (t.taskId != silent) {
+                t.rewind(r);
+                resampler.rewind(r); // each task forwards it; the resampler applies it once
+              }
+            }
+            continue;
+          }
+          ReadingMessage m = (ReadingMessage) next;
           List<TaskPartition> answering = new ArrayList<>(run.tasks);
           if (m.step() >= silentFrom) {
             answering.removeIf(t -> t.taskId == silent);
           }
-          step(m, answering, resampler, dispatcher);
+          step(m, answering, resampler, dispatcher, timeout);
           dispatcher.drain(out);
         }
       }
@@ -232,7 +268,7 @@ class StepProtocolEqualsSerialTest {
 
   /** One step as the topology runs it: updates, the resampler's decision, the migration. */
   private static void step(ReadingMessage m, List<TaskPartition> tasks, ResamplerSession resampler,
-      DispatchSession dispatcher) throws Exception {
+      DispatchSession dispatcher, Duration timeout) throws Exception {
     List<TaskStepReport> reports = new ArrayList<>();
     for (TaskPartition t : tasks) {
       if (t.expects(m)) {
@@ -248,7 +284,7 @@ class StepProtocolEqualsSerialTest {
     }
     if (end == null) {
       // a task is silent: the step timeout passes
-      end = resampler.checkTimeout(System.nanoTime() + 2 * TIMEOUT.toNanos()).orElseThrow();
+      end = resampler.checkTimeout(System.nanoTime() + 2 * timeout.toNanos()).orElseThrow();
     }
     List<Future<ReadyMessage>> ready = new ArrayList<>();
     for (TaskPartition t : tasks) {
@@ -263,8 +299,10 @@ class StepProtocolEqualsSerialTest {
     }
     for (Future<ReadyMessage> f : ready) {
       ReadyMessage r = f.get();
-      assertEquals(end instanceof ResamplerSession.Completed, r.completed(),
-          "task " + r.taskId() + " completed the exchange of step " + m.step());
+      if (end instanceof ResamplerSession.Rewound) {
+        assertFalse(r.completed(), "task " + r.taskId() + " went back instead of step "
+            + m.step());
+      }
       dispatcher.ready(r);
     }
   }
