@@ -7,7 +7,9 @@ it misbehave the ways a real cloud can: skip scans (`drop`), send garbage replie
 stop answering after a number of scans (`stop_after`), be slow (`delay`), send no trajectories
 (`trajectories=False`) or send them broken (`trajectory_fault`: "malformed" = a NaN pose,
 "foreign" = another session's, "unsent" = covering a scan not sent, each instead of the real
-one). The session is given, or discovered in ZooKeeper like the topology's spout does.
+one). With `changes=True` it reads the gateway's map acknowledgements and sends each map after
+the first acknowledged one as changes on the newest acknowledged map (one patch of the whole
+grid). The session is given, or discovered in ZooKeeper like the topology's spout does.
 """
 
 import json
@@ -32,12 +34,13 @@ def smoothed(odometry):
 class FakeCloud(threading.Thread):
     def __init__(self, broker_url, session=None, zk=None, map_every=10, drop=lambda seq: False,
                  malformed_every=0, stop_after=None, delay=0.0, trajectories=True,
-                 trajectory_fault=None):
+                 trajectory_fault=None, changes=False):
         super().__init__(daemon=True)
         self.url, self.session, self.zk = broker_url, session, zk
         self.map_every, self.drop, self.malformed_every = map_every, drop, malformed_every
         self.stop_after, self.delay = stop_after, delay
         self.trajectories, self.trajectory_fault = trajectories, trajectory_fault
+        self.changes, self.acked, self.changes_sent = changes, -1, 0
         self.odometry: dict[int, tuple] = {}  # of every scan received
         self.discovered: dict | None = None
         self.received = 0
@@ -111,10 +114,21 @@ class FakeCloud(threading.Thread):
             cells = np.full(4 * 3, -1, dtype=np.int8)
             cells[:step % 12 + 1] = 0
             cells[0] = 100
-            ch.basic_publish("", replies, wire.encode(
-                wire.MapReply(frame.session, step, 4, 3, 0.05, -0.1, -0.05, cells)))
+            ch.basic_publish("", replies, wire.encode(self._map(ch, frame.session, step, cells)))
             if self.trajectories:
                 ch.basic_publish("", replies, self._trajectory(frame.session, step))
+
+    def _map(self, ch, session: str, step: int, cells):
+        if self.changes:
+            while (got := ch.basic_get(f"stormslam.{session}.acks", auto_ack=True))[0]:
+                ack = wire.decode(got[2])
+                if not ack.whole_requested:
+                    self.acked = max(self.acked, ack.step)
+            if self.acked >= 0:
+                self.changes_sent += 1
+                return wire.MapChanges(session, step, self.acked, 4, 3, 0.05, -0.1, -0.05, 0, 0,
+                                       (wire.MapPatch(0, 0, 4, 3, cells),))
+        return wire.MapReply(session, step, 4, 3, 0.05, -0.1, -0.05, cells)
 
     def _trajectory(self, session: str, step: int) -> bytes:
         entries = [(seq, smoothed(odom)) for seq, odom in sorted(self.odometry.items())]

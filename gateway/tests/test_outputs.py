@@ -37,6 +37,8 @@ def test_tum_lines_match_the_serial_writer(tmp_path):
 def test_timings_columns_follow_the_traces(tmp_path):
     write_timings(tmp_path / "t.csv", [
         {"sequence": 0, "stamp": 1.0, "latency_ms": 5.0, "trace": {"total_ms": 2.0}},
-        {"sequence": 2, "stamp": 3.0, "latency_ms": 6.25, "trace": {"total_ms": 1.0, "neff": 30.0}}])
+        {"sequence": 2, "stamp": 3.0, "latency_ms": 6.25, "map_bytes": 1234,
+         "trace": {"total_ms": 1.0, "neff": 30.0}}])
     assert (tmp_path / "t.csv").read_text().splitlines() == [
-        "reading,stamp,latency_ms,total_ms,neff", "0,1.000000,5.000,2.000,", "2,3.000000,6.250,1.000,30.000"]
+        "reading,stamp,latency_ms,map_bytes,total_ms,neff", "0,1.000000,5.000,,2.000,",
+        "2,3.000000,6.250,1234,1.000,30.000"]

@@ -6,6 +6,7 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
 
 from conftest import ACES_300
@@ -49,7 +50,7 @@ def test_lossless_replay_with_zookeeper_discovery(broker_url, zk_connect, cloud_
     result = replay(READINGS, options(broker_url, session, zk=zk_connect, rate="lossless", window=1))
     assert cloud.discovered["scan_queue"] == f"stormslam.{session}.scans"
     assert cloud.discovered["broker_url"] == "amqp://127.0.0.1:5672/%2F"  # no credentials
-    assert cloud.discovered["wire_version"] == 1
+    assert cloud.discovered["wire_version"] == 2
     assert (result.sent, result.answered, result.dropped(final=True)) == (60, 60, 0)
     assert result.malformed == 60 // 7
     assert result.map is not None and result.map.step == 60
@@ -60,11 +61,28 @@ def test_lossless_replay_with_zookeeper_discovery(broker_url, zk_connect, cloud_
     first = [float(v) for v in (tmp_path / "trajectory_online.tum").read_text().split("\n")[0].split()]
     assert first[:3] == pytest.approx([READINGS[0].stamp, *READINGS[0].odometry[:2]])
     rows = list(csv.DictReader(open(tmp_path / "timings.csv")))
-    assert len(rows) == 60 and set(rows[0]) == {"reading", "stamp", "latency_ms", "compute", "io"}
+    assert len(rows) == 60 and set(rows[0]) == {"reading", "stamp", "latency_ms", "map_bytes",
+                                                "compute", "io"}
     assert all(float(r["latency_ms"]) > 0 for r in rows)
+    whole_map = len(wire.encode(result.map))  # every map of the fake cloud has that size
+    assert sum(int(r["map_bytes"]) for r in rows if r["map_bytes"]) == 6 * whole_map
     assert (tmp_path / "map.pgm").read_bytes().startswith(b"P5\n4 3\n255\n")
     assert "mode: trinary" in (tmp_path / "map.yaml").read_text()
     assert (tmp_path / "map.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_maps_sent_as_changes_are_assembled_and_acknowledged(broker_url, cloud_factory, tmp_path):
+    session = f"t-changes-{time.time_ns()}"
+    cloud = cloud_factory(session=session, changes=True)
+    result = replay(READINGS, options(broker_url, session, rate="lossless", window=1))
+    assert cloud.changes_sent >= 4 and cloud.acked >= 40  # maps every 10 scans, acknowledged
+    assert result.map.step == 60 and result.map_gaps == 0
+    cells = np.full(12, -1, dtype=np.int8)
+    cells[:60 % 12 + 1] = 0
+    cells[0] = 100
+    assert result.map.cells.tolist() == cells.tolist()
+    write_outputs(tmp_path, READINGS, result)
+    assert (tmp_path / "map.pgm").read_bytes().startswith(b"P5\n4 3\n255\n")
 
 
 def test_max_rate_with_a_cloud_that_drops(broker_url, cloud_factory):

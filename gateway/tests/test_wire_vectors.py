@@ -28,6 +28,15 @@ def fields(msg) -> dict:
         return {"session": msg.session, "step": msg.step, "sequence": msg.sequence,
                 "pose": list(msg.pose), "covariance": list(msg.covariance),
                 "timings": [{"name": n, "ms": ms} for n, ms in msg.timings]}
+    if isinstance(msg, wire.MapChanges):
+        return {"session": msg.session, "step": msg.step, "base_step": msg.base_step,
+                "width": msg.width, "height": msg.height, "resolution": msg.resolution,
+                "origin_x": msg.origin_x, "origin_y": msg.origin_y, "base_column": msg.base_column,
+                "base_row": msg.base_row,
+                "patches": [{"column": p.column, "row": p.row, "width": p.width, "height": p.height,
+                             "cells": p.cells.tolist()} for p in msg.patches]}
+    if isinstance(msg, wire.MapAck):
+        return {"session": msg.session, "step": msg.step, "whole_requested": msg.whole_requested}
     if isinstance(msg, wire.TrajectoryReply):
         return {"session": msg.session, "step": msg.step, "sequences": msg.sequences.tolist(),
                 "poses": msg.poses.tolist()}
@@ -45,6 +54,7 @@ def decode_vector(entry: dict, data: bytes):
 
 @pytest.mark.parametrize("entry", [e for e in MANIFEST["vectors"] if e["valid"]], ids=lambda e: e["file"])
 def test_valid_vector_decodes_and_reencodes_identically(entry):
+    """Legacy vectors (version-1 map replies) decode; they re-encode in the version-2 layout."""
     data = (VECTORS / entry["file"]).read_bytes()
     decoded = decode_vector(entry, data)
     if entry["type"] == "scan_file":
@@ -52,7 +62,10 @@ def test_valid_vector_decodes_and_reencodes_identically(entry):
         assert b"".join(wire.encode(f) for f in decoded) == data
     else:
         assert fields(decoded) == entry["message"]
-        assert wire.encode(decoded) == data
+        if entry.get("legacy"):
+            assert wire.decode(wire.encode(decoded)).cells.tolist() == entry["message"]["cells"]
+        else:
+            assert wire.encode(decoded) == data
 
 
 @pytest.mark.parametrize("entry", [e for e in MANIFEST["vectors"] if not e["valid"]], ids=lambda e: e["file"])

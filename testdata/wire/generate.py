@@ -6,8 +6,9 @@ tests (slam-core WireGoldenVectorsTest) both check them. Regenerating must not c
 unless the format changes (then bump the version in docs/wire-format.md).
 
 Manifest entries: {"file", "description", "valid": true, "type": scan|pose_reply|map_reply|
-trajectory_reply|scan_file, "message" (or "frames" for scan_file): decoded fields} or {"file", "description",
-"valid": false, "type", "error": kind}. Doubles are JSON numbers (shortest round-trip form);
+map_changes|map_ack|trajectory_reply|scan_file, "message" (or "frames" for scan_file): decoded
+fields, and "legacy": true for a version-1 map reply, which decodes but re-encodes in the
+version-2 layout} or {"file", "description", "valid": false, "type", "error": kind}. Doubles are JSON numbers (shortest round-trip form);
 float32 ranges are given as their IEEE-754 bit patterns ("ranges_bits") so NaN/inf and
 exact bits compare without ambiguity.
 """
@@ -51,12 +52,28 @@ def map_fields(m: wire.MapReply) -> dict:
             "cells": m.cells.tolist()}
 
 
+def changes_fields(c: wire.MapChanges) -> dict:
+    return {"session": c.session, "step": c.step, "base_step": c.base_step, "width": c.width,
+            "height": c.height, "resolution": c.resolution, "origin_x": c.origin_x,
+            "origin_y": c.origin_y, "base_column": c.base_column, "base_row": c.base_row,
+            "patches": [{"column": p.column, "row": p.row, "width": p.width, "height": p.height,
+                         "cells": p.cells.tolist()} for p in c.patches]}
+
+
+def ack_fields(a: wire.MapAck) -> dict:
+    return {"session": a.session, "step": a.step, "whole_requested": a.whole_requested}
+
+
+def patch(column, row, w, h, cells):
+    return wire.MapPatch(column, row, w, h, np.array(cells, dtype=np.int8))
+
+
 def trajectory_fields(t: wire.TrajectoryReply) -> dict:
     return {"session": t.session, "step": t.step, "sequences": t.sequences.tolist(),
             "poses": t.poses.tolist()}
 
 
-def header(kind: int, body: bytes, magic=wire.MAGIC, version=wire.VERSION, length=None) -> bytes:
+def header(kind: int, body: bytes, magic=wire.MAGIC, version=wire.VERSION_1, length=None) -> bytes:
     return struct.pack("<4sHHI", magic, version, kind, len(body) if length is None else length) + body
 
 
@@ -81,7 +98,30 @@ def raw_pose_body(session=b"s", timings=((b"compute", 1.5),), count=None, extra=
 
 
 def raw_map_body(session=b"s", w=2, h=2, res=0.05, cells=(-1, 0, 100, 0)):
+    """A version-1 map reply body."""
     return name(session) + struct.pack("<QIIddd", 1, w, h, res, 0.0, 0.0) + struct.pack(f"<{len(cells)}b", *cells)
+
+
+def v1_map_frame(m: wire.MapReply) -> bytes:
+    """A map reply as version 1 wrote it: no form byte."""
+    body = (name(m.session.encode()) + struct.pack("<QIIddd", m.step, m.width, m.height,
+                                                    m.resolution, m.origin_x, m.origin_y)
+            + m.cells.tobytes())
+    return header(3, body, version=1)
+
+
+def raw_changes_body(session=b"s", step=5, base_step=4, w=4, h=3, form=1,
+                     patches=((1, 1, 2, 1, (0, 100)),), count=None, extra=b""):
+    """A version-2 map reply body of the changes form."""
+    body = (name(session) + struct.pack("<QIIdddB", step, w, h, 0.05, 0.0, 0.0, form)
+            + struct.pack("<QiiI", base_step, 0, 0, len(patches) if count is None else count))
+    for column, row, pw, ph, cells in patches:
+        body += struct.pack("<IIHH", column, row, pw, ph) + struct.pack(f"<{len(cells)}b", *cells)
+    return body + extra
+
+
+def raw_ack_body(session=b"s", step=5, flag=0, extra=b""):
+    return name(session) + struct.pack("<QB", step, flag) + extra
 
 
 def raw_trajectory_body(session=b"s", step=4, n=None,
@@ -94,13 +134,15 @@ def raw_trajectory_body(session=b"s", step=4, n=None,
 def main() -> None:
     entries = []
 
-    def valid(file, description, kind, msg):
-        data = wire.encode(msg)
+    def valid(file, description, kind, msg, data=None):
+        legacy = data is not None
+        data = wire.encode(msg) if data is None else data
         (HERE / file).write_bytes(data)
         fields = {"scan": scan_fields, "pose_reply": pose_fields, "map_reply": map_fields,
+                  "map_changes": changes_fields, "map_ack": ack_fields,
                   "trajectory_reply": trajectory_fields}[kind](msg)
         entries.append({"file": file, "description": description, "valid": True, "type": kind,
-                        "message": fields})
+                        "message": fields, **({"legacy": True} if legacy else {})})
 
     def invalid(file, description, kind, data, error):
         (HERE / file).write_bytes(data)
@@ -126,11 +168,25 @@ def main() -> None:
     valid("pose_reply.bin", "a pose reply with covariance and three timings", "pose_reply", pose)
     valid("pose_reply_no_timings.bin", "a pose reply with an empty timing trace", "pose_reply",
           wire.PoseReply("s", 0, 0, (0.0, 0.0, 0.0), (0.0,) * 9, ()))
-    valid("map_reply.bin", "a 4x3 map with unknown, free, occupied and a probability", "map_reply",
-          wire.MapReply("aces-0001", 17, 4, 3, 0.05, -1.25, 2.5,
-                        np.array([-1, -1, 0, 0, 0, 100, 100, 50, -1, 0, 100, 0], dtype=np.int8)))
-    valid("map_reply_empty.bin", "a 0x0 map", "map_reply",
-          wire.MapReply("s", 0, 0, 0, 0.1, 0.0, 0.0, np.zeros(0, dtype=np.int8)))
+    small_map = wire.MapReply("aces-0001", 17, 4, 3, 0.05, -1.25, 2.5,
+                              np.array([-1, -1, 0, 0, 0, 100, 100, 50, -1, 0, 100, 0], dtype=np.int8))
+    empty_map = wire.MapReply("s", 0, 0, 0, 0.1, 0.0, 0.0, np.zeros(0, dtype=np.int8))
+    valid("map_reply.bin", "version 1: a 4x3 map with unknown, free, occupied and a probability",
+          "map_reply", small_map, v1_map_frame(small_map))
+    valid("map_reply_empty.bin", "version 1: a 0x0 map", "map_reply", empty_map, v1_map_frame(empty_map))
+    valid("map_reply_v2.bin", "version 2, whole: the 4x3 map of map_reply.bin", "map_reply", small_map)
+    valid("map_reply_v2_empty.bin", "version 2, whole: a 0x0 map", "map_reply", empty_map)
+    valid("map_changes.bin",
+          "version 2, changes: step 19 on the map of step 17, grown by one column on the left and one "
+          "row on top; two patches", "map_changes",
+          wire.MapChanges("aces-0001", 19, 17, 5, 4, 0.05, -1.3, 2.5, 1, 0, (
+              patch(0, 0, 1, 4, [0, 0, 100, -1]), patch(3, 2, 2, 2, [100, 0, 50, 100]))))
+    valid("map_changes_none.bin", "version 2, changes: nothing changed, the base moved by (-2, 3)",
+          "map_changes", wire.MapChanges("s", 2, 1, 4, 3, 0.05, 0.1, -0.15, -2, 3, ()))
+    valid("map_ack.bin", "version 2: the gateway holds the map of step 19", "map_ack",
+          wire.MapAck("aces-0001", 19))
+    valid("map_ack_whole.bin", "version 2: the gateway asks for a whole map (largest step)", "map_ack",
+          wire.MapAck("s", wire.MAX_COUNTER, whole_requested=True))
     valid("trajectory_reply.bin",
           "a trajectory of five poses: a gap in the sequences, the largest sequence, -0.0 and an "
           "angle of exactly pi", "trajectory_reply",
@@ -152,7 +208,9 @@ def main() -> None:
     invalid("bad_truncated_header.bin", "5 bytes, shorter than a header", "scan", good[:5], E.TRUNCATED)
     invalid("bad_truncated_body.bin", "a scan frame cut 3 bytes short", "scan", good[:-3], E.TRUNCATED)
     invalid("bad_magic.bin", "magic SSLX", "scan", header(1, raw_scan_body(), magic=b"SSLX"), E.BAD_MAGIC)
-    invalid("bad_version.bin", "version 2", "scan", header(1, raw_scan_body(), version=2), E.UNKNOWN_VERSION)
+    invalid("bad_version.bin", "version 3", "scan", header(1, raw_scan_body(), version=3), E.UNKNOWN_VERSION)
+    invalid("bad_version_zero.bin", "version 0", "scan", header(1, raw_scan_body(), version=0),
+            E.UNKNOWN_VERSION)
     invalid("bad_type.bin", "message type 9", "scan", header(9, raw_scan_body()), E.UNKNOWN_TYPE)
     invalid("bad_oversized_frame.bin", "a header declaring a body of 80 MiB (only the header is present)",
             "scan", header(1, b"", length=wire.MAX_FRAME_BYTES), E.OVERSIZED)
@@ -197,6 +255,34 @@ def main() -> None:
             header(3, raw_map_body(cells=(-1, 0, 100, 101))), E.INVALID_VALUE)
     invalid("bad_map_resolution.bin", "resolution 0", "map_reply", header(3, raw_map_body(res=0.0)),
             E.INVALID_VALUE)
+    invalid("bad_map_v2_cell_count.bin", "version 2, whole: a 2x2 map with 3 cells", "map_reply",
+            header(3, name(b"s") + struct.pack("<QIIdddB3b", 1, 2, 2, 0.05, 0.0, 0.0, 0, -1, 0, 100),
+                   version=2),
+            E.INCONSISTENT_CELL_COUNT)
+    invalid("bad_map_form.bin", "version 2: map form 2", "map_reply",
+            header(3, raw_changes_body(form=2), version=2), E.INVALID_VALUE)
+    invalid("bad_map_changes_outside.bin", "a patch reaching past the right edge", "map_changes",
+            header(3, raw_changes_body(patches=((3, 0, 2, 1, (0, 0)),)), version=2), E.INVALID_VALUE)
+    invalid("bad_map_changes_base_step.bin", "base step equal to the step", "map_changes",
+            header(3, raw_changes_body(base_step=5), version=2), E.INVALID_VALUE)
+    invalid("bad_map_changes_empty_patch.bin", "a patch of 0x1 cells", "map_changes",
+            header(3, raw_changes_body(patches=((0, 0, 0, 1, ()),)), version=2), E.INVALID_VALUE)
+    invalid("bad_map_changes_cell_value.bin", "a patch cell of -2", "map_changes",
+            header(3, raw_changes_body(patches=((0, 0, 1, 1, (-2,)),)), version=2), E.INVALID_VALUE)
+    invalid("bad_map_changes_count.bin", "patch count 2 with one patch", "map_changes",
+            header(3, raw_changes_body(count=2), version=2), E.TRUNCATED)
+    invalid("bad_map_changes_short_patch.bin", "a patch whose cells end early", "map_changes",
+            header(3, raw_changes_body()[:-1], version=2), E.TRUNCATED)
+    invalid("bad_map_changes_trailing.bin", "a byte after the last patch", "map_changes",
+            header(3, raw_changes_body(extra=b"\x00"), version=2), E.TRAILING_BYTES)
+    invalid("bad_map_ack_version_1.bin", "a map ack (type 5) in a version-1 frame", "map_ack",
+            header(5, raw_ack_body(), version=1), E.UNKNOWN_TYPE)
+    invalid("bad_map_ack_flag.bin", "a map ack flag of 2", "map_ack",
+            header(5, raw_ack_body(flag=2), version=2), E.INVALID_VALUE)
+    invalid("bad_map_ack_trailing.bin", "a byte after the map ack", "map_ack",
+            header(5, raw_ack_body(extra=b"\x00"), version=2), E.TRAILING_BYTES)
+    invalid("bad_map_ack_step.bin", "map ack step 2^63", "map_ack",
+            header(5, raw_ack_body(step=2**63), version=2), E.INVALID_VALUE)
     invalid("bad_trajectory_oversized.bin", "pose count 2097153 (only the count is present)",
             "trajectory_reply", header(4, raw_trajectory_body(n=wire.MAX_TRAJECTORY_POSES + 1, entries=())),
             E.OVERSIZED)

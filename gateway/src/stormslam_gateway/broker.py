@@ -1,5 +1,5 @@
-"""The AMQP side of replay (pika): declares the session's two queues, publishes scan frames
-with publisher confirms, and collects reply frames. Every wait is bounded."""
+"""The AMQP side of replay (pika): declares the session's queues, publishes scan frames (and map
+acknowledgements) with publisher confirms, and collects reply frames. Every wait is bounded."""
 
 import logging
 import time
@@ -24,10 +24,13 @@ def redact(url: str) -> str:
 
 
 class Broker:
-    """One blocking connection: publish to the scan queue, consume the reply queue."""
+    """One blocking connection: publish to the scan queue (and the map acknowledgement queue, when
+    given), consume the reply queue."""
 
-    def __init__(self, url: str, scan_queue: str, reply_queue: str, timeout: float = 5.0):
-        self.scan_queue, self.reply_queue = scan_queue, reply_queue
+    def __init__(self, url: str, scan_queue: str, reply_queue: str, timeout: float = 5.0,
+                 ack_queue: str | None = None):
+        self.scan_queue, self.reply_queue, self.ack_queue = scan_queue, reply_queue, ack_queue
+        self.queues = [q for q in (scan_queue, reply_queue, ack_queue) if q]
         self.replies: list[tuple[float, bytes]] = []  # (time.monotonic() on arrival, frame)
         try:
             params = pika.URLParameters(url)
@@ -42,7 +45,7 @@ class Broker:
             self.conn = pika.BlockingConnection(params)
             self.channel = self.conn.channel()
             self.confirms = _confirm_delivery(self.channel, url)
-            for q in (scan_queue, reply_queue):
+            for q in self.queues:
                 self.channel.queue_declare(q, durable=False, auto_delete=False)
             self.channel.basic_consume(reply_queue, self._on_reply, auto_ack=True)
         except pika.exceptions.ProbableAuthenticationError:
@@ -62,6 +65,14 @@ class Broker:
         except (pika.exceptions.AMQPError, OSError) as e:
             raise GatewayError(f"publishing scan {sequence} failed: {_describe(e)}") from None
 
+    def publish_ack(self, frame: bytes) -> None:
+        try:
+            self.channel.basic_publish("", self.ack_queue, frame, mandatory=True,
+                                       properties=pika.BasicProperties(
+                                           content_type="application/x-stormslam-wire", type="map_ack"))
+        except (pika.exceptions.AMQPError, OSError) as e:
+            raise GatewayError(f"publishing a map acknowledgement failed: {_describe(e)}") from None
+
     def poll(self, seconds: float) -> list[tuple[float, bytes]]:
         """Waits up to `seconds` for replies (returns early when some arrived); takes them, each
         with its arrival time."""
@@ -78,7 +89,7 @@ class Broker:
     def close(self, delete_queues: bool = True) -> None:
         try:
             if delete_queues and self.channel.is_open:
-                for q in (self.scan_queue, self.reply_queue):
+                for q in self.queues:
                     self.channel.queue_delete(q)
             if self.conn.is_open:
                 self.conn.close()

@@ -67,14 +67,17 @@ def _png(img: np.ndarray) -> bytes:
 
 def write_timings(path: Path, rows: list[dict]) -> None:
     """One row per answered reading: reading (its index = wire sequence), stamp, latency_ms,
-    then one column per name of the replies' timing traces, in order of first appearance."""
+    map_bytes (bytes of the map replies that arrived with it, empty if none), then one column per
+    name of the replies' timing traces, in order of first appearance."""
     names: list[str] = []
     for row in rows:
         names += [n for n in row["trace"] if n not in names]
     with open(path, "w", newline="") as out:
         w = csv.writer(out, lineterminator="\n")
-        w.writerow(["reading", "stamp", "latency_ms", *names])
+        w.writerow(["reading", "stamp", "latency_ms", "map_bytes", *names])
         for row in rows:
             trace = row["trace"]
+            map_bytes = row.get("map_bytes")
             w.writerow([row["sequence"], f"{row['stamp']:.6f}", f"{row['latency_ms']:.3f}",
+                        "" if map_bytes is None else map_bytes,
                         *(f"{trace[n]:.3f}" if n in trace and math.isfinite(trace[n]) else "" for n in names)])

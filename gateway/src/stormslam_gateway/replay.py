@@ -4,7 +4,8 @@ Rates: "lossless" keeps at most `window` scans unanswered (a pose reply for sequ
 every scan up to s) and fails with a clear error when no reply comes for `timeout` seconds;
 "realtime" sends at the recording's pace and the cloud drops what it cannot keep up with;
 "max" sends as fast as the broker confirms. Replies that do not decode, belong to another
-session or answer nothing outstanding are ignored and counted. After the last pose the replay
+session or answer nothing outstanding are ignored and counted. Map replies are assembled
+(maps.MapAssembler) and acknowledged, so the cloud sends the next map as its changes. After the last pose the replay
 lingers until a map reply and a trajectory reply at least as new as that pose have arrived.
 """
 
@@ -19,11 +20,12 @@ from . import wire
 from .broker import Broker, redact
 from .errors import GatewayError
 from .geometry import Pose, ominus, oplus
+from .maps import MapAssembler
 from .outputs import write_map, write_timings, write_tum
 from .reading import LaserReading
 from .rosout import write_ros_bag
 from .registry import Registration, record
-from .session import reply_queue, scan_queue
+from .session import ack_queue, reply_queue, scan_queue
 
 log = logging.getLogger(__name__)
 RATES = ("lossless", "realtime", "max")
@@ -48,7 +50,9 @@ class ReplayResult:
     poses: dict[int, Pose] = field(default_factory=dict)
     covariances: dict[int, tuple[float, ...]] = field(default_factory=dict)
     timings: list[dict] = field(default_factory=list)
-    map: wire.MapReply | None = None
+    map: wire.MapReply | None = None  # the newest map assembled
+    map_bytes: dict[int, int] = field(default_factory=dict)  # reading -> map reply bytes that came with it
+    map_gaps: int = 0  # changes whose base map was not held (a whole map was asked for)
     trajectory: wire.TrajectoryReply | None = None  # the smoothed path of the highest step
     last_step: int = -1  # highest filter step among the accepted pose replies
     malformed: int = 0
@@ -80,6 +84,8 @@ class _Session:
         self.bar = tqdm(total=len(readings), unit="scan", disable=not options.progress, leave=True,
                         dynamic_ncols=True)
         self.start = time.monotonic()
+        self.maps = MapAssembler(options.session)
+        self.unplaced_map_bytes = 0  # map replies before the first pose reply
 
     def send(self, i: int) -> None:
         frame = wire.encode(wire.ScanFrame(self.opt.session, i, self.readings[i]))
@@ -116,10 +122,12 @@ class _Session:
             res.timings.append({"sequence": msg.sequence, "stamp": self.readings[msg.sequence].stamp,
                                 "latency_ms": (now - self.sent_at[msg.sequence]) * 1e3,
                                 "trace": dict(msg.timings)})
+            if self.unplaced_map_bytes:
+                res.map_bytes[msg.sequence] = self.unplaced_map_bytes
+                self.unplaced_map_bytes = 0
             self.last_progress = now
-        elif isinstance(msg, wire.MapReply):
-            if res.map is None or msg.step >= res.map.step:
-                res.map = msg
+        elif isinstance(msg, (wire.MapReply, wire.MapChanges)):
+            self._map(msg, len(body))
         elif isinstance(msg, wire.TrajectoryReply):
             if len(msg.sequences) and int(msg.sequences[-1]) >= res.sent:
                 res.ignored += 1  # covers a scan that was not sent
@@ -127,6 +135,19 @@ class _Session:
                 res.trajectory = msg
         else:
             res.ignored += 1  # a scan frame on the reply queue
+
+    def _map(self, msg: wire.MapReply | wire.MapChanges, size: int) -> None:
+        """Assembles and acknowledges a map reply; its bytes go to the newest answered reading."""
+        res = self.result
+        if res.last_answered >= 0:
+            res.map_bytes[res.last_answered] = res.map_bytes.get(res.last_answered, 0) + size
+        else:
+            self.unplaced_map_bytes += size
+        assembled, ack = self.maps.accept(msg)
+        res.map_gaps = self.maps.gaps
+        if assembled is not None and (res.map is None or assembled.step >= res.map.step):
+            res.map = assembled
+        self.broker.publish_ack(wire.encode(ack))
 
     def missing_final(self) -> list[str]:
         """What has not yet arrived at least as new as the last pose: "map", "trajectory"."""
@@ -156,7 +177,7 @@ def replay(readings: list[LaserReading], options: ReplayOptions) -> ReplayResult
     if not readings:
         raise GatewayError("no readings to replay")
     sq, rq = scan_queue(options.session), reply_queue(options.session)
-    broker = Broker(options.broker_url, sq, rq, options.connect_timeout)
+    broker = Broker(options.broker_url, sq, rq, options.connect_timeout, ack_queue(options.session))
     registration = None
     try:
         if options.zk:
@@ -254,7 +275,9 @@ def write_outputs(directory: Path, readings: list[LaserReading], result: ReplayR
     stamps = [r.stamp for r in readings]
     write_tum(directory / "trajectory.tum", stamps, poses)
     write_tum(directory / "trajectory_online.tum", stamps, online)
-    write_timings(directory / "timings.csv", sorted(result.timings, key=lambda row: row["sequence"]))
+    rows = [dict(row, map_bytes=result.map_bytes.get(row["sequence"]))
+            for row in sorted(result.timings, key=lambda row: row["sequence"])]
+    write_timings(directory / "timings.csv", rows)
     written = ["trajectory.tum", "trajectory_online.tum", "timings.csv"]
     if result.map is not None and write_map(directory, result.map):
         written += ["map.pgm", "map.yaml", "map.png"]

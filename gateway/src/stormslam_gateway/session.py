@@ -35,5 +35,9 @@ def reply_queue(session: str) -> str:
     return f"stormslam.{session}.replies"
 
 
+def ack_queue(session: str) -> str:
+    return f"stormslam.{session}.acks"
+
+
 def znode(session: str) -> str:
     return f"{ZK_ROOT}/{session}"

@@ -1,7 +1,9 @@
-"""The stormslam wire format, version 1 (docs/wire-format.md): encode and decode frames.
+"""The stormslam wire format, versions 1 and 2 (docs/wire-format.md): encode and decode frames.
 
 Every frame is a 12-byte header (magic "SSLM", u16 version, u16 type, u32 body length) and a
-body, all little-endian. Constructing a message validates it, so nothing invalid is encoded and
+body, all little-endian. Version 2 changed the map reply (whole, or the changes since a map the
+gateway acknowledged) and added the map acknowledgement; a frame is written with the oldest
+version whose layout it follows, so scans and pose and trajectory replies stay version 1. Constructing a message validates it, so nothing invalid is encoded and
 every decoded message is valid. Any problem raises WireFormatError with a kind and a reason.
 """
 
@@ -18,11 +20,15 @@ from .geometry import Pose
 from .reading import LaserReading
 
 MAGIC = b"SSLM"
-VERSION = 1
+VERSION = 2  # the newest this module reads and writes
+VERSION_1 = 1
 TYPE_SCAN = 1
 TYPE_POSE_REPLY = 2
 TYPE_MAP_REPLY = 3
 TYPE_TRAJECTORY_REPLY = 4
+TYPE_MAP_ACK = 5  # version 2, gateway -> cloud
+MAP_WHOLE, MAP_CHANGES = 0, 1  # version-2 map reply forms
+MAX_PATCH_SIDE = 0xFFFF
 HEADER = struct.Struct("<4sHHI")
 HEADER_SIZE = HEADER.size  # 12
 
@@ -37,7 +43,11 @@ MAX_COUNTER = 2**63 - 1  # step and sequence: u64 on the wire, below 2^63 (a Jav
 
 _SCAN_FIXED = struct.Struct("<Qd3d3d4dI")  # sequence, stamp, odometry, mounting, limits, n
 _POSE_FIXED = struct.Struct("<QQ3d9dH")  # step, sequence, pose, covariance, timing count
-_MAP_FIXED = struct.Struct("<QIIddd")  # step, width, height, resolution, origin x, y
+_MAP_FIXED_V1 = struct.Struct("<QIIddd")  # step, width, height, resolution, origin x, y
+_MAP_FIXED = struct.Struct("<QIIdddB")  # the same and the form
+_CHANGES_FIXED = struct.Struct("<QiiI")  # base step, base column, base row, patch count
+_PATCH_HEADER = struct.Struct("<IIHH")  # column, row, width, height
+_ACK = struct.Struct("<QB")  # step, whole map requested
 _TRAJECTORY_FIXED = struct.Struct("<QI")  # step, pose count
 _TRAJECTORY_ENTRY = np.dtype([("sequence", "<u8"), ("x", "<f8"), ("y", "<f8"), ("theta", "<f8")])  # 32 bytes
 
@@ -158,6 +168,75 @@ class MapReply:
                  "cells must be -1 (unknown) or 0..100")
 
 
+@dataclass(frozen=True, eq=False)
+class MapPatch:
+    """width × height cells whose lower-left one is (column, row) of the map, rows from the bottom."""
+    column: int
+    row: int
+    width: int
+    height: int
+    cells: np.ndarray  # int8, width·height values
+
+    def __post_init__(self):
+        _invalid(1 <= self.width <= MAX_PATCH_SIDE and 1 <= self.height <= MAX_PATCH_SIDE,
+                 f"patch of {self.width}x{self.height} cells")
+        _invalid(self.column >= 0 and self.row >= 0, f"patch at ({self.column}, {self.row})")
+        _invalid(self.cells.dtype == np.int8 and self.cells.shape == (self.width * self.height,),
+                 "patch cells must be width·height int8 values")
+        _invalid(bool(np.all(self.cells >= -1) and np.all(self.cells <= 100)),
+                 "cells must be -1 (unknown) or 0..100")
+
+
+@dataclass(frozen=True, eq=False)
+class MapChanges:
+    """A version-2 map reply holding only what changed since the map of `base_step`: the new
+    map's size and origin, where the base map's cell (0, 0) lands in it, and the patches that
+    differ (maps.apply_changes assembles the map)."""
+    session: str
+    step: int
+    base_step: int
+    width: int
+    height: int
+    resolution: float
+    origin_x: float
+    origin_y: float
+    base_column: int
+    base_row: int
+    patches: tuple[MapPatch, ...]
+
+    def __post_init__(self):
+        _check_name("session", self.session, MAX_SESSION_BYTES)
+        _check_counter("step", self.step)
+        _check_counter("base step", self.base_step)
+        _invalid(self.base_step < self.step, f"base step {self.base_step} is not before step {self.step}")
+        _check_map_size(self.width, self.height)
+        _invalid(math.isfinite(self.resolution) and self.resolution > 0,
+                 f"resolution must be positive: {self.resolution}")
+        _check_finite("origin", self.origin_x, self.origin_y)
+        _invalid(-2**31 <= self.base_column < 2**31 and -2**31 <= self.base_row < 2**31,
+                 "base offset outside i32")
+        for p in self.patches:
+            _patch_inside(p.column, p.row, p.width, p.height, self.width, self.height)
+
+
+@dataclass(frozen=True)
+class MapAck:
+    """Gateway -> cloud (version 2): the gateway holds the map of `step`; or, with
+    `whole_requested`, it could not assemble the reply of `step` and asks for a whole map."""
+    session: str
+    step: int
+    whole_requested: bool = False
+
+    def __post_init__(self):
+        _check_name("session", self.session, MAX_SESSION_BYTES)
+        _check_counter("step", self.step)
+
+
+def _patch_inside(column, row, w, h, width, height) -> None:
+    _invalid(column + w <= width and row + h <= height,
+             f"patch at ({column}, {row}) of {w}x{h} leaves the {width}x{height} map")
+
+
 def _check_map_size(width: int, height: int) -> None:
     if width > MAX_CELLS or height > MAX_CELLS or width * height > MAX_CELLS:
         raise WireFormatError(ErrorKind.OVERSIZED, f"map {width}x{height} exceeds {MAX_CELLS} cells")
@@ -199,7 +278,7 @@ class TrajectoryReply:
         return zip(self.sequences.tolist(), map(tuple, self.poses.tolist()))
 
 
-Message = ScanFrame | PoseReply | MapReply | TrajectoryReply
+Message = ScanFrame | PoseReply | MapReply | TrajectoryReply | MapChanges | MapAck
 
 
 # ---------------------------------------------------------------- encoding
@@ -219,7 +298,7 @@ def encode(msg: Message) -> bytes:
                              r.angle_increment, r.range_min, r.range_max, len(r.ranges)),
             r.ranges.astype("<f4", copy=False).tobytes(),
         ])
-        kind = TYPE_SCAN
+        kind, version = TYPE_SCAN, VERSION_1
     elif isinstance(msg, PoseReply):
         parts = [_name_bytes(msg.session),
                  _POSE_FIXED.pack(msg.step, msg.sequence, *msg.pose, *msg.covariance,
@@ -227,25 +306,37 @@ def encode(msg: Message) -> bytes:
         for name, ms in msg.timings:
             parts += [_name_bytes(name), struct.pack("<d", ms)]
         body = b"".join(parts)
-        kind = TYPE_POSE_REPLY
+        kind, version = TYPE_POSE_REPLY, VERSION_1
     elif isinstance(msg, MapReply):
         body = b"".join([
             _name_bytes(msg.session),
             _MAP_FIXED.pack(msg.step, msg.width, msg.height, msg.resolution, msg.origin_x,
-                            msg.origin_y),
+                            msg.origin_y, MAP_WHOLE),
             msg.cells.tobytes(),
         ])
-        kind = TYPE_MAP_REPLY
+        kind, version = TYPE_MAP_REPLY, VERSION
+    elif isinstance(msg, MapChanges):
+        parts = [_name_bytes(msg.session),
+                 _MAP_FIXED.pack(msg.step, msg.width, msg.height, msg.resolution, msg.origin_x,
+                                 msg.origin_y, MAP_CHANGES),
+                 _CHANGES_FIXED.pack(msg.base_step, msg.base_column, msg.base_row, len(msg.patches))]
+        for p in msg.patches:
+            parts += [_PATCH_HEADER.pack(p.column, p.row, p.width, p.height), p.cells.tobytes()]
+        body = b"".join(parts)
+        kind, version = TYPE_MAP_REPLY, VERSION
+    elif isinstance(msg, MapAck):
+        body = _name_bytes(msg.session) + _ACK.pack(msg.step, int(msg.whole_requested))
+        kind, version = TYPE_MAP_ACK, VERSION
     elif isinstance(msg, TrajectoryReply):
         entries = np.empty(len(msg.sequences), dtype=_TRAJECTORY_ENTRY)
         entries["sequence"] = msg.sequences
         entries["x"], entries["y"], entries["theta"] = msg.poses.T
         body = b"".join([_name_bytes(msg.session),
                          _TRAJECTORY_FIXED.pack(msg.step, len(msg.sequences)), entries.tobytes()])
-        kind = TYPE_TRAJECTORY_REPLY
+        kind, version = TYPE_TRAJECTORY_REPLY, VERSION_1
     else:
         raise TypeError(f"not a wire message: {type(msg).__name__}")
-    return HEADER.pack(MAGIC, VERSION, kind, len(body)) + body
+    return HEADER.pack(MAGIC, version, kind, len(body)) + body
 
 
 # ---------------------------------------------------------------- decoding
@@ -285,25 +376,32 @@ class _Cursor:
 
 def read_header(buf: bytes | memoryview) -> tuple[int, int]:
     """Checks a frame header at the start of buf; returns (type, body length)."""
+    _, kind, length = _read_header(buf)
+    return kind, length
+
+
+def _read_header(buf: bytes | memoryview) -> tuple[int, int, int]:
+    """(version, type, body length) of the frame header at the start of buf."""
     if len(buf) < HEADER_SIZE:
         raise WireFormatError(ErrorKind.TRUNCATED, f"{len(buf)} bytes, a header needs {HEADER_SIZE}")
     magic, version, kind, length = HEADER.unpack_from(buf, 0)
     if magic != MAGIC:
         raise WireFormatError(ErrorKind.BAD_MAGIC, f"magic {bytes(magic)!r}, expected {MAGIC!r}")
-    if version != VERSION:
-        raise WireFormatError(ErrorKind.UNKNOWN_VERSION, f"version {version}, this reader knows {VERSION}")
-    if kind not in (TYPE_SCAN, TYPE_POSE_REPLY, TYPE_MAP_REPLY, TYPE_TRAJECTORY_REPLY):
-        raise WireFormatError(ErrorKind.UNKNOWN_TYPE, f"message type {kind}")
+    if not VERSION_1 <= version <= VERSION:
+        raise WireFormatError(ErrorKind.UNKNOWN_VERSION,
+                              f"version {version}, this reader knows {VERSION_1} to {VERSION}")
+    if not TYPE_SCAN <= kind <= (TYPE_TRAJECTORY_REPLY if version == VERSION_1 else TYPE_MAP_ACK):
+        raise WireFormatError(ErrorKind.UNKNOWN_TYPE, f"message type {kind} in version {version}")
     if HEADER_SIZE + length > MAX_FRAME_BYTES:
         raise WireFormatError(ErrorKind.OVERSIZED,
                               f"frame of {HEADER_SIZE + length} bytes, limit {MAX_FRAME_BYTES}")
-    return kind, length
+    return version, kind, length
 
 
 def decode(buf: bytes | memoryview) -> Message:
     """Decodes exactly one frame (no bytes after it)."""
     buf = memoryview(buf).cast("B")
-    kind, length = read_header(buf)
+    version, kind, length = _read_header(buf)
     end = HEADER_SIZE + length
     if len(buf) < end:
         raise WireFormatError(ErrorKind.TRUNCATED, f"{len(buf)} bytes, the frame declares {end}")
@@ -316,7 +414,9 @@ def decode(buf: bytes | memoryview) -> Message:
     if kind == TYPE_POSE_REPLY:
         return _decode_pose(cur, session)
     if kind == TYPE_MAP_REPLY:
-        return _decode_map(cur, session)
+        return _decode_map_v1(cur, session) if version == VERSION_1 else _decode_map(cur, session)
+    if kind == TYPE_MAP_ACK:
+        return _decode_ack(cur, session)
     return _decode_trajectory(cur, session)
 
 
@@ -350,9 +450,40 @@ def _decode_pose(cur: _Cursor, session: str) -> PoseReply:
     return PoseReply(session, f[0], f[1], tuple(f[2:5]), tuple(f[5:14]), tuple(timings))
 
 
-def _decode_map(cur: _Cursor, session: str) -> MapReply:
-    step, width, height, resolution, ox, oy = cur.unpack(_MAP_FIXED, "map fields")
+def _decode_map_v1(cur: _Cursor, session: str) -> MapReply:
+    step, width, height, resolution, ox, oy = cur.unpack(_MAP_FIXED_V1, "map fields")
     _check_map_size(width, height)
+    return _whole_map(cur, session, step, width, height, resolution, ox, oy)
+
+
+def _decode_map(cur: _Cursor, session: str) -> MapReply | MapChanges:
+    step, width, height, resolution, ox, oy, form = cur.unpack(_MAP_FIXED, "map fields")
+    _check_map_size(width, height)
+    _invalid(form in (MAP_WHOLE, MAP_CHANGES), f"map form {form}")
+    if form == MAP_WHOLE:
+        return _whole_map(cur, session, step, width, height, resolution, ox, oy)
+    base_step, base_column, base_row, count = cur.unpack(_CHANGES_FIXED, "map changes fields")
+    patches = []
+    for k in range(count):
+        column, row, w, h = cur.unpack(_PATCH_HEADER, f"patch {k}")
+        _patch_inside(column, row, w, h, width, height)
+        cells = np.frombuffer(cur.take(w * h, f"cells of patch {k}"), dtype=np.int8).copy()
+        patches.append(MapPatch(column, row, w, h, cells))
+    if cur.remaining:
+        raise WireFormatError(ErrorKind.TRAILING_BYTES, f"{cur.remaining} bytes after the patches")
+    return MapChanges(session, step, base_step, width, height, resolution, ox, oy, base_column,
+                      base_row, tuple(patches))
+
+
+def _decode_ack(cur: _Cursor, session: str) -> MapAck:
+    step, whole = cur.unpack(_ACK, "map ack fields")
+    if cur.remaining:
+        raise WireFormatError(ErrorKind.TRAILING_BYTES, f"{cur.remaining} bytes after the map ack")
+    _invalid(whole in (0, 1), f"map ack flag {whole}")
+    return MapAck(session, step, bool(whole))
+
+
+def _whole_map(cur: _Cursor, session: str, step, width, height, resolution, ox, oy) -> MapReply:
     if cur.remaining != width * height:
         raise WireFormatError(ErrorKind.INCONSISTENT_CELL_COUNT,
                               f"map {width}x{height} needs {width * height} cell bytes, body has {cur.remaining}")

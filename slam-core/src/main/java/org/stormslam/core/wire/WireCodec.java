@@ -34,6 +34,12 @@ public final class WireCodec {
     if (message instanceof MapReply m) {
       return encodeMap(m);
     }
+    if (message instanceof MapChanges c) {
+      return encodeChanges(c);
+    }
+    if (message instanceof MapAck a) {
+      return encodeAck(a);
+    }
     return encodeTrajectory((TrajectoryReply) message);
   }
 
@@ -41,7 +47,7 @@ public final class WireCodec {
     LaserReading r = s.reading();
     LaserParams l = r.laser();
     byte[] session = utf8(s.session());
-    ByteBuffer b = frame(WireFormat.TYPE_SCAN, 1 + session.length + 8 + 8 * 11 + 4 + 4 * l.beamCount());
+    ByteBuffer b = frame(WireFormat.VERSION_1, WireFormat.TYPE_SCAN, 1 + session.length + 8 + 8 * 11 + 4 + 4 * l.beamCount());
     putName(b, session);
     b.putLong(s.sequence()).putDouble(r.stamp());
     putPose(b, r.odometry());
@@ -65,7 +71,7 @@ public final class WireCodec {
       timingBytes += 1 + name.length + 8;
     }
     ByteBuffer b =
-        frame(WireFormat.TYPE_POSE_REPLY, 1 + session.length + 16 + 8 * 12 + 2 + timingBytes);
+        frame(WireFormat.VERSION_1, WireFormat.TYPE_POSE_REPLY, 1 + session.length + 16 + 8 * 12 + 2 + timingBytes);
     putName(b, session);
     b.putLong(p.step()).putLong(p.sequence());
     putPose(b, p.pose());
@@ -80,14 +86,52 @@ public final class WireCodec {
     return b.array();
   }
 
+  /** Bytes of the map reply's common fields after the session: step, size, resolution, origin, form. */
+  private static final int MAP_FIELDS = 8 + 8 + 24 + 1;
+
   private static byte[] encodeMap(MapReply m) {
     OccupancyMap map = m.map();
     byte[] session = utf8(m.session());
-    ByteBuffer b = frame(WireFormat.TYPE_MAP_REPLY, 1 + session.length + 8 + 8 + 24 + map.cells().length);
+    ByteBuffer b = frame(WireFormat.VERSION, WireFormat.TYPE_MAP_REPLY,
+        1 + session.length + MAP_FIELDS + map.cells().length);
     putName(b, session);
-    b.putLong(m.step()).putInt(map.width()).putInt(map.height());
-    b.putDouble(map.resolution()).putDouble(map.originX()).putDouble(map.originY());
+    putMapFields(b, m.step(), map.width(), map.height(), map.resolution(), map.originX(),
+        map.originY(), WireFormat.MAP_WHOLE);
     b.put(map.cells());
+    return b.array();
+  }
+
+  private static byte[] encodeChanges(MapChanges c) {
+    byte[] session = utf8(c.session());
+    long body = 1 + session.length + MAP_FIELDS + 8 + 8 + 4 + MapDiff.patchBytes(c);
+    if (WireFormat.HEADER_SIZE + body > WireFormat.MAX_FRAME_BYTES) {
+      throw new IllegalArgumentException("map changes of " + body + " bytes exceed a frame");
+    }
+    ByteBuffer b = frame(WireFormat.VERSION, WireFormat.TYPE_MAP_REPLY, (int) body);
+    putName(b, session);
+    putMapFields(b, c.step(), c.width(), c.height(), c.resolution(), c.originX(), c.originY(),
+        WireFormat.MAP_CHANGES);
+    b.putLong(c.baseStep()).putInt(c.baseColumn()).putInt(c.baseRow());
+    b.putInt(c.patches().size());
+    for (MapPatch p : c.patches()) {
+      b.putInt(p.column()).putInt(p.row()).putShort((short) p.width()).putShort((short) p.height());
+      b.put(p.cells());
+    }
+    return b.array();
+  }
+
+  private static void putMapFields(ByteBuffer b, long step, int width, int height,
+      double resolution, double originX, double originY, int form) {
+    b.putLong(step).putInt(width).putInt(height);
+    b.putDouble(resolution).putDouble(originX).putDouble(originY);
+    b.put((byte) form);
+  }
+
+  private static byte[] encodeAck(MapAck a) {
+    byte[] session = utf8(a.session());
+    ByteBuffer b = frame(WireFormat.VERSION, WireFormat.TYPE_MAP_ACK, 1 + session.length + 8 + 1);
+    putName(b, session);
+    b.putLong(a.step()).put((byte) (a.wholeRequested() ? 1 : 0));
     return b.array();
   }
 
@@ -95,7 +139,7 @@ public final class WireCodec {
     byte[] session = utf8(t.session());
     int n = t.size();
     ByteBuffer b =
-        frame(WireFormat.TYPE_TRAJECTORY_REPLY,
+        frame(WireFormat.VERSION_1, WireFormat.TYPE_TRAJECTORY_REPLY,
             1 + session.length + 8 + 4 + WireFormat.TRAJECTORY_POSE_BYTES * n);
     putName(b, session);
     b.putLong(t.step()).putInt(n);
@@ -106,10 +150,11 @@ public final class WireCodec {
     return b.array();
   }
 
-  private static ByteBuffer frame(int type, int bodyLength) {
+  /** A frame of {@code version}: the oldest whose layout the message follows. */
+  private static ByteBuffer frame(int version, int type, int bodyLength) {
     ByteBuffer b =
         ByteBuffer.allocate(WireFormat.HEADER_SIZE + bodyLength).order(ByteOrder.LITTLE_ENDIAN);
-    b.put(WireFormat.MAGIC).putShort((short) WireFormat.VERSION).putShort((short) type);
+    b.put(WireFormat.MAGIC).putShort((short) version).putShort((short) type);
     return b.putInt(bodyLength);
   }
 
@@ -152,6 +197,7 @@ public final class WireCodec {
     if (b.remaining() > end) {
       throw new WireFormatException(Kind.TRAILING_BYTES, (b.remaining() - end) + " bytes after the frame");
     }
+    int version = b.getShort(4) & 0xFFFF;
     int type = b.getShort(6) & 0xFFFF;
     ByteBuffer body = b.position(WireFormat.HEADER_SIZE).slice().order(ByteOrder.LITTLE_ENDIAN);
     Body in = new Body(body);
@@ -160,7 +206,9 @@ public final class WireCodec {
       return switch (type) {
         case WireFormat.TYPE_SCAN -> decodeScanBody(in, session);
         case WireFormat.TYPE_POSE_REPLY -> decodePoseBody(in, session);
-        case WireFormat.TYPE_MAP_REPLY -> decodeMapBody(in, session);
+        case WireFormat.TYPE_MAP_REPLY -> version == WireFormat.VERSION_1
+            ? decodeMapBodyV1(in, session) : decodeMapBody(in, session);
+        case WireFormat.TYPE_MAP_ACK -> decodeAckBody(in, session);
         default -> decodeTrajectoryBody(in, session);
       };
     } catch (IllegalArgumentException e) {
@@ -185,13 +233,15 @@ public final class WireCodec {
       throw new WireFormatException(Kind.BAD_MAGIC, "magic " + Arrays.toString(magic));
     }
     int version = b.getShort(p + 4) & 0xFFFF;
-    if (version != WireFormat.VERSION) {
-      throw new WireFormatException(
-          Kind.UNKNOWN_VERSION, "version " + version + ", this reader knows " + WireFormat.VERSION);
+    if (version < WireFormat.VERSION_1 || version > WireFormat.VERSION) {
+      throw new WireFormatException(Kind.UNKNOWN_VERSION,
+          "version " + version + ", this reader knows " + WireFormat.VERSION_1 + " to " + WireFormat.VERSION);
     }
     int type = b.getShort(p + 6) & 0xFFFF;
-    if (type < WireFormat.TYPE_SCAN || type > WireFormat.TYPE_TRAJECTORY_REPLY) {
-      throw new WireFormatException(Kind.UNKNOWN_TYPE, "message type " + type);
+    int lastType =
+        version == WireFormat.VERSION_1 ? WireFormat.TYPE_TRAJECTORY_REPLY : WireFormat.TYPE_MAP_ACK;
+    if (type < WireFormat.TYPE_SCAN || type > lastType) {
+      throw new WireFormatException(Kind.UNKNOWN_TYPE, "message type " + type + " in version " + version);
     }
     long length = b.getInt(p + 8) & 0xFFFFFFFFL;
     if (WireFormat.HEADER_SIZE + length > WireFormat.MAX_FRAME_BYTES) {
@@ -256,17 +306,67 @@ public final class WireCodec {
     return new PoseReply(session, step, sequence, pose, covariance, timings);
   }
 
-  private static MapReply decodeMapBody(Body in, String session) throws WireFormatException {
-    long step = in.buf(8 + 8 + 24, "map fields").getLong();
+  /** Version 1: the common fields without a form byte, then every cell. */
+  private static MapReply decodeMapBodyV1(Body in, String session) throws WireFormatException {
+    MapFields f = mapFields(in, false);
+    return wholeMap(in, session, f);
+  }
+
+  private static WireMessage decodeMapBody(Body in, String session) throws WireFormatException {
+    MapFields f = mapFields(in, true);
+    if (f.form == WireFormat.MAP_WHOLE) {
+      return wholeMap(in, session, f);
+    }
+    long baseStep = in.buf(8 + 8 + 4, "map changes fields").getLong();
+    int baseColumn = in.b.getInt();
+    int baseRow = in.b.getInt();
+    long count = in.b.getInt() & 0xFFFFFFFFL;
+    List<MapPatch> patches = new ArrayList<>();
+    for (long k = 0; k < count; k++) {
+      ByteBuffer h = in.buf(MapDiff.PATCH_HEADER_BYTES, "patch " + k);
+      long column = h.getInt() & 0xFFFFFFFFL;
+      long row = h.getInt() & 0xFFFFFFFFL;
+      int pw = h.getShort() & 0xFFFF;
+      int ph = h.getShort() & 0xFFFF;
+      if (column + pw > f.width || row + ph > f.height) {
+        throw new WireFormatException(Kind.INVALID_VALUE, "patch " + k + " at (" + column + ", "
+            + row + ") of " + pw + "x" + ph + " leaves the " + f.width + "x" + f.height + " map");
+      }
+      byte[] cells = new byte[pw * ph];
+      in.buf(cells.length, "cells of patch " + k).get(cells);
+      patches.add(new MapPatch((int) column, (int) row, pw, ph, cells));
+    }
+    if (in.b.hasRemaining()) {
+      throw new WireFormatException(Kind.TRAILING_BYTES, in.b.remaining() + " bytes after the patches");
+    }
+    return new MapChanges(session, f.step, baseStep, (int) f.width, (int) f.height, f.resolution,
+        f.originX, f.originY, baseColumn, baseRow, patches);
+  }
+
+  private record MapFields(long step, long width, long height, double resolution, double originX,
+      double originY, int form) {}
+
+  private static MapFields mapFields(Body in, boolean withForm) throws WireFormatException {
+    long step = in.buf(8 + 8 + 24 + (withForm ? 1 : 0), "map fields").getLong();
     long width = in.b.getInt() & 0xFFFFFFFFL;
     long height = in.b.getInt() & 0xFFFFFFFFL;
     double resolution = in.b.getDouble();
     double originX = in.b.getDouble();
     double originY = in.b.getDouble();
+    int form = withForm ? in.b.get() & 0xFF : WireFormat.MAP_WHOLE;
     if (width > WireFormat.MAX_CELLS || height > WireFormat.MAX_CELLS || width * height > WireFormat.MAX_CELLS) {
       throw new WireFormatException(
           Kind.OVERSIZED, "map " + width + "x" + height + " exceeds " + WireFormat.MAX_CELLS + " cells");
     }
+    if (form != WireFormat.MAP_WHOLE && form != WireFormat.MAP_CHANGES) {
+      throw new WireFormatException(Kind.INVALID_VALUE, "map form " + form);
+    }
+    return new MapFields(step, width, height, resolution, originX, originY, form);
+  }
+
+  private static MapReply wholeMap(Body in, String session, MapFields f) throws WireFormatException {
+    long width = f.width;
+    long height = f.height;
     if (in.b.remaining() != width * height) {
       throw new WireFormatException(
           Kind.INCONSISTENT_CELL_COUNT,
@@ -274,8 +374,21 @@ public final class WireCodec {
     }
     byte[] cells = new byte[(int) (width * height)];
     in.b.get(cells);
-    OccupancyMap map = new OccupancyMap((int) width, (int) height, resolution, originX, originY, cells);
-    return new MapReply(session, step, map);
+    OccupancyMap map =
+        new OccupancyMap((int) width, (int) height, f.resolution, f.originX, f.originY, cells);
+    return new MapReply(session, f.step, map);
+  }
+
+  private static MapAck decodeAckBody(Body in, String session) throws WireFormatException {
+    long step = in.buf(8 + 1, "map ack fields").getLong();
+    int whole = in.b.get() & 0xFF;
+    if (in.b.hasRemaining()) {
+      throw new WireFormatException(Kind.TRAILING_BYTES, in.b.remaining() + " bytes after the map ack");
+    }
+    if (whole > 1) {
+      throw new WireFormatException(Kind.INVALID_VALUE, "map ack flag " + whole);
+    }
+    return new MapAck(session, step, whole == 1);
   }
 
   private static TrajectoryReply decodeTrajectoryBody(Body in, String session)

@@ -2,17 +2,32 @@ package org.stormslam.core.wire;
 
 import org.stormslam.core.sensor.LaserParams;
 
-/** Constants and bounds of the stormslam wire format, version 1 (docs/wire-format.md). */
+/**
+ * Constants and bounds of the stormslam wire format (docs/wire-format.md). Version 2 changed the
+ * map reply (a whole map or the changes since an acknowledged one) and added the map
+ * acknowledgement; the other messages kept their version-1 layout and are still written as
+ * version 1, so a version-1 reader reads them.
+ */
 public final class WireFormat {
 
   /** "SSLM" as the first four bytes of every frame. */
   public static final byte[] MAGIC = {'S', 'S', 'L', 'M'};
 
-  public static final int VERSION = 1;
+  /** The newest version this codec reads and writes. */
+  public static final int VERSION = 2;
+  /** The first version: scans, pose and trajectory replies are still written with it. */
+  public static final int VERSION_1 = 1;
   public static final int TYPE_SCAN = 1;
   public static final int TYPE_POSE_REPLY = 2;
   public static final int TYPE_MAP_REPLY = 3;
   public static final int TYPE_TRAJECTORY_REPLY = 4;
+  /** Version 2: gateway to cloud, the map the gateway now holds (or a request for a whole one). */
+  public static final int TYPE_MAP_ACK = 5;
+  /** Version-2 map reply forms. */
+  public static final int MAP_WHOLE = 0;
+  public static final int MAP_CHANGES = 1;
+  /** A patch side is a u16. */
+  public static final int MAX_PATCH_SIDE = 0xFFFF;
   public static final int HEADER_SIZE = 12;
 
   public static final int MAX_BEAMS = LaserParams.MAX_BEAMS;

@@ -1,7 +1,8 @@
 package org.stormslam.core.wire;
 
 /** A message of the wire format; every one belongs to a session. */
-public sealed interface WireMessage permits ScanFrame, PoseReply, MapReply, TrajectoryReply {
+public sealed interface WireMessage permits ScanFrame, PoseReply, MapReply, TrajectoryReply, MapChanges,
+    MapAck {
 
   String session();
 

@@ -44,6 +44,24 @@ class WireCodecTest {
     assertEquals(-1.0, n.map().originX());
   }
 
+  @Test
+  void mapChangesAndAcknowledgementsRoundTrip() throws Exception {
+    MapChanges c = new MapChanges("s", 9, 4, 40, 30, 0.05, -1.5, 2.25, -3, 7, List.of(
+        new MapPatch(0, 0, 2, 1, new byte[] {-1, 100}), new MapPatch(39, 29, 1, 1, new byte[] {0})));
+    byte[] frame = WireCodec.encode(c);
+    assertEquals(WireFormat.VERSION, frame[4]);
+    assertEquals(c, WireCodec.decode(frame));
+    MapAck a = new MapAck("s", 9, true);
+    assertEquals(a, WireCodec.decode(WireCodec.encode(a)));
+  }
+
+  @Test
+  void unchangedLayoutsAreStillWrittenAsVersionOne() {
+    assertEquals(WireFormat.VERSION_1, WireCodec.encode(scan(1f))[4]);
+    assertEquals(WireFormat.VERSION, WireCodec.encode(
+        new MapReply("s", 3, new OccupancyMap(1, 1, 0.05, 0, 0, new byte[] {0})))[4]);
+  }
+
   private static TrajectoryReply trajectory(long[] sequences, Pose2D... poses) {
     return new TrajectoryReply("s", 7, sequences, poses);
   }

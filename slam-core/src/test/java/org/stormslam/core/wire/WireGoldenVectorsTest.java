@@ -24,7 +24,8 @@ import org.yaml.snakeyaml.Yaml;
 /**
  * The golden vectors of testdata/wire (written by testdata/wire/generate.py, also checked by the
  * Python gateway's tests): valid frames decode to the manifest's values and re-encode to the
- * same bytes; invalid ones are refused with the manifest's error kind.
+ * same bytes (legacy ones, version-1 map replies, to the version-2 layout of the same map);
+ * invalid ones are refused with the manifest's error kind.
  */
 class WireGoldenVectorsTest {
 
@@ -91,10 +92,55 @@ class WireGoldenVectorsTest {
       case "scan" -> checkScan(fields, assertInstanceOf(ScanFrame.class, m));
       case "pose_reply" -> checkPose(fields, assertInstanceOf(PoseReply.class, m));
       case "map_reply" -> checkMap(fields, assertInstanceOf(MapReply.class, m));
+      case "map_changes" -> checkChanges(fields, assertInstanceOf(MapChanges.class, m));
+      case "map_ack" -> checkAck(fields, assertInstanceOf(MapAck.class, m));
       case "trajectory_reply" -> checkTrajectory(fields, assertInstanceOf(TrajectoryReply.class, m));
       default -> throw new AssertionError("unknown vector type " + type);
     }
-    assertArrayEquals(bytes, WireCodec.encode(m), "re-encoding differs");
+    if (Boolean.TRUE.equals(v.get("legacy"))) {
+      assertArrayEquals(((MapReply) m).map().cells(),
+          ((MapReply) WireCodec.decode(WireCodec.encode(m))).map().cells());
+    } else {
+      assertArrayEquals(bytes, WireCodec.encode(m), "re-encoding differs");
+    }
+  }
+
+  @SuppressWarnings("unchecked")
+  private static void checkChanges(Map<String, Object> f, MapChanges c) {
+    assertEquals(f.get("session"), c.session());
+    assertEquals(num(f.get("step")).longValue(), c.step());
+    assertEquals(num(f.get("base_step")).longValue(), c.baseStep());
+    assertEquals(num(f.get("width")).intValue(), c.width());
+    assertEquals(num(f.get("height")).intValue(), c.height());
+    assertEquals(dbl(f.get("resolution")), c.resolution());
+    assertEquals(dbl(f.get("origin_x")), c.originX());
+    assertEquals(dbl(f.get("origin_y")), c.originY());
+    assertEquals(num(f.get("base_column")).intValue(), c.baseColumn());
+    assertEquals(num(f.get("base_row")).intValue(), c.baseRow());
+    List<Map<String, Object>> patches = (List<Map<String, Object>>) f.get("patches");
+    assertEquals(patches.size(), c.patches().size());
+    for (int k = 0; k < patches.size(); k++) {
+      Map<String, Object> p = patches.get(k);
+      MapPatch q = c.patches().get(k);
+      assertEquals(num(p.get("column")).intValue(), q.column());
+      assertEquals(num(p.get("row")).intValue(), q.row());
+      assertEquals(num(p.get("width")).intValue(), q.width());
+      assertEquals(num(p.get("height")).intValue(), q.height());
+      assertCells((List<?>) p.get("cells"), q.cells());
+    }
+  }
+
+  private static void checkAck(Map<String, Object> f, MapAck a) {
+    assertEquals(f.get("session"), a.session());
+    assertEquals(num(f.get("step")).longValue(), a.step());
+    assertEquals(f.get("whole_requested"), a.wholeRequested());
+  }
+
+  private static void assertCells(List<?> expected, byte[] cells) {
+    assertEquals(expected.size(), cells.length);
+    for (int i = 0; i < cells.length; i++) {
+      assertEquals(num(expected.get(i)).byteValue(), cells[i], "cell " + i);
+    }
   }
 
   private static void checkScan(Map<String, Object> f, ScanFrame s) {
@@ -143,11 +189,7 @@ class WireGoldenVectorsTest {
     assertEquals(dbl(f.get("resolution")), map.resolution());
     assertEquals(dbl(f.get("origin_x")), map.originX());
     assertEquals(dbl(f.get("origin_y")), map.originY());
-    List<?> cells = (List<?>) f.get("cells");
-    assertEquals(cells.size(), map.cells().length);
-    for (int i = 0; i < cells.size(); i++) {
-      assertEquals(num(cells.get(i)).byteValue(), map.cells()[i], "cell " + i);
-    }
+    assertCells((List<?>) f.get("cells"), map.cells());
   }
 
   private static void checkTrajectory(Map<String, Object> f, TrajectoryReply t) {

@@ -33,6 +33,10 @@ abstract class ReplySendBolt extends BaseRichBolt {
     this.counters = new Counters(context, context.getThisComponentId(), "sent", "failed");
   }
 
+  final TopologySettings settings() {
+    return settings;
+  }
+
   final void publish(String sessionId, WireMessage reply) {
     try {
       if (publisher == null || !sessionId.equals(session)) {

@@ -29,7 +29,8 @@ public final class GatewayDirectory implements AutoCloseable {
   private static final Logger LOG = LoggerFactory.getLogger(GatewayDirectory.class);
 
   public static final String PATH = "/stormslam/gateways";
-  public static final int WIRE_VERSION = 1;
+  /** Gateways must read version-2 map replies (changes); a version-1 gateway cannot. */
+  public static final int WIRE_VERSION = org.stormslam.core.wire.WireFormat.VERSION;
 
   /** One registered gateway. {@code created} is the znode's creation time (ms). */
   public record Gateway(String session, String scanQueue, String rate, long created) {}

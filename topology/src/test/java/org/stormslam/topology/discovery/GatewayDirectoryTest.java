@@ -57,14 +57,15 @@ class GatewayDirectoryTest {
   @Test
   void findsValidGatewaysOldestFirstAndIgnoresBadRecords() throws Exception {
     try (GatewayDirectory d = GatewayDirectory.watch(client)) {
-      register("first", record("first", 1, "lossless"));
+      register("first", record("first", 2, "lossless"));
       Thread.sleep(20); // distinct creation times
-      register("second", record("second", 1, "realtime"));
-      register("future", record("future", 2, "lossless"));
+      register("second", record("second", 2, "realtime"));
+      register("future", record("future", 3, "lossless"));
+      register("old", record("old", 1, "lossless"));
       register("garbled", "{not json");
-      register("liar", record("someone-else", 1, "lossless"));
-      register("odd-rate", record("odd-rate", 1, "warp"));
-      await(() -> d.gateways().size() == 2 && d.ignored() == 4, "2 gateways, 4 ignored: "
+      register("liar", record("someone-else", 2, "lossless"));
+      register("odd-rate", record("odd-rate", 2, "warp"));
+      await(() -> d.gateways().size() == 2 && d.ignored() == 5, "2 gateways, 5 ignored: "
           + d.gateways() + ", " + d.ignored());
       List<Gateway> gateways = d.gateways();
       assertEquals(List.of("first", "second"), gateways.stream().map(Gateway::session).toList());

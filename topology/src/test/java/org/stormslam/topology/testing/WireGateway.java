@@ -60,7 +60,7 @@ public final class WireGateway {
       channel.basicConsume(replies, true, (tag, d) -> inbox.add(d.getBody()), tag -> { });
       String record = "{\"session\": \"" + session + "\", \"broker_url\": \"amqp://127.0.0.1/\","
           + " \"scan_queue\": \"" + scans + "\", \"reply_queue\": \"" + replies + "\","
-          + " \"wire_version\": 1, \"rate\": \"" + rate + "\"}";
+          + " \"wire_version\": 2, \"rate\": \"" + rate + "\"}";
       zk.create().creatingParentsIfNeeded().withMode(CreateMode.EPHEMERAL)
           .forPath(znode, record.getBytes(StandardCharsets.UTF_8));
       Map<Long, PoseReply> poses = new TreeMap<>();

@@ -1,0 +1,107 @@
+package org.stormslam.topology.bolts;
+
+import java.util.ArrayList;
+import java.util.List;
+import java.util.concurrent.BlockingQueue;
+import java.util.concurrent.LinkedBlockingQueue;
+import org.slf4j.Logger;
+import org.slf4j.LoggerFactory;
+import org.stormslam.core.wire.MapAck;
+import org.stormslam.core.wire.MapChanges;
+import org.stormslam.core.wire.MapReply;
+import org.stormslam.core.wire.MapStream;
+import org.stormslam.core.wire.WireCodec;
+import org.stormslam.core.wire.WireFormatException;
+import org.stormslam.core.wire.WireMessage;
+import org.stormslam.topology.TopologySettings;
+import org.stormslam.topology.broker.MapAckSource;
+import org.stormslam.topology.broker.TransportException;
+
+/**
+ * The map send bolt's session state: the {@link MapStream} that decides between a whole map and
+ * the changes, fed by the gateway's acknowledgements ({@link MapAckSource}; the broker's thread
+ * only queues them, this class reads them on the executor). A bad acknowledgement is counted
+ * and logged, and changes nothing.
+ */
+final class MapAcknowledgements implements AutoCloseable {
+
+  private static final Logger LOG = LoggerFactory.getLogger(MapAcknowledgements.class);
+
+  private final TopologySettings settings;
+  private final Counters counters;
+  private final BlockingQueue<byte[]> inbox = new LinkedBlockingQueue<>(1024);
+  private String session;
+  private MapStream stream;
+  private MapAckSource source;
+
+  MapAcknowledgements(TopologySettings settings, Counters counters) {
+    this.settings = settings;
+    this.counters = counters;
+  }
+
+  /** What to send for a newly built map. */
+  WireMessage next(MapReply map) {
+    if (!map.session().equals(session)) {
+      start(map.session());
+    }
+    drain();
+    WireMessage out = stream.next(map);
+    counters.inc(out instanceof MapChanges ? "changes" : "whole");
+    return out;
+  }
+
+  /** The newest map, whole, if the gateway asked for it since; else null. */
+  MapReply resend() {
+    if (stream == null) {
+      return null;
+    }
+    drain();
+    MapReply again = stream.resend();
+    if (again != null) {
+      counters.inc("resent");
+    }
+    return again;
+  }
+
+  private void start(String id) {
+    close();
+    inbox.clear();
+    session = id;
+    stream = new MapStream(id);
+    try {
+      source = MapAckSource.open(settings.amqpUrl(), id, settings.stepTimeout(), inbox);
+    } catch (TransportException e) {
+      LOG.warn("session {}: no map acknowledgements, maps go whole: {}", id, e.getMessage());
+    }
+    if (source == null) {
+      LOG.info("session {}: the gateway acknowledges no maps; every map goes whole", id);
+    }
+  }
+
+  private void drain() {
+    List<byte[]> frames = new ArrayList<>();
+    inbox.drainTo(frames);
+    for (byte[] frame : frames) {
+      try {
+        WireMessage m = WireCodec.decode(frame);
+        if (m instanceof MapAck ack && ack.session().equals(session) && stream.acknowledge(ack)) {
+          counters.inc("acks");
+        } else {
+          counters.inc("bad_acks");
+          LOG.debug("session {}: ignored {}", session, m);
+        }
+      } catch (WireFormatException e) {
+        counters.inc("bad_acks");
+        LOG.warn("session {}: refused a map acknowledgement: {}", session, e.getMessage());
+      }
+    }
+  }
+
+  @Override
+  public void close() {
+    if (source != null) {
+      source.close();
+      source = null;
+    }
+  }
+}
