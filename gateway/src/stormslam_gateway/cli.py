@@ -11,6 +11,7 @@ from .bag import BagOptions
 from .carmen import write_carmen
 from .errors import GatewayError
 from .inputs import InputOptions, load_readings
+from .live import LiveFeed, LiveView, parse_address, publish_outputs
 from .pairing import MODES
 from .replay import RATES, ReplayOptions, replay, write_outputs
 from .session import check_session, new_session
@@ -58,16 +59,37 @@ def cmd_replay(args) -> None:
     if args.ros_bag is not None and args.ros_bag.exists():
         raise GatewayError(f"{args.ros_bag} exists: the output bag must be a new path")
     session = check_session(args.session or new_session(args.input))
+    view = None
+    if args.view:
+        view = LiveView(*parse_address(args.view))
+        print(f"live page: {view.url}", file=sys.stderr)
     opt = ReplayOptions(broker_url=url, session=session, zk=args.zk, rate=args.rate, window=args.window,
                         timeout=args.timeout, linger=args.linger,
-                        progress=not args.no_progress and sys.stderr.isatty())
+                        progress=not args.no_progress and sys.stderr.isatty(), whole_maps=args.whole_maps,
+                        live=view and LiveFeed(view, len(readings), str(args.input)))
     print(f"session {session}: replaying {len(readings)} readings ({args.rate})", file=sys.stderr)
-    result = replay(readings, opt)
+    try:
+        result = replay(readings, opt)
+    finally:
+        if view:
+            view.close()
     written = write_outputs(args.out, readings, result, args.ros_bag)
+    maps, map_bytes = result.map_replies
     print(f"sent {result.sent}, answered {result.answered}, dropped {result.dropped(final=True)}, "
           f"malformed replies {result.malformed}, ignored {result.ignored}, "
+          f"{maps} map replies of {map_bytes} bytes ({map_bytes / max(maps, 1):.0f} per map), "
           f"{result.answered / result.elapsed:.1f} replies/s; wrote {', '.join(written)} to {args.out}",
           file=sys.stderr)
+
+
+def cmd_view(args) -> None:
+    view = LiveView(args.host, args.port)
+    n = publish_outputs(view, args.directory)
+    print(f"live page of {args.directory} ({n} readings): {view.url} (Ctrl-C stops)", file=sys.stderr)
+    try:
+        view.closing.wait(args.seconds)
+    finally:
+        view.close()
 
 
 def cmd_info(args) -> None:
@@ -102,8 +124,18 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("--session", help="session id (default: <input>-<UTC time>-<pid>)")
     r.add_argument("--out", type=Path, default=Path("out"), help="output directory (default ./out)")
     r.add_argument("--ros-bag", type=Path, help="also write a ROS2 (mcap) bag: /map, /pose, /scan, tf map→odom→base_link→laser")
+    r.add_argument("--whole-maps", action="store_true",
+                   help="acknowledge no maps, so that every map arrives whole (as in wire version 1)")
+    r.add_argument("--view", metavar="[HOST:]PORT",
+                   help="serve the live page while replaying (host default 127.0.0.1; port 0 = any free)")
     r.add_argument("--no-progress", action="store_true")
     r.set_defaults(run=cmd_replay)
+    v = sub.add_parser("view", help="serve the live page over a finished run's outputs")
+    v.add_argument("directory", type=Path, help="an output folder (map.pgm, map.yaml, trajectory.tum, timings.csv)")
+    v.add_argument("--port", type=int, default=8080, help="default 8080; 0 = any free port")
+    v.add_argument("--host", default="127.0.0.1", help="interface to listen on (default the loopback)")
+    v.add_argument("--seconds", type=float, default=None, help="stop after this long (default: until Ctrl-C)")
+    v.set_defaults(run=cmd_view)
     i = sub.add_parser("info", help="summarise an input")
     _input_args(i)
     i.set_defaults(run=cmd_info)

@@ -42,7 +42,7 @@ def write_map(directory: Path, m: MapReply, name: str = "map") -> bool:
         return False
     img = map_image(m)
     (directory / f"{name}.pgm").write_bytes(f"P5\n{m.width} {m.height}\n255\n".encode() + img.tobytes())
-    (directory / f"{name}.png").write_bytes(_png(img))
+    (directory / f"{name}.png").write_bytes(encode_png(img))
     (directory / f"{name}.yaml").write_text(
         f"image: {name}.pgm\nmode: trinary\nresolution: {_plain(m.resolution)}\n"
         f"origin: [{_plain(m.origin_x)}, {_plain(m.origin_y)}, 0.0]\nnegate: 0\n"
@@ -55,14 +55,14 @@ def _plain(v: float) -> str:
     return np.format_float_positional(v, unique=True, trim="0")
 
 
-def _png(img: np.ndarray) -> bytes:
-    """An 8-bit greyscale PNG."""
+def encode_png(img: np.ndarray, level: int = 6) -> bytes:
+    """An 8-bit greyscale PNG (zlib `level`)."""
     def chunk(kind: bytes, data: bytes) -> bytes:
         return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
     height, width = img.shape
     raw = b"".join(b"\x00" + img[row].tobytes() for row in range(height))
     return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 0, 0, 0, 0))
-            + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b""))
+            + chunk(b"IDAT", zlib.compress(raw, level)) + chunk(b"IEND", b""))
 
 
 def write_timings(path: Path, rows: list[dict]) -> None:

@@ -20,6 +20,7 @@ from . import wire
 from .broker import Broker, redact
 from .errors import GatewayError
 from .geometry import Pose, ominus, oplus
+from .live import LiveFeed
 from .maps import MapAssembler
 from .outputs import write_map, write_timings, write_tum
 from .reading import LaserReading
@@ -42,6 +43,8 @@ class ReplayOptions:
     connect_timeout: float = 5.0
     linger: float = 10.0  # after the last pose, longest wait for the final map and trajectory
     progress: bool = True
+    whole_maps: bool = False  # acknowledge no maps: the cloud then sends every map whole
+    live: "LiveFeed | None" = None  # the live page's feed (--view)
 
 
 @dataclass
@@ -53,6 +56,7 @@ class ReplayResult:
     map: wire.MapReply | None = None  # the newest map assembled
     map_bytes: dict[int, int] = field(default_factory=dict)  # reading -> map reply bytes that came with it
     map_gaps: int = 0  # changes whose base map was not held (a whole map was asked for)
+    map_bytes_log: list[int] = field(default_factory=list)  # frame size of every map reply, in order
     trajectory: wire.TrajectoryReply | None = None  # the smoothed path of the highest step
     last_step: int = -1  # highest filter step among the accepted pose replies
     malformed: int = 0
@@ -62,6 +66,11 @@ class ReplayResult:
     @property
     def answered(self) -> int:
         return len(self.poses)
+
+    @property
+    def map_replies(self) -> tuple[int, int]:
+        """(map replies received, their bytes)."""
+        return len(self.map_bytes_log), sum(self.map_bytes_log)
 
     @property
     def last_answered(self) -> int:
@@ -97,6 +106,8 @@ class _Session:
     def absorb(self, seconds: float) -> None:
         for arrived, body in self.broker.poll(seconds):
             self._reply(arrived, body)
+        if self.opt.live:
+            self.opt.live.flush()
         res = self.result
         elapsed = time.monotonic() - self.start
         self.bar.set_postfix(answered=res.answered, dropped=res.dropped(), malformed=res.malformed,
@@ -125,6 +136,11 @@ class _Session:
             if self.unplaced_map_bytes:
                 res.map_bytes[msg.sequence] = self.unplaced_map_bytes
                 self.unplaced_map_bytes = 0
+            if self.opt.live:
+                self.opt.live.pose(msg.sequence, msg.step, msg.pose, msg.covariance, res.timings[-1]["trace"],
+                                   self.readings[msg.sequence],
+                                   {"answered": res.answered, "dropped": res.dropped(), "sent": res.sent,
+                                    "malformed": res.malformed})
             self.last_progress = now
         elif isinstance(msg, (wire.MapReply, wire.MapChanges)):
             self._map(msg, len(body))
@@ -133,12 +149,15 @@ class _Session:
                 res.ignored += 1  # covers a scan that was not sent
             elif res.trajectory is None or msg.step >= res.trajectory.step:
                 res.trajectory = msg
+                if self.opt.live:
+                    self.opt.live.trajectory(msg.poses.tolist())
         else:
             res.ignored += 1  # a scan frame on the reply queue
 
     def _map(self, msg: wire.MapReply | wire.MapChanges, size: int) -> None:
         """Assembles and acknowledges a map reply; its bytes go to the newest answered reading."""
         res = self.result
+        res.map_bytes_log.append(size)
         if res.last_answered >= 0:
             res.map_bytes[res.last_answered] = res.map_bytes.get(res.last_answered, 0) + size
         else:
@@ -147,7 +166,10 @@ class _Session:
         res.map_gaps = self.maps.gaps
         if assembled is not None and (res.map is None or assembled.step >= res.map.step):
             res.map = assembled
-        self.broker.publish_ack(wire.encode(ack))
+            if self.opt.live:
+                self.opt.live.map(assembled)
+        if not self.opt.whole_maps:
+            self.broker.publish_ack(wire.encode(ack))
 
     def missing_final(self) -> list[str]:
         """What has not yet arrived at least as new as the last pose: "map", "trajectory"."""
@@ -177,7 +199,8 @@ def replay(readings: list[LaserReading], options: ReplayOptions) -> ReplayResult
     if not readings:
         raise GatewayError("no readings to replay")
     sq, rq = scan_queue(options.session), reply_queue(options.session)
-    broker = Broker(options.broker_url, sq, rq, options.connect_timeout, ack_queue(options.session))
+    broker = Broker(options.broker_url, sq, rq, options.connect_timeout,
+                    None if options.whole_maps else ack_queue(options.session))
     registration = None
     try:
         if options.zk:
@@ -223,6 +246,8 @@ def _stream(s: _Session) -> None:
     end = time.monotonic() + opt.linger
     while s.missing_final() and (left := end - time.monotonic()) > 0:
         s.absorb(min(left, 0.1))
+    if opt.live:
+        opt.live.flush(force=True)
     if missing := s.missing_final():
         log.warning("no %s reply of step >= %d (the last pose's) within --linger %g s; writing what "
                     "arrived", " and no ".join(missing), s.result.last_step, opt.linger)

@@ -77,6 +77,10 @@ public final class LocalMapCommand implements Callable<Integer> {
   @Option(names = "--no-progress", description = "no progress bar")
   boolean noProgress;
 
+  @Option(names = "--whole-maps",
+      description = "the gateway acknowledges no maps: every map travels whole (wire version 1's way)")
+  boolean wholeMaps;
+
   @Override
   public Integer call() throws Exception {
     PrintWriter err = new PrintWriter(System.err, true);
@@ -115,6 +119,9 @@ public final class LocalMapCommand implements Callable<Integer> {
           Integer.toString(Math.max(30, 4 * stepTimeoutSeconds))));
       if (noProgress) {
         replay.add("--no-progress");
+      }
+      if (wholeMaps) {
+        replay.add("--whole-maps");
       }
       // the password travels in the environment, never on a command line
       int code = run(replay, Map.of("STORMSLAM_BROKER_URL", stack.amqpUrl()), err);
