@@ -34,24 +34,13 @@ public final class RelationsMetric {
 
   public static RelationsResult evaluate(
       List<StampedPose> trajectory, List<Relation> relations, double toleranceSeconds) {
-    if (!(toleranceSeconds >= 0)) {
-      throw new IllegalArgumentException(
-          "stamp tolerance must be a non-negative number of seconds: " + toleranceSeconds);
-    }
-    StampIndex poses = new StampIndex(trajectory, toleranceSeconds);
     SampleStats trans = new SampleStats();
     SampleStats rot = new SampleStats();
     SampleStats transSq = new SampleStats();
     SampleStats rotSq = new SampleStats();
-    for (Relation r : relations) {
-      Pose2D p1 = poses.at(r.t1());
-      Pose2D p2 = poses.at(r.t2());
-      if (p1 == null || p2 == null) {
-        continue;
-      }
-      Pose2D e = p2.ominus(p1).ominus(r.motion());
-      double t = Math.hypot(e.x(), e.y());
-      double a = Math.toDegrees(Math.abs(e.theta()));
+    for (RelationError e : errors(trajectory, relations, toleranceSeconds)) {
+      double t = e.translation();
+      double a = e.rotationDeg();
       trans.add(t);
       rot.add(a);
       transSq.add(t * t);
@@ -61,6 +50,27 @@ public final class RelationsMetric {
     return new RelationsResult(relations.size(), used, relations.size() - used,
         trans.mean(), trans.std(), rot.mean(), rot.std(),
         transSq.mean(), transSq.std(), rotSq.mean(), rotSq.std());
+  }
+
+  /** The error of every relation whose two stamps have a pose, in the file's order. */
+  public static List<RelationError> errors(
+      List<StampedPose> trajectory, List<Relation> relations, double toleranceSeconds) {
+    if (!(toleranceSeconds >= 0)) {
+      throw new IllegalArgumentException(
+          "stamp tolerance must be a non-negative number of seconds: " + toleranceSeconds);
+    }
+    StampIndex poses = new StampIndex(trajectory, toleranceSeconds);
+    List<RelationError> errors = new ArrayList<>();
+    for (Relation r : relations) {
+      Pose2D p1 = poses.at(r.t1());
+      Pose2D p2 = poses.at(r.t2());
+      if (p1 != null && p2 != null) {
+        Pose2D e = p2.ominus(p1).ominus(r.motion());
+        errors.add(new RelationError(r, p1, p2, Math.hypot(e.x(), e.y()),
+            Math.toDegrees(Math.abs(e.theta()))));
+      }
+    }
+    return errors;
   }
 
   public static List<Relation> readRelations(Path file) throws IOException {

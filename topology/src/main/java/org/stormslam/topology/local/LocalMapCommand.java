@@ -77,6 +77,10 @@ public final class LocalMapCommand implements Callable<Integer> {
   @Option(names = "--no-progress", description = "no progress bar")
   boolean noProgress;
 
+  @Option(names = "--view", paramLabel = "[HOST:]PORT",
+      description = "serve the live page during the run (host default 127.0.0.1; docs/live-view.md)")
+  String view;
+
   @Option(names = "--whole-maps",
       description = "the gateway acknowledges no maps: every map travels whole (wire version 1's way)")
   boolean wholeMaps;
@@ -122,6 +126,9 @@ public final class LocalMapCommand implements Callable<Integer> {
       }
       if (wholeMaps) {
         replay.add("--whole-maps");
+      }
+      if (view != null) {
+        replay.addAll(List.of("--view", view));
       }
       // the password travels in the environment, never on a command line
       int code = run(replay, Map.of("STORMSLAM_BROKER_URL", stack.amqpUrl()), err);
