@@ -19,6 +19,7 @@ import org.stormslam.core.sensor.LaserReading;
 import picocli.CommandLine.Command;
 import picocli.CommandLine.Mixin;
 import picocli.CommandLine.Model.CommandSpec;
+import org.stormslam.core.io.TrajectoryOverlay;
 import picocli.CommandLine.Option;
 import picocli.CommandLine.Parameters;
 import picocli.CommandLine.Spec;
@@ -43,6 +44,9 @@ final class MapCommand implements Callable<Integer> {
   @Option(names = "--out", paramLabel = "DIR", defaultValue = "out",
       description = "output folder (default: ${DEFAULT-VALUE})")
   Path out;
+
+  @Option(names = "--draw-trajectory", description = "draw the trajectory over map.png")
+  boolean drawTrajectory;
 
   @Option(names = "--no-progress", description = "no progress bar")
   boolean noProgress;
@@ -82,6 +86,9 @@ final class MapCommand implements Callable<Integer> {
     PrintWriter o = spec.commandLine().getOut();
     outputs.finish(processor.trajectory(), processor.map(), cfg)
         .ifPresent(why -> o.println("trajectory.clf not written: " + why));
+    if (drawTrajectory) {
+      TrajectoryOverlay.draw(out);
+    }
     o.printf(Locale.ROOT, "%d readings, %d processed, %d particles, %.1f s; outputs in %s%n",
         readings.size(), processor.steps(), cfg.particles(), seconds, out);
     return 0;

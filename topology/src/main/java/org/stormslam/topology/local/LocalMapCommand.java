@@ -18,6 +18,7 @@ import org.stormslam.core.cli.ConfigOptions;
 import org.stormslam.core.cli.RunOutputs;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.io.LogReaders;
+import org.stormslam.core.io.TrajectoryOverlay;
 import org.stormslam.core.io.TrajectoryReader;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.topology.TopologySettings;
@@ -81,6 +82,9 @@ public final class LocalMapCommand implements Callable<Integer> {
       description = "serve the live page during the run (host default 127.0.0.1; docs/live-view.md)")
   String view;
 
+  @Option(names = "--draw-trajectory", description = "draw the trajectory over map.png")
+  boolean drawTrajectory;
+
   @Option(names = "--whole-maps",
       description = "the gateway acknowledges no maps: every map travels whole (wire version 1's way)")
   boolean wholeMaps;
@@ -141,6 +145,9 @@ public final class LocalMapCommand implements Callable<Integer> {
     RunOutputs.writeCorrectedLog(readings, TrajectoryReader.readTum(out.resolve("trajectory.tum")),
         out).ifPresent(why -> err.println("trajectory.clf not written: " + why));
     RunOutputs.writeConfig(config, out);
+    if (drawTrajectory && Files.exists(out.resolve("map.yaml"))) {
+      TrajectoryOverlay.draw(out);
+    }
     err.printf(Locale.ROOT, "stormslam: %d readings, %d particles, %d ScanMatcher tasks, %.1f s;"
         + " outputs in %s%n", readings.size(), config.particles(), parallelism,
         (System.nanoTime() - t0) / 1e9, out);
