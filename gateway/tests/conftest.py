@@ -45,3 +45,21 @@ def broker_url() -> str:
 def zk_connect() -> str:
     _require(2181, "ZooKeeper")
     return ZK_CONNECT
+
+
+@pytest.fixture
+def cloud_factory(broker_url):
+    """Starts fake clouds (fake_cloud.py) on the test broker; stops them after the test."""
+    from fake_cloud import FakeCloud
+    clouds = []
+
+    def make(**kw):
+        c = FakeCloud(broker_url, **kw)
+        c.start()
+        assert c.ready.wait(10), "fake cloud did not start"
+        clouds.append(c)
+        return c
+
+    yield make
+    for c in clouds:
+        c.stop()

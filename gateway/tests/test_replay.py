@@ -22,22 +22,6 @@ from stormslam_gateway.replay import (ReplayOptions, replay, smoothed_trajectory
 READINGS = read_carmen(ACES_300)[:60]
 
 
-@pytest.fixture
-def cloud_factory(broker_url):
-    clouds = []
-
-    def make(**kw):
-        c = FakeCloud(broker_url, **kw)
-        c.start()
-        assert c.ready.wait(10), "fake cloud did not start"
-        clouds.append(c)
-        return c
-
-    yield make
-    for c in clouds:
-        c.stop()
-
-
 def options(broker_url, session, **kw):
     fields = dict(progress=False, timeout=5.0, linger=0.3)
     fields.update(kw)

@@ -11,6 +11,7 @@ from .bag import BagOptions
 from .carmen import write_carmen
 from .errors import GatewayError
 from .inputs import InputOptions, load_readings
+from .foxglove_feed import FoxgloveFeed
 from .live import LiveFeed, LiveView, parse_address, publish_outputs
 from .pairing import MODES
 from .replay import RATES, ReplayOptions, replay, write_outputs
@@ -59,20 +60,27 @@ def cmd_replay(args) -> None:
     if args.ros_bag is not None and args.ros_bag.exists():
         raise GatewayError(f"{args.ros_bag} exists: the output bag must be a new path")
     session = check_session(args.session or new_session(args.input))
-    view = None
+    view = fox = None
+    watchers = []
     if args.view:
         view = LiveView(*parse_address(args.view))
+        watchers.append(LiveFeed(view, len(readings), str(args.input)))
         print(f"live page: {view.url}", file=sys.stderr)
+    if args.foxglove is not None:
+        fox = FoxgloveFeed(*parse_address(args.foxglove, "--foxglove"))
+        watchers.append(fox)
+        print(f"Foxglove: ws://{parse_address(args.foxglove, '--foxglove')[0]}:{fox.port}", file=sys.stderr)
     opt = ReplayOptions(broker_url=url, session=session, zk=args.zk, rate=args.rate, window=args.window,
                         timeout=args.timeout, linger=args.linger,
                         progress=not args.no_progress and sys.stderr.isatty(), whole_maps=args.whole_maps,
-                        live=view and LiveFeed(view, len(readings), str(args.input)))
+                        watchers=tuple(watchers))
     print(f"session {session}: replaying {len(readings)} readings ({args.rate})", file=sys.stderr)
     try:
         result = replay(readings, opt)
     finally:
-        if view:
-            view.close()
+        for server in (view, fox):
+            if server:
+                server.close()
     written = write_outputs(args.out, readings, result, args.ros_bag)
     maps, map_bytes = result.map_replies
     print(f"sent {result.sent}, answered {result.answered}, dropped {result.dropped(final=True)}, "
@@ -128,6 +136,8 @@ def parser() -> argparse.ArgumentParser:
                    help="acknowledge no maps, so that every map arrives whole (as in wire version 1)")
     r.add_argument("--view", metavar="[HOST:]PORT",
                    help="serve the live page while replaying (host default 127.0.0.1; port 0 = any free)")
+    r.add_argument("--foxglove", metavar="[HOST:]PORT", nargs="?", const="8765",
+                   help="stream the session over the Foxglove WebSocket protocol (default 127.0.0.1:8765)")
     r.add_argument("--no-progress", action="store_true")
     r.set_defaults(run=cmd_replay)
     v = sub.add_parser("view", help="serve the live page over a finished run's outputs")

@@ -31,15 +31,15 @@ MAX_SCAN_POINTS = 360
 KEEPALIVE_S = 10.0
 
 
-def parse_address(text: str) -> tuple[str, int]:
+def parse_address(text: str, option: str = "--view") -> tuple[str, int]:
     """`[HOST:]PORT`, the host defaulting to the loopback interface."""
     host, _, port = text.rpartition(":")
     try:
         number = int(port)
     except ValueError:
-        raise GatewayError(f"--view {text!r}: expected [HOST:]PORT") from None
+        raise GatewayError(f"{option} {text!r}: expected [HOST:]PORT") from None
     if not 0 <= number <= 65535:
-        raise GatewayError(f"--view {text!r}: port outside 0..65535")
+        raise GatewayError(f"{option} {text!r}: port outside 0..65535")
     return host.strip("[]") or "127.0.0.1", number
 
 

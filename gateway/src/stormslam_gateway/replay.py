@@ -20,7 +20,6 @@ from . import wire
 from .broker import Broker, redact
 from .errors import GatewayError
 from .geometry import Pose, ominus, oplus
-from .live import LiveFeed
 from .maps import MapAssembler
 from .outputs import write_map, write_timings, write_tum
 from .reading import LaserReading
@@ -44,7 +43,7 @@ class ReplayOptions:
     linger: float = 10.0  # after the last pose, longest wait for the final map and trajectory
     progress: bool = True
     whole_maps: bool = False  # acknowledge no maps: the cloud then sends every map whole
-    live: "LiveFeed | None" = None  # the live page's feed (--view)
+    watchers: tuple = ()  # live outputs (live.LiveFeed, foxglove_feed.FoxgloveFeed): told of every reply
 
 
 @dataclass
@@ -106,8 +105,8 @@ class _Session:
     def absorb(self, seconds: float) -> None:
         for arrived, body in self.broker.poll(seconds):
             self._reply(arrived, body)
-        if self.opt.live:
-            self.opt.live.flush()
+        for w in self.opt.watchers:
+            w.flush()
         res = self.result
         elapsed = time.monotonic() - self.start
         self.bar.set_postfix(answered=res.answered, dropped=res.dropped(), malformed=res.malformed,
@@ -136,11 +135,11 @@ class _Session:
             if self.unplaced_map_bytes:
                 res.map_bytes[msg.sequence] = self.unplaced_map_bytes
                 self.unplaced_map_bytes = 0
-            if self.opt.live:
-                self.opt.live.pose(msg.sequence, msg.step, msg.pose, msg.covariance, res.timings[-1]["trace"],
-                                   self.readings[msg.sequence],
-                                   {"answered": res.answered, "dropped": res.dropped(), "sent": res.sent,
-                                    "malformed": res.malformed})
+            counts = {"answered": res.answered, "dropped": res.dropped(), "sent": res.sent,
+                      "malformed": res.malformed}
+            for w in self.opt.watchers:
+                w.pose(msg.sequence, msg.step, msg.pose, msg.covariance, res.timings[-1]["trace"],
+                       self.readings[msg.sequence], counts)
             self.last_progress = now
         elif isinstance(msg, (wire.MapReply, wire.MapChanges)):
             self._map(msg, len(body))
@@ -149,8 +148,8 @@ class _Session:
                 res.ignored += 1  # covers a scan that was not sent
             elif res.trajectory is None or msg.step >= res.trajectory.step:
                 res.trajectory = msg
-                if self.opt.live:
-                    self.opt.live.trajectory(msg.poses.tolist())
+                for w in self.opt.watchers:
+                    w.trajectory(msg.poses.tolist())
         else:
             res.ignored += 1  # a scan frame on the reply queue
 
@@ -166,8 +165,8 @@ class _Session:
         res.map_gaps = self.maps.gaps
         if assembled is not None and (res.map is None or assembled.step >= res.map.step):
             res.map = assembled
-            if self.opt.live:
-                self.opt.live.map(assembled)
+            for w in self.opt.watchers:
+                w.map(assembled)
         if not self.opt.whole_maps:
             self.broker.publish_ack(wire.encode(ack))
 
@@ -246,8 +245,8 @@ def _stream(s: _Session) -> None:
     end = time.monotonic() + opt.linger
     while s.missing_final() and (left := end - time.monotonic()) > 0:
         s.absorb(min(left, 0.1))
-    if opt.live:
-        opt.live.flush(force=True)
+    for w in opt.watchers:
+        w.flush(force=True)
     if missing := s.missing_final():
         log.warning("no %s reply of step >= %d (the last pose's) within --linger %g s; writing what "
                     "arrived", " and no ".join(missing), s.result.last_step, opt.linger)
