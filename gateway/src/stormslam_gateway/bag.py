@@ -136,7 +136,7 @@ def _read(path: Path, opt: BagOptions) -> BagData:
     if len(frames) > 1:
         raise GatewayError(f"{path}: scans come from several frames ({', '.join(sorted(frames))})")
     laser_frame = frames.pop()
-    mounting, flip, note = _mounting({**dynamic, **static}, opt.base_frame, laser_frame)
+    mounting, flip, note = laser_mounting({**dynamic, **static}, opt.base_frame, laser_frame)
     if note:
         warnings.append(note)
     if flip:
@@ -147,8 +147,9 @@ def _read(path: Path, opt: BagOptions) -> BagData:
     return BagData(scans, table[:, 0], table[:, 1:], mounting, source, warnings)
 
 
-def _mounting(tree: dict, base: str, laser: str) -> tuple[Pose, bool, str | None]:
-    """(planar mounting, upside down?, warning) of the laser frame in the base frame."""
+def laser_mounting(tree: dict, base: str, laser: str) -> tuple[Pose, bool, str | None]:
+    """(planar mounting, upside down?, warning) of the laser frame in the base frame, from a tf
+    tree {child: (parent, geometry_msgs/Transform)}."""
     if laser == base:
         return (0.0, 0.0, 0.0), False, None
     chain, frame = [], laser

@@ -12,9 +12,10 @@ from .carmen import write_carmen
 from .errors import GatewayError
 from .inputs import InputOptions, load_readings
 from .foxglove_feed import FoxgloveFeed
+from .zenoh_source import DEFAULT_ENDPOINT, LiveOptions, ZenohFeed, ZenohSource
 from .live import LiveFeed, LiveView, parse_address, publish_outputs
 from .pairing import MODES
-from .replay import RATES, ReplayOptions, replay, write_outputs
+from .replay import RATES, ReplayOptions, replay, replay_live, write_outputs
 from .session import check_session, new_session
 from .wire import ScanFrame, WireFormatError, write_scan_file
 
@@ -52,35 +53,43 @@ def cmd_convert(args) -> None:
     print(f"wrote {len(readings)} readings to {out} ({kind})", file=sys.stderr)
 
 
-def cmd_replay(args) -> None:
+def _broker_url(args) -> str:
     url = args.broker or os.environ.get("STORMSLAM_BROKER_URL")
     if not url:
         raise GatewayError("no broker: give --broker amqp://USER:PASS@HOST:PORT/VHOST or set STORMSLAM_BROKER_URL")
-    readings = _load(args)
     if args.ros_bag is not None and args.ros_bag.exists():
         raise GatewayError(f"{args.ros_bag} exists: the output bag must be a new path")
-    session = check_session(args.session or new_session(args.input))
-    view = fox = None
+    return url
+
+
+def _watchers(args, total: int, source: str) -> list:
+    """The live outputs the flags ask for: the page (--view) and Foxglove (--foxglove)."""
     watchers = []
     if args.view:
         view = LiveView(*parse_address(args.view))
-        watchers.append(LiveFeed(view, len(readings), str(args.input)))
+        watchers.append(LiveFeed(view, total, source))
         print(f"live page: {view.url}", file=sys.stderr)
     if args.foxglove is not None:
-        fox = FoxgloveFeed(*parse_address(args.foxglove, "--foxglove"))
+        host, port = parse_address(args.foxglove, "--foxglove")
+        fox = FoxgloveFeed(host, port)
         watchers.append(fox)
-        print(f"Foxglove: ws://{parse_address(args.foxglove, '--foxglove')[0]}:{fox.port}", file=sys.stderr)
-    opt = ReplayOptions(broker_url=url, session=session, zk=args.zk, rate=args.rate, window=args.window,
-                        timeout=args.timeout, linger=args.linger,
-                        progress=not args.no_progress and sys.stderr.isatty(), whole_maps=args.whole_maps,
-                        watchers=tuple(watchers))
-    print(f"session {session}: replaying {len(readings)} readings ({args.rate})", file=sys.stderr)
-    try:
-        result = replay(readings, opt)
-    finally:
-        for server in (view, fox):
-            if server:
-                server.close()
+        print(f"Foxglove: ws://{host}:{fox.port}", file=sys.stderr)
+    return watchers
+
+
+def _options(args, url: str, session: str, watchers: list) -> ReplayOptions:
+    return ReplayOptions(broker_url=url, session=session, zk=args.zk, rate=args.rate, window=args.window,
+                         timeout=args.timeout, linger=args.linger,
+                         progress=not args.no_progress and sys.stderr.isatty(), whole_maps=args.whole_maps,
+                         watchers=tuple(watchers))
+
+
+def _close(watchers) -> None:
+    for w in watchers:
+        w.close()
+
+
+def _report(args, readings, result) -> None:
     written = write_outputs(args.out, readings, result, args.ros_bag)
     maps, map_bytes = result.map_replies
     print(f"sent {result.sent}, answered {result.answered}, dropped {result.dropped(final=True)}, "
@@ -88,6 +97,42 @@ def cmd_replay(args) -> None:
           f"{maps} map replies of {map_bytes} bytes ({map_bytes / max(maps, 1):.0f} per map), "
           f"{result.answered / result.elapsed:.1f} replies/s; wrote {', '.join(written)} to {args.out}",
           file=sys.stderr)
+
+
+def cmd_replay(args) -> None:
+    url = _broker_url(args)
+    readings = _load(args)
+    session = check_session(args.session or new_session(args.input))
+    watchers = _watchers(args, len(readings), str(args.input))
+    print(f"session {session}: replaying {len(readings)} readings ({args.rate})", file=sys.stderr)
+    try:
+        result = replay(readings, _options(args, url, session, watchers))
+    finally:
+        _close(watchers)
+    _report(args, readings, result)
+
+
+def cmd_live(args) -> None:
+    url = _broker_url(args)
+    session = check_session(args.session or new_session(Path("live")))
+    source = ZenohSource(LiveOptions(endpoint=args.zenoh, scan_topic=args.scan,
+                                     odom_topic=None if args.tf else args.odom, namespace=args.namespace,
+                                     idle=args.idle, duration=args.duration))
+    readings: list = []
+    try:
+        watchers = _watchers(args, 0, f"zenoh {args.zenoh}") + ([ZenohFeed(source)] if args.publish else [])
+        print(f"session {session}: mapping what arrives over Zenoh from {args.zenoh} (keys "
+              f"{', '.join(source.keys)}) until {args.idle:g} s without a scan", file=sys.stderr)
+        try:
+            result = replay_live(source.readings(), _options(args, url, session, watchers), readings)
+        finally:
+            _close(watchers)
+    finally:
+        source.close()
+    if source.undecodable or source.without_odometry or source.overflow:
+        print(f"live input: {source.undecodable} samples not decoded, {source.without_odometry} scans "
+              f"before any odometry, {source.overflow} samples dropped (queue full)", file=sys.stderr)
+    _report(args, readings, result)
 
 
 def cmd_view(args) -> None:
@@ -108,6 +153,27 @@ def cmd_info(args) -> None:
           f"mounting {tuple(round(v, 6) for v in r.mounting)}")
 
 
+def _session_args(p: argparse.ArgumentParser) -> None:
+    """The options of a session with the cloud: broker, discovery, pacing, outputs, live outputs."""
+    p.add_argument("--broker", help="AMQP URL (default: $STORMSLAM_BROKER_URL)")
+    p.add_argument("--zk", help="ZooKeeper connect string; registers the gateway for the spout to discover")
+    p.add_argument("--window", type=int, default=2, help="lossless: scans in flight at most (default 2)")
+    p.add_argument("--timeout", type=float, default=30.0, help="seconds without a reply before giving up (default 30)")
+    p.add_argument("--linger", type=float, default=10.0,
+                   help="after the last pose, at most this many seconds to wait for the final map and "
+                        "trajectory replies (default 10)")
+    p.add_argument("--session", help="session id (default: <input>-<UTC time>-<pid>)")
+    p.add_argument("--out", type=Path, default=Path("out"), help="output directory (default ./out)")
+    p.add_argument("--ros-bag", type=Path, help="also write a ROS2 (mcap) bag: /map, /pose, /scan, tf map→odom→base_link→laser")
+    p.add_argument("--whole-maps", action="store_true",
+                   help="acknowledge no maps, so that every map arrives whole (as in wire version 1)")
+    p.add_argument("--view", metavar="[HOST:]PORT",
+                   help="serve the live page while replaying (host default 127.0.0.1; port 0 = any free)")
+    p.add_argument("--foxglove", metavar="[HOST:]PORT", nargs="?", const="8765",
+                   help="stream the session over the Foxglove WebSocket protocol (default 127.0.0.1:8765)")
+    p.add_argument("--no-progress", action="store_true")
+
+
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="stormslam_gateway", description="stormslam gateway: the robot side")
     p.add_argument("-v", "--verbose", action="store_true")
@@ -121,25 +187,22 @@ def parser() -> argparse.ArgumentParser:
     c.set_defaults(run=cmd_convert)
     r = sub.add_parser("replay", help="stream an input to the cloud through a broker and write the results")
     _input_args(r)
-    r.add_argument("--broker", help="AMQP URL (default: $STORMSLAM_BROKER_URL)")
-    r.add_argument("--zk", help="ZooKeeper connect string; registers the gateway for the spout to discover")
     r.add_argument("--rate", choices=RATES, default="lossless")
-    r.add_argument("--window", type=int, default=2, help="lossless: scans in flight at most (default 2)")
-    r.add_argument("--timeout", type=float, default=30.0, help="seconds without a reply before giving up (default 30)")
-    r.add_argument("--linger", type=float, default=10.0,
-                   help="after the last pose, at most this many seconds to wait for the final map and "
-                        "trajectory replies (default 10)")
-    r.add_argument("--session", help="session id (default: <input>-<UTC time>-<pid>)")
-    r.add_argument("--out", type=Path, default=Path("out"), help="output directory (default ./out)")
-    r.add_argument("--ros-bag", type=Path, help="also write a ROS2 (mcap) bag: /map, /pose, /scan, tf map→odom→base_link→laser")
-    r.add_argument("--whole-maps", action="store_true",
-                   help="acknowledge no maps, so that every map arrives whole (as in wire version 1)")
-    r.add_argument("--view", metavar="[HOST:]PORT",
-                   help="serve the live page while replaying (host default 127.0.0.1; port 0 = any free)")
-    r.add_argument("--foxglove", metavar="[HOST:]PORT", nargs="?", const="8765",
-                   help="stream the session over the Foxglove WebSocket protocol (default 127.0.0.1:8765)")
-    r.add_argument("--no-progress", action="store_true")
+    _session_args(r)
     r.set_defaults(run=cmd_replay)
+    z = sub.add_parser("live", help="map a running ROS 2 system bridged with zenoh-bridge-ros2dds")
+    z.add_argument("--zenoh", metavar="ENDPOINT", default=DEFAULT_ENDPOINT,
+                   help=f"the bridge's Zenoh endpoint (default {DEFAULT_ENDPOINT}; no scouting)")
+    z.add_argument("--scan", default="/scan", help="sensor_msgs/LaserScan topic (default /scan)")
+    odom = z.add_mutually_exclusive_group()
+    odom.add_argument("--odom", default="/odom", help="nav_msgs/Odometry topic (default /odom)")
+    odom.add_argument("--tf", action="store_true", help="odometry from tf odom→base_link instead")
+    z.add_argument("--namespace", default="", help="the bridge's namespace, if it has one")
+    z.add_argument("--idle", type=float, default=10.0, help="stop after this many seconds without a scan (default 10)")
+    z.add_argument("--duration", type=float, help="stop after this many seconds")
+    z.add_argument("--publish", action="store_true", help="publish /map and tf map→odom back to the robot")
+    _session_args(z)
+    z.set_defaults(run=cmd_live, rate="realtime")
     v = sub.add_parser("view", help="serve the live page over a finished run's outputs")
     v.add_argument("directory", type=Path, help="an output folder (map.pgm, map.yaml, trajectory.tum, timings.csv)")
     v.add_argument("--port", type=int, default=8080, help="default 8080; 0 = any free port")

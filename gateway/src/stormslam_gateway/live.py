@@ -172,6 +172,7 @@ class LiveFeed:
     bounded rate (the newest wins)."""
 
     def __init__(self, view: LiveView, total: int, source: str):
+        """`total`: readings to come (0 when unknown: live input)."""
         self.view, self.total, self.source = view, total, source
         self.start = time.monotonic()
         self.next_status = 0.0
@@ -213,6 +214,9 @@ class LiveFeed:
             self.next_map = now + MAP_PERIOD_S
             self.view.publish("map", map_event(self.pending_map))
             self.pending_map = None
+
+    def close(self) -> None:
+        self.view.close()
 
 
 def publish_outputs(view: LiveView, directory: Path) -> int:

@@ -35,14 +35,15 @@ def pair(data: BagData, mode: str = "latest") -> tuple[list[LaserReading], int]:
                     normalize_angle(float(p[2] + a * normalize_angle(float(q[2] - p[2])))))
         else:
             odom = (float(poses[i][0]), float(poses[i][1]), float(poses[i][2]))
-        out.append(_reading(s, odom, data.mounting))
+        out.append(reading_of(s, odom, data.mounting))
     if not out:
         raise GatewayError(f"none of the {len(data.scans)} scans has odometry at or before its stamp "
                            f"(odometry from {data.odometry_source} starts at {stamps[0]:.6f} s)")
     return out, skipped
 
 
-def _reading(s, odom, mounting) -> LaserReading:
+def reading_of(s, odom, mounting) -> LaserReading:
+    """A LaserReading from a scan, its odometry and the mounting; a GatewayError when unusable."""
     n = len(s.ranges)
     if not 1 <= n <= MAX_BEAMS:
         raise GatewayError(f"scan at {s.stamp:.6f} s has {n} beams (allowed 1..{MAX_BEAMS})")

@@ -11,7 +11,8 @@ lingers until a map reply and a trajectory reply at least as new as that pose ha
 
 import logging
 import time
-from dataclasses import dataclass, field
+from collections.abc import Iterator
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from tqdm import tqdm
@@ -191,12 +192,23 @@ class _Session:
 
 
 def replay(readings: list[LaserReading], options: ReplayOptions) -> ReplayResult:
+    if not readings:
+        raise GatewayError("no readings to replay")
+    return _run(readings, options, _stream)
+
+
+def replay_live(source: Iterator[LaserReading | None], options: ReplayOptions,
+                readings: list[LaserReading]) -> ReplayResult:
+    """Streams readings as `source` yields them (None: nothing new yet), appending each to
+    `readings`, in real time: the cloud drops what arrives while it is busy."""
+    return _run(readings, replace(options, rate="realtime"), lambda s: _stream_live(s, source))
+
+
+def _run(readings: list[LaserReading], options: ReplayOptions, drive) -> ReplayResult:
     if options.rate not in RATES:
         raise GatewayError(f"unknown rate {options.rate!r} (choose {', '.join(RATES)})")
     if options.window < 1:
         raise GatewayError("--window must be at least 1")
-    if not readings:
-        raise GatewayError("no readings to replay")
     sq, rq = scan_queue(options.session), reply_queue(options.session)
     broker = Broker(options.broker_url, sq, rq, options.connect_timeout,
                     None if options.whole_maps else ack_queue(options.session))
@@ -207,7 +219,7 @@ def replay(readings: list[LaserReading], options: ReplayOptions) -> ReplayResult
                                                            options.rate), options.connect_timeout)
         s = _Session(readings, options, broker)
         try:
-            _stream(s)
+            drive(s)
         finally:
             s.bar.close()
         s.result.elapsed = time.monotonic() - s.start
@@ -231,6 +243,26 @@ def _stream(s: _Session) -> None:
                 s.absorb(min(left, 0.05))
         s.send(i)
         s.absorb(0)
+    _finish(s)
+
+
+def _stream_live(s: _Session, source: Iterator[LaserReading | None]) -> None:
+    for reading in source:
+        if reading is None:
+            s.absorb(0)
+            continue
+        s.readings.append(reading)
+        s.bar.total = len(s.readings)
+        s.send(len(s.readings) - 1)
+        s.absorb(0)
+    if not s.readings:
+        raise GatewayError("no readings arrived")
+    _finish(s)
+
+
+def _finish(s: _Session) -> None:
+    """After the last scan: the last replies, then the final map and trajectory."""
+    opt, n = s.opt, len(s.readings)
     s.last_progress = max(s.last_progress, time.monotonic())
     while s.result.last_answered < n - 1:
         if opt.rate == "lossless":

@@ -35,14 +35,14 @@ def _pose_msg(p: Pose):
                                        orientation=T["geometry_msgs/msg/Quaternion"](x=qx, y=qy, z=qz, w=qw))
 
 
-def _transform(t: float, parent: str, child: str, p: Pose):
+def transform_msg(t: float, parent: str, child: str, p: Pose):
     qx, qy, qz, qw = yaw_to_quaternion(p[2])
     tr = T["geometry_msgs/msg/Transform"](translation=T["geometry_msgs/msg/Vector3"](x=p[0], y=p[1], z=0.0),
                                           rotation=T["geometry_msgs/msg/Quaternion"](x=qx, y=qy, z=qz, w=qw))
     return T["geometry_msgs/msg/TransformStamped"](header=_header(t, parent), child_frame_id=child, transform=tr)
 
 
-def _tf(*transforms):
+def tf_msg(*transforms):
     return T["tf2_msgs/msg/TFMessage"](transforms=list(transforms))
 
 
@@ -64,7 +64,7 @@ def _scan(r: LaserReading):
         range_max=r.range_max, ranges=r.ranges, intensities=np.zeros(0, dtype=np.float32))
 
 
-def _grid(t: float, m: MapReply):
+def grid_msg(t: float, m: MapReply):
     info = T["nav_msgs/msg/MapMetaData"](map_load_time=_time(t), resolution=m.resolution, width=m.width,
                                          height=m.height, origin=_pose_msg((m.origin_x, m.origin_y, 0.0)))
     return T["nav_msgs/msg/OccupancyGrid"](header=_header(t, "map"), info=info, data=m.cells)
@@ -85,15 +85,15 @@ def write_ros_bag(path: Path, readings: list[LaserReading], poses: list[Pose],
             w.write(c, int(round(t * 1e9)), STORE.serialize_cdr(msg, c.msgtype))
 
         t0 = readings[0].stamp
-        put(c_static, t0, _tf(_transform(t0, "base_link", "laser", readings[0].mounting)))
+        put(c_static, t0, tf_msg(transform_msg(t0, "base_link", "laser", readings[0].mounting)))
         zero_cov = (0.0,) * 9
         for i, (r, p) in enumerate(zip(readings, poses, strict=True)):
             map_to_odom = oplus(p, ominus(ZERO, r.odometry))  # (map→odom) ⊕ odometry = pose
-            put(c_tf, r.stamp, _tf(_transform(r.stamp, "map", "odom", map_to_odom),
-                                   _transform(r.stamp, "odom", "base_link", r.odometry)))
+            put(c_tf, r.stamp, tf_msg(transform_msg(r.stamp, "map", "odom", map_to_odom),
+                                   transform_msg(r.stamp, "odom", "base_link", r.odometry)))
             put(c_scan, r.stamp, _scan(r))
             pwc = T["geometry_msgs/msg/PoseWithCovariance"](pose=_pose_msg(p), covariance=_covariance6(covariances.get(i, zero_cov)))
             put(c_pose, r.stamp, T["geometry_msgs/msg/PoseWithCovarianceStamped"](header=_header(r.stamp, "map"), pose=pwc))
         if last_map is not None:
-            put(c_map, readings[-1].stamp, _grid(readings[-1].stamp, last_map))
+            put(c_map, readings[-1].stamp, grid_msg(readings[-1].stamp, last_map))
 
