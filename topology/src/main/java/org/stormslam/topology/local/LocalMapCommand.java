@@ -82,6 +82,11 @@ public final class LocalMapCommand implements Callable<Integer> {
       description = "serve the live page during the run (host default 127.0.0.1; docs/live-view.md)")
   String view;
 
+  @Option(names = "--foxglove", paramLabel = "[HOST:]PORT", arity = "0..1",
+      fallbackValue = "8765",
+      description = "stream the run over the Foxglove WebSocket protocol (default 127.0.0.1:8765)")
+  String foxglove;
+
   @Option(names = "--draw-trajectory", description = "draw the trajectory over map.png")
   boolean drawTrajectory;
 
@@ -133,6 +138,9 @@ public final class LocalMapCommand implements Callable<Integer> {
       }
       if (view != null) {
         replay.addAll(List.of("--view", view));
+      }
+      if (foxglove != null) {
+        replay.addAll(List.of("--foxglove", foxglove));
       }
       // the password travels in the environment, never on a command line
       int code = run(replay, Map.of("STORMSLAM_BROKER_URL", stack.amqpUrl()), err);
