@@ -1,6 +1,7 @@
 package org.stormslam.topology.broker;
 
 import com.rabbitmq.client.Channel;
+import com.rabbitmq.client.Connection;
 import com.rabbitmq.client.ConnectionFactory;
 import com.rabbitmq.client.DeliverCallback;
 import java.io.IOException;
@@ -43,6 +44,41 @@ final class Amqp {
       m = e.getCause().toString();
     }
     return e.getClass().getSimpleName() + (m == null ? "" : ": " + m);
+  }
+
+  /**
+   * A connection consuming {@code queue} into {@code sink} ({@link #consume}), the queue declared
+   * with the gateway's properties, or, when {@code onlyIfDeclared}, used only if someone declared
+   * it already: then null when it does not exist. Every failure is a {@link TransportException}.
+   */
+  static Connection consumer(String amqpUrl, String connectionName, String queue,
+      boolean onlyIfDeclared, Duration timeout, BlockingQueue<byte[]> sink, int prefetch)
+      throws TransportException {
+    ConnectionFactory factory = factory(amqpUrl, timeout);
+    Connection connection = null;
+    try {
+      connection = factory.newConnection(connectionName);
+      Channel channel = connection.createChannel();
+      if (onlyIfDeclared) {
+        try {
+          channel.queueDeclarePassive(queue);
+        } catch (IOException absent) {
+          // the broker closed the channel (404): nobody declared the queue
+          connection.abort((int) timeout.toMillis());
+          return null;
+        }
+      } else {
+        channel.queueDeclare(queue, false, false, false, null);
+      }
+      consume(channel, queue, sink, timeout, prefetch);
+      return connection;
+    } catch (Exception e) {
+      if (connection != null) {
+        connection.abort((int) timeout.toMillis());
+      }
+      throw new TransportException("cannot consume " + queue + " at " + factory.getHost() + ":"
+          + factory.getPort() + ": " + describe(e), e);
+    }
   }
 
   /**

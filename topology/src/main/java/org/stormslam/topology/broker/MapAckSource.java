@@ -1,9 +1,6 @@
 package org.stormslam.topology.broker;
 
-import com.rabbitmq.client.Channel;
 import com.rabbitmq.client.Connection;
-import com.rabbitmq.client.ConnectionFactory;
-import java.io.IOException;
 import java.time.Duration;
 import java.util.concurrent.BlockingQueue;
 import org.stormslam.topology.messages.MessageChecks;
@@ -36,28 +33,9 @@ public final class MapAckSource implements AutoCloseable {
    */
   public static MapAckSource open(String amqpUrl, String session, Duration timeout,
       BlockingQueue<byte[]> sink) throws TransportException {
-    String queue = ackQueue(session);
-    ConnectionFactory factory = Amqp.factory(amqpUrl, timeout);
-    Connection connection = null;
-    try {
-      connection = factory.newConnection("stormslam-acks-" + session);
-      Channel probe = connection.createChannel();
-      try {
-        probe.queueDeclarePassive(queue);
-      } catch (IOException absent) {
-        // the broker closed the probe's channel (404): this gateway does not acknowledge maps
-        connection.abort((int) timeout.toMillis());
-        return null;
-      }
-      Amqp.consume(probe, queue, sink, timeout, PREFETCH);
-      return new MapAckSource(connection, timeout);
-    } catch (Exception e) {
-      if (connection != null) {
-        connection.abort((int) timeout.toMillis());
-      }
-      throw new TransportException("cannot consume " + queue + " at " + factory.getHost() + ":"
-          + factory.getPort() + ": " + Amqp.describe(e), e);
-    }
+    Connection connection = Amqp.consumer(amqpUrl, "stormslam-acks-" + session, ackQueue(session),
+        true, timeout, sink, PREFETCH);
+    return connection == null ? null : new MapAckSource(connection, timeout);
   }
 
   @Override

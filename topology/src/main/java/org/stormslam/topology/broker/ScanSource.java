@@ -1,8 +1,6 @@
 package org.stormslam.topology.broker;
 
-import com.rabbitmq.client.Channel;
 import com.rabbitmq.client.Connection;
-import com.rabbitmq.client.ConnectionFactory;
 import java.time.Duration;
 import java.util.concurrent.BlockingQueue;
 import org.stormslam.topology.messages.MessageChecks;
@@ -30,21 +28,8 @@ public final class ScanSource implements AutoCloseable {
 
   public static ScanSource open(String amqpUrl, String queue, Duration timeout,
       BlockingQueue<byte[]> sink) throws TransportException {
-    ConnectionFactory factory = Amqp.factory(amqpUrl, timeout);
-    Connection connection = null;
-    try {
-      connection = factory.newConnection("stormslam-scans");
-      Channel channel = connection.createChannel();
-      channel.queueDeclare(queue, false, false, false, null);
-      Amqp.consume(channel, queue, sink, timeout, PREFETCH);
-      return new ScanSource(connection, timeout);
-    } catch (Exception e) {
-      if (connection != null) {
-        connection.abort((int) timeout.toMillis());
-      }
-      throw new TransportException("cannot consume " + queue + " at " + factory.getHost() + ":"
-          + factory.getPort() + ": " + Amqp.describe(e), e);
-    }
+    return new ScanSource(
+        Amqp.consumer(amqpUrl, "stormslam-scans", queue, false, timeout, sink, PREFETCH), timeout);
   }
 
   public boolean isOpen() {

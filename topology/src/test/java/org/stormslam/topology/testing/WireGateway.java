@@ -5,6 +5,7 @@ import com.rabbitmq.client.Connection;
 import com.rabbitmq.client.ConnectionFactory;
 import java.nio.charset.StandardCharsets;
 import java.time.Duration;
+import java.util.HashMap;
 import java.util.List;
 import java.util.Map;
 import java.util.TreeMap;
@@ -13,7 +14,11 @@ import java.util.concurrent.LinkedBlockingQueue;
 import java.util.concurrent.TimeUnit;
 import org.apache.curator.framework.CuratorFramework;
 import org.apache.zookeeper.CreateMode;
+import org.stormslam.core.map.OccupancyMap;
 import org.stormslam.core.sensor.LaserReading;
+import org.stormslam.core.wire.MapAck;
+import org.stormslam.core.wire.MapChanges;
+import org.stormslam.core.wire.MapDiff;
 import org.stormslam.core.wire.MapReply;
 import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.ScanFrame;
@@ -23,8 +28,10 @@ import org.stormslam.core.wire.WireMessage;
 
 /**
  * The gateway's side of docs/gateway-protocol.md in Java, for the topology's tests: registers
- * the session in ZooKeeper, sends scans losslessly with a window, collects the replies. (The
- * real gateway is Python; the end-to-end test drives that one.)
+ * the session in ZooKeeper, sends scans losslessly with a window, collects the replies, and
+ * assembles the maps that come as changes, acknowledging each map (so the topology's tests check
+ * the final map of the changes path against the serial core). (The real gateway is Python; the
+ * end-to-end test drives that one.)
  */
 public final class WireGateway {
 
@@ -51,12 +58,15 @@ public final class WireGateway {
     factory.setUri(amqpUrl);
     String scans = "stormslam." + session + ".scans";
     String replies = "stormslam." + session + ".replies";
+    String acks = "stormslam." + session + ".acks";
+    Map<Long, OccupancyMap> assembled = new HashMap<>();
     String znode = "/stormslam/gateways/" + session;
     BlockingQueue<byte[]> inbox = new LinkedBlockingQueue<>();
     try (Connection connection = factory.newConnection("test-gateway-" + session)) {
       Channel channel = connection.createChannel();
       channel.queueDeclare(scans, false, false, false, null);
       channel.queueDeclare(replies, false, false, false, null);
+      channel.queueDeclare(acks, false, false, false, null);
       channel.basicConsume(replies, true, (tag, d) -> inbox.add(d.getBody()), tag -> { });
       String record = "{\"session\": \"" + session + "\", \"broker_url\": \"amqp://127.0.0.1/\","
           + " \"scan_queue\": \"" + scans + "\", \"reply_queue\": \"" + replies + "\","
@@ -95,6 +105,17 @@ public final class WireGateway {
           lastStep = Math.max(lastStep, p.step());
         } else if (m instanceof MapReply r) {
           map = r;
+          assembled.put(r.step(), r.map());
+          channel.basicPublish("", acks, null, WireCodec.encode(new MapAck(session, r.step(), false)));
+        } else if (m instanceof MapChanges c) {
+          OccupancyMap base = assembled.get(c.baseStep());
+          if (base == null) {
+            throw new AssertionError("changes of step " + c.step() + " on step " + c.baseStep()
+                + ", which was never acknowledged");
+          }
+          map = new MapReply(session, c.step(), MapDiff.apply(base, c));
+          assembled.put(c.step(), map.map());
+          channel.basicPublish("", acks, null, WireCodec.encode(new MapAck(session, c.step(), false)));
         } else if (m instanceof TrajectoryReply r) {
           trajectory = r;
         }
@@ -102,6 +123,7 @@ public final class WireGateway {
       zk.delete().forPath(znode);
       channel.queueDelete(scans);
       channel.queueDelete(replies);
+      channel.queueDelete(acks);
       return new Replies(poses, map, trajectory);
     }
   }
