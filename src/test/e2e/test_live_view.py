@@ -70,12 +70,14 @@ def test_the_page_shows_the_map_growing_during_a_replay(tmp_path):
         def page_loaded():
             try:
                 driver.get(f"http://127.0.0.1:{port}/")
-                return True
             except Exception:  # not listening yet: the topology is still starting
                 return False
+            return driver.execute_script("return !!window.stormslamView")  # not an error page
         wait_for(page_loaded, 240, "live page")
         state = lambda: driver.execute_script("return window.stormslamView && window.stormslamView.statuses")
-        wait_for(state, 120, "status event")
+        # the first answers wait for the LocalCluster's first tuples and the JIT (tens of seconds
+        # on a loaded machine; in real time the scans sent meanwhile are dropped)
+        wait_for(state, 240, "status event")
         # the page updates at least once a second: new status events in (nearly) every second
         counts, answered = [], []
         for _ in range(10):
