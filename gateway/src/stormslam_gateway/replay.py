@@ -4,13 +4,15 @@ Rates: "lossless" keeps at most `window` scans unanswered (a pose reply for sequ
 every scan up to s) and fails with a clear error when no reply comes for `timeout` seconds;
 "realtime" sends at the recording's pace and the cloud drops what it cannot keep up with;
 "max" sends as fast as the broker confirms. Replies that do not decode, belong to another
-session or answer nothing outstanding are ignored and counted. After the last pose the replay
+session or answer nothing outstanding are ignored and counted. Map replies are assembled
+(maps.MapAssembler) and acknowledged, so the cloud sends the next map as its changes. After the last pose the replay
 lingers until a map reply and a trajectory reply at least as new as that pose have arrived.
 """
 
 import logging
 import time
-from dataclasses import dataclass, field
+from collections.abc import Iterator
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from tqdm import tqdm
@@ -19,11 +21,12 @@ from . import wire
 from .broker import Broker, redact
 from .errors import GatewayError
 from .geometry import Pose, ominus, oplus
+from .maps import MapAssembler
 from .outputs import write_map, write_timings, write_tum
 from .reading import LaserReading
 from .rosout import write_ros_bag
 from .registry import Registration, record
-from .session import reply_queue, scan_queue
+from .session import ack_queue, reply_queue, scan_queue
 
 log = logging.getLogger(__name__)
 RATES = ("lossless", "realtime", "max")
@@ -40,6 +43,8 @@ class ReplayOptions:
     connect_timeout: float = 5.0
     linger: float = 10.0  # after the last pose, longest wait for the final map and trajectory
     progress: bool = True
+    whole_maps: bool = False  # acknowledge no maps: the cloud then sends every map whole
+    watchers: tuple = ()  # live outputs (live.LiveFeed, foxglove_feed.FoxgloveFeed): told of every reply
 
 
 @dataclass
@@ -48,7 +53,10 @@ class ReplayResult:
     poses: dict[int, Pose] = field(default_factory=dict)
     covariances: dict[int, tuple[float, ...]] = field(default_factory=dict)
     timings: list[dict] = field(default_factory=list)
-    map: wire.MapReply | None = None
+    map: wire.MapReply | None = None  # the newest map assembled
+    map_bytes: dict[int, int] = field(default_factory=dict)  # reading -> map reply bytes that came with it
+    map_gaps: int = 0  # changes whose base map was not held (a whole map was asked for)
+    map_bytes_log: list[int] = field(default_factory=list)  # frame size of every map reply, in order
     trajectory: wire.TrajectoryReply | None = None  # the smoothed path of the highest step
     last_step: int = -1  # highest filter step among the accepted pose replies
     malformed: int = 0
@@ -58,6 +66,11 @@ class ReplayResult:
     @property
     def answered(self) -> int:
         return len(self.poses)
+
+    @property
+    def map_replies(self) -> tuple[int, int]:
+        """(map replies received, their bytes)."""
+        return len(self.map_bytes_log), sum(self.map_bytes_log)
 
     @property
     def last_answered(self) -> int:
@@ -80,6 +93,8 @@ class _Session:
         self.bar = tqdm(total=len(readings), unit="scan", disable=not options.progress, leave=True,
                         dynamic_ncols=True)
         self.start = time.monotonic()
+        self.maps = MapAssembler(options.session)
+        self.unplaced_map_bytes = 0  # map replies before the first pose reply
 
     def send(self, i: int) -> None:
         frame = wire.encode(wire.ScanFrame(self.opt.session, i, self.readings[i]))
@@ -91,6 +106,8 @@ class _Session:
     def absorb(self, seconds: float) -> None:
         for arrived, body in self.broker.poll(seconds):
             self._reply(arrived, body)
+        for w in self.opt.watchers:
+            w.flush()
         res = self.result
         elapsed = time.monotonic() - self.start
         self.bar.set_postfix(answered=res.answered, dropped=res.dropped(), malformed=res.malformed,
@@ -116,17 +133,43 @@ class _Session:
             res.timings.append({"sequence": msg.sequence, "stamp": self.readings[msg.sequence].stamp,
                                 "latency_ms": (now - self.sent_at[msg.sequence]) * 1e3,
                                 "trace": dict(msg.timings)})
+            if self.unplaced_map_bytes:
+                res.map_bytes[msg.sequence] = self.unplaced_map_bytes
+                self.unplaced_map_bytes = 0
+            counts = {"answered": res.answered, "dropped": res.dropped(), "sent": res.sent,
+                      "malformed": res.malformed}
+            for w in self.opt.watchers:
+                w.pose(msg.sequence, msg.step, msg.pose, msg.covariance, res.timings[-1]["trace"],
+                       self.readings[msg.sequence], counts)
             self.last_progress = now
-        elif isinstance(msg, wire.MapReply):
-            if res.map is None or msg.step >= res.map.step:
-                res.map = msg
+        elif isinstance(msg, (wire.MapReply, wire.MapChanges)):
+            self._map(msg, len(body))
         elif isinstance(msg, wire.TrajectoryReply):
             if len(msg.sequences) and int(msg.sequences[-1]) >= res.sent:
                 res.ignored += 1  # covers a scan that was not sent
             elif res.trajectory is None or msg.step >= res.trajectory.step:
                 res.trajectory = msg
+                for w in self.opt.watchers:
+                    w.trajectory(msg.poses.tolist())
         else:
             res.ignored += 1  # a scan frame on the reply queue
+
+    def _map(self, msg: wire.MapReply | wire.MapChanges, size: int) -> None:
+        """Assembles and acknowledges a map reply; its bytes go to the newest answered reading."""
+        res = self.result
+        res.map_bytes_log.append(size)
+        if res.last_answered >= 0:
+            res.map_bytes[res.last_answered] = res.map_bytes.get(res.last_answered, 0) + size
+        else:
+            self.unplaced_map_bytes += size
+        assembled, ack = self.maps.accept(msg)
+        res.map_gaps = self.maps.gaps
+        if assembled is not None and (res.map is None or assembled.step >= res.map.step):
+            res.map = assembled
+            for w in self.opt.watchers:
+                w.map(assembled)
+        if not self.opt.whole_maps:
+            self.broker.publish_ack(wire.encode(ack))
 
     def missing_final(self) -> list[str]:
         """What has not yet arrived at least as new as the last pose: "map", "trajectory"."""
@@ -149,14 +192,26 @@ class _Session:
 
 
 def replay(readings: list[LaserReading], options: ReplayOptions) -> ReplayResult:
+    if not readings:
+        raise GatewayError("no readings to replay")
+    return _run(readings, options, _stream)
+
+
+def replay_live(source: Iterator[LaserReading | None], options: ReplayOptions,
+                readings: list[LaserReading]) -> ReplayResult:
+    """Streams readings as `source` yields them (None: nothing new yet), appending each to
+    `readings`, in real time: the cloud drops what arrives while it is busy."""
+    return _run(readings, replace(options, rate="realtime"), lambda s: _stream_live(s, source))
+
+
+def _run(readings: list[LaserReading], options: ReplayOptions, drive) -> ReplayResult:
     if options.rate not in RATES:
         raise GatewayError(f"unknown rate {options.rate!r} (choose {', '.join(RATES)})")
     if options.window < 1:
         raise GatewayError("--window must be at least 1")
-    if not readings:
-        raise GatewayError("no readings to replay")
     sq, rq = scan_queue(options.session), reply_queue(options.session)
-    broker = Broker(options.broker_url, sq, rq, options.connect_timeout)
+    broker = Broker(options.broker_url, sq, rq, options.connect_timeout,
+                    None if options.whole_maps else ack_queue(options.session))
     registration = None
     try:
         if options.zk:
@@ -164,7 +219,7 @@ def replay(readings: list[LaserReading], options: ReplayOptions) -> ReplayResult
                                                            options.rate), options.connect_timeout)
         s = _Session(readings, options, broker)
         try:
-            _stream(s)
+            drive(s)
         finally:
             s.bar.close()
         s.result.elapsed = time.monotonic() - s.start
@@ -188,6 +243,26 @@ def _stream(s: _Session) -> None:
                 s.absorb(min(left, 0.05))
         s.send(i)
         s.absorb(0)
+    _finish(s)
+
+
+def _stream_live(s: _Session, source: Iterator[LaserReading | None]) -> None:
+    for reading in source:
+        if reading is None:
+            s.absorb(0)
+            continue
+        s.readings.append(reading)
+        s.bar.total = len(s.readings)
+        s.send(len(s.readings) - 1)
+        s.absorb(0)
+    if not s.readings:
+        raise GatewayError("no readings arrived")
+    _finish(s)
+
+
+def _finish(s: _Session) -> None:
+    """After the last scan: the last replies, then the final map and trajectory."""
+    opt, n = s.opt, len(s.readings)
     s.last_progress = max(s.last_progress, time.monotonic())
     while s.result.last_answered < n - 1:
         if opt.rate == "lossless":
@@ -202,6 +277,8 @@ def _stream(s: _Session) -> None:
     end = time.monotonic() + opt.linger
     while s.missing_final() and (left := end - time.monotonic()) > 0:
         s.absorb(min(left, 0.1))
+    for w in opt.watchers:
+        w.flush(force=True)
     if missing := s.missing_final():
         log.warning("no %s reply of step >= %d (the last pose's) within --linger %g s; writing what "
                     "arrived", " and no ".join(missing), s.result.last_step, opt.linger)
@@ -254,7 +331,9 @@ def write_outputs(directory: Path, readings: list[LaserReading], result: ReplayR
     stamps = [r.stamp for r in readings]
     write_tum(directory / "trajectory.tum", stamps, poses)
     write_tum(directory / "trajectory_online.tum", stamps, online)
-    write_timings(directory / "timings.csv", sorted(result.timings, key=lambda row: row["sequence"]))
+    rows = [dict(row, map_bytes=result.map_bytes.get(row["sequence"]))
+            for row in sorted(result.timings, key=lambda row: row["sequence"])]
+    write_timings(directory / "timings.csv", rows)
     written = ["trajectory.tum", "trajectory_online.tum", "timings.csv"]
     if result.map is not None and write_map(directory, result.map):
         written += ["map.pgm", "map.yaml", "map.png"]

@@ -80,6 +80,7 @@ final class MapCommand implements Callable<Integer> {
       PrintWriter o = spec.commandLine().getOut();
       outputs.finish(processor.trajectory(), processor.map(), cfg)
           .ifPresent(why -> o.println("trajectory.clf not written: " + why));
+      files.drawTrajectoryIfAsked();
       o.printf(Locale.ROOT, "%d readings, %d processed, %d particles, %.1f s; outputs in %s%n",
           readings.size(), processor.steps(), cfg.particles(), seconds, out);
     }

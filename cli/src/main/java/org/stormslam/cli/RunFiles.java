@@ -1,6 +1,9 @@
 package org.stormslam.cli;
 
+import java.io.IOException;
+import java.nio.file.Files;
 import java.nio.file.Path;
+import org.stormslam.core.output.TrajectoryOverlay;
 import picocli.CommandLine.Option;
 import picocli.CommandLine.Parameters;
 
@@ -19,6 +22,9 @@ public final class RunFiles {
   @Option(names = "--no-progress", description = "no progress bar")
   boolean noProgress;
 
+  @Option(names = "--draw-trajectory", description = "draw the trajectory over map.png")
+  boolean drawTrajectory;
+
   public Path input() {
     return input;
   }
@@ -29,5 +35,12 @@ public final class RunFiles {
 
   public boolean progress() {
     return !noProgress;
+  }
+
+  /** Redraws map.png with the trajectory over it, when asked (map.pgm stays as it is). */
+  public void drawTrajectoryIfAsked() throws IOException {
+    if (drawTrajectory && Files.exists(out.resolve("map.yaml"))) {
+      TrajectoryOverlay.draw(out);
+    }
   }
 }

@@ -50,6 +50,19 @@ public final class LocalMapCommand implements Callable<Integer> {
 
   @Mixin ReplayOptions replayOptions;
 
+  @Option(names = "--view", paramLabel = "[HOST:]PORT",
+      description = "serve the live page during the run (host default 127.0.0.1; docs/live-view.md)")
+  String view;
+
+  @Option(names = "--foxglove", paramLabel = "[HOST:]PORT", arity = "0..1",
+      fallbackValue = "8765",
+      description = "stream the run over the Foxglove WebSocket protocol (default 127.0.0.1:8765)")
+  String foxglove;
+
+  @Option(names = "--whole-maps",
+      description = "the gateway acknowledges no maps: every map travels whole (wire version 1's way)")
+  boolean wholeMaps;
+
   @Option(names = "--checkpoint-interval", paramLabel = "K",
       defaultValue = "" + Checkpoints.DEFAULT_INTERVAL,
       description = "checkpoint the filter after every K-th step, in memory: a task that stops"
@@ -99,6 +112,15 @@ public final class LocalMapCommand implements Callable<Integer> {
       if (!files.progress()) {
         replay.add("--no-progress");
       }
+      if (wholeMaps) {
+        replay.add("--whole-maps");
+      }
+      if (view != null) {
+        replay.addAll(List.of("--view", view));
+      }
+      if (foxglove != null) {
+        replay.addAll(List.of("--foxglove", foxglove));
+      }
       // the password travels in the environment, never on a command line
       int code = run(replay, Map.of("STORMSLAM_BROKER_URL", stack.amqpUrl()), err);
       stack.kill(topology);
@@ -111,6 +133,7 @@ public final class LocalMapCommand implements Callable<Integer> {
         TrajectoryReader.readTum(out.resolve("trajectory.tum")), out)
         .ifPresent(why -> err.println("trajectory.clf not written: " + why));
     RunOutputs.writeConfig(config, out);
+    files.drawTrajectoryIfAsked();
     err.printf(Locale.ROOT, "stormslam: %d readings, %d particles, %d ScanMatcher tasks, %.1f s;"
         + " outputs in %s%n", replayed.readings().size(), config.particles(), parallelism,
         (System.nanoTime() - t0) / 1e9, out);
