@@ -18,6 +18,7 @@ must_have=(
   org/stormslam/topology/SlamTopology.class
   org/stormslam/topology/cluster/SubmitTopology.class
   org/stormslam/topology/cluster/ClusterControl.class
+  org/stormslam/topology/cluster/ClusterMapCommand.class
   org/stormslam/core/filter/SlamProcessor.class
   org/ejml/data/DMatrixRMaj.class
   picocli/CommandLine.class

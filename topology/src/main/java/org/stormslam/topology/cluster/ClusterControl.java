@@ -35,12 +35,17 @@ public final class ClusterControl {
   private static final long POLL_MS = 500;
 
   public static void main(String[] args) {
+    System.exit(run(args));
+  }
+
+  /** Runs one command (e.g. {@code "kill", NAME}) and returns its exit code. */
+  static int run(String... args) {
     CommandLine cli = new CommandLine(new ClusterControl());
     cli.setExecutionExceptionHandler((e, line, parsed) -> {
       line.getErr().println("ClusterControl: " + rootMessage(e));
       return 3;
     });
-    System.exit(cli.execute(args));
+    return cli.execute(args);
   }
 
   /** Runs {@code action} with a client of the configured Nimbus. */

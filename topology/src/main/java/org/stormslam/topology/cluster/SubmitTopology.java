@@ -68,17 +68,9 @@ public final class SubmitTopology implements Callable<Integer> {
 
   @Override
   public Integer call() {
-    String url = System.getenv(BROKER_URL_ENV);
-    if (url == null || url.isBlank()) {
-      return fail(2, "set " + BROKER_URL_ENV + " to the broker's URL"
-          + " (amqp://USER:PASSWORD@HOST:PORT/VHOST)");
-    }
-    if (!url.startsWith("amqp://") && !url.startsWith("amqps://")) {
-      return fail(2, BROKER_URL_ENV + " is not an amqp:// or amqps:// URL");
-    }
-    if (System.getProperty("storm.jar") == null) {
-      return fail(2, "no topology jar to upload: run through `storm jar`"
-          + " or give -Dstorm.jar=topology-VERSION-storm.jar");
+    String problem = environmentProblem();
+    if (problem != null) {
+      return fail(2, problem);
     }
     if (workers < 1) {
       return fail(2, "--workers must be ≥ 1: " + workers);
@@ -94,6 +86,37 @@ public final class SubmitTopology implements Callable<Integer> {
     } catch (ConfigException | IllegalArgumentException e) {
       return fail(2, e.getMessage());
     }
+    int code = submit(name, settings, workers);
+    if (code == 0) {
+      System.out.printf("submitted %s: %d ScanMatcher task(s) on %d worker(s), %d particles, %s%n",
+          name, parallelism, workers, settings.slam().particles(),
+          session != null ? "session " + session : "gateways discovered in ZooKeeper " + zk);
+    }
+    return code;
+  }
+
+  /** What keeps a submission from this process, or null: the broker URL and the jar. */
+  static String environmentProblem() {
+    String url = System.getenv(BROKER_URL_ENV);
+    if (url == null || url.isBlank()) {
+      return "set " + BROKER_URL_ENV + " to the broker's URL"
+          + " (amqp://USER:PASSWORD@HOST:PORT/VHOST)";
+    }
+    if (!url.startsWith("amqp://") && !url.startsWith("amqps://")) {
+      return BROKER_URL_ENV + " is not an amqp:// or amqps:// URL";
+    }
+    if (System.getProperty("storm.jar") == null) {
+      return "no topology jar to upload: run through `storm jar`"
+          + " or give -Dstorm.jar=topology-VERSION-storm.jar";
+    }
+    return null;
+  }
+
+  /**
+   * Submits the topology of {@code settings} as {@code name} on {@code workers} worker
+   * processes to the configured Nimbus: 0 submitted, 1 refused (the reason on stderr).
+   */
+  static int submit(String name, TopologySettings settings, int workers) {
     Config conf = SlamTopology.config(settings);
     conf.setNumWorkers(workers);
     try {
@@ -112,9 +135,6 @@ public final class SubmitTopology implements Callable<Integer> {
       // Nimbus unreachable, upload failed: Storm wraps these in RuntimeException
       return fail(1, "submission failed: " + e);
     }
-    System.out.printf("submitted %s: %d ScanMatcher task(s) on %d worker(s), %d particles, %s%n",
-        name, parallelism, workers, settings.slam().particles(),
-        session != null ? "session " + session : "gateways discovered in ZooKeeper " + zk);
     return 0;
   }
 
