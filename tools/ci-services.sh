@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs (Debian packages, only if missing) and starts RabbitMQ and ZooKeeper on the loopback
-# interface for the tests that need real servers, and waits until both answer. Already running
+# interface for the tests that need real servers, and waits until both answer; installs
+# docker-compose (to validate docker-compose.yml) and socat (the cluster's forwarders). Already running
 # servers are left as they are. Idempotent; every wait is bounded.
 #   RabbitMQ  127.0.0.1:${RABBIT_PORT:-5672}, node ${RABBIT_NODE:-rabbit@localhost}, guest/guest
 #   ZooKeeper 127.0.0.1:${ZK_PORT:-2181}, data in ${ZK_DIR:-/tmp/stormslam-zk-$ZK_PORT}
@@ -17,11 +18,19 @@ port_open() { (exec 3<>"/dev/tcp/127.0.0.1/$1") 2>/dev/null; }
 missing=()
 command -v rabbitmq-server >/dev/null || missing+=(rabbitmq-server)
 [[ -x "$ZK_HOME/bin/zkServer.sh" ]] || missing+=(zookeeper)
-if ((${#missing[@]})); then
-  say "installing ${missing[*]}"
+# tools without their recommendations (docker-compose's would bring a Docker engine):
+# docker-compose validates docker-compose.yml (tools/check-compose.sh); socat and iproute2
+# make the cluster's simulated hosts (tools/cluster/hosts.sh)
+tools=()
+command -v docker-compose >/dev/null || tools+=(docker-compose)
+command -v socat >/dev/null || tools+=(socat)
+command -v ip >/dev/null || tools+=(iproute2)
+if ((${#missing[@]} + ${#tools[@]})); then
+  say "installing ${missing[*]} ${tools[*]}"
   export DEBIAN_FRONTEND=noninteractive
   timeout 300 apt-get update -qq
-  timeout 600 apt-get install -y -qq "${missing[@]}" >/dev/null
+  ((${#missing[@]} == 0)) || timeout 600 apt-get install -y -qq "${missing[@]}" >/dev/null
+  ((${#tools[@]} == 0)) || timeout 600 apt-get install -y -qq --no-install-recommends "${tools[@]}" >/dev/null
 fi
 
 # --- RabbitMQ

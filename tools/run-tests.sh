@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Every test of the project: the Java modules (Maven Surefire), then the Python gateway
 # (pytest), then the end-to-end test across the modules (src/test/e2e: the launcher's local
-# runner, gateway → topology → outputs), then the cluster check (Nimbus, a Supervisor and
-# worker JVMs on this machine, against RabbitMQ and ZooKeeper: tools/cluster-check.sh). Tests that need RabbitMQ or ZooKeeper expect them on 127.0.0.1 (see
+# runner, gateway → topology → outputs), then docker-compose.yml (tools/check-compose.sh) and the
+# cluster check (Nimbus, two Supervisors in their own network namespaces and worker JVMs on this
+# machine, against RabbitMQ and ZooKeeper: tools/cluster-check.sh). Tests that need RabbitMQ or ZooKeeper expect them on 127.0.0.1 (see
 # tools/ci-services.sh); outside CI they skip with a reason when those are not running.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -21,5 +22,8 @@ echo "== End-to-end tests (pytest src/test/e2e) =="
 tools/setup-python.sh
 .venv/bin/python -m pytest -rs src/test/e2e
 
-echo "== Cluster check (a real multi-process Storm cluster on this machine, tools/cluster-check.sh) =="
+echo "== docker-compose.yml (validated without an engine, checked against the scripts: tools/check-compose.sh) =="
+tools/check-compose.sh
+
+echo "== Cluster check (a real multi-process Storm cluster on this machine, 2 supervisors in network namespaces: tools/cluster-check.sh) =="
 tools/cluster-check.sh

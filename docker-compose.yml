@@ -1,0 +1,87 @@
+# stormslam on a Storm 2.8.3 cluster in containers (README: "Deploying with Docker Compose").
+#
+#   cp .env.example .env && $EDITOR .env        # credentials: .env is never committed
+#   mvn -B -pl slam-core,topology -am -DskipTests package   # the shaded jar the submit service uploads
+#   docker-compose up -d --scale supervisor=3   # ZooKeeper, RabbitMQ, Nimbus, 3 supervisors, UI
+#   docker-compose run --rm submit              # submit the topology (one shot)
+#   docker-compose run --rm gateway replay /data/aces_300.clf --zk zookeeper:2181 --out /out/run
+#
+# Images are public and pinned: storm matches <storm.version> of pom.xml (2.8.3), zookeeper the
+# 3.9 line Storm 2.8.3 ships. Published ports bind to 127.0.0.1 only (the UI, the broker for a
+# gateway on this machine); Nimbus, the supervisors and their worker slots stay on the compose
+# network. tools/check-compose.sh validates this file and checks it against the scripts.
+
+x-storm: &storm
+  image: storm:2.8.3
+  restart: unless-stopped
+  depends_on: [zookeeper]
+
+# for those that talk to the broker: the supervisors (their workers read it, docs/cluster.md),
+# the submit service (SubmitTopology checks it) and the gateway
+x-broker: &broker
+  STORMSLAM_BROKER_URL: amqp://${RABBITMQ_USER:?set RABBITMQ_USER in .env}:${RABBITMQ_PASSWORD:?set RABBITMQ_PASSWORD in .env}@rabbitmq:5672/%2F
+
+services:
+  zookeeper:
+    image: zookeeper:3.9.4
+    restart: unless-stopped
+    environment:
+      ZOO_4LW_COMMANDS_WHITELIST: srvr
+
+  rabbitmq:
+    image: rabbitmq:3.13.7
+    restart: unless-stopped
+    environment:
+      RABBITMQ_DEFAULT_USER: ${RABBITMQ_USER:?set RABBITMQ_USER in .env}
+      RABBITMQ_DEFAULT_PASS: ${RABBITMQ_PASSWORD:?set RABBITMQ_PASSWORD in .env}
+    ports:
+      - "127.0.0.1:5672:5672"
+
+  nimbus:
+    <<: *storm
+    # every Storm daemon advertises its container's address, as tools/cluster.sh's hosts do
+    command: sh -c 'exec storm nimbus -c storm.local.hostname="$$(hostname -i)" -c nimbus.thrift.port=6627'
+
+  supervisor:
+    <<: *storm
+    depends_on: [zookeeper, nimbus, rabbitmq]
+    environment: *broker
+    command: >-
+      sh -c 'exec storm supervisor -c storm.local.hostname="$$(hostname -i)"
+      -c supervisor.thrift.port=6628 -c "supervisor.slots.ports=[6700, 6701]"'
+
+  ui:
+    <<: *storm
+    depends_on: [nimbus]
+    command: storm ui -c ui.port=8080
+    ports:
+      - "127.0.0.1:8080:8080"
+
+  # one shot: uploads the shaded jar built on the host and submits the topology
+  submit:
+    <<: *storm
+    restart: "no"
+    depends_on: [nimbus, supervisor]
+    profiles: [submit]
+    environment: *broker
+    volumes:
+      - ./topology/target:/jars:ro
+      - ./config:/config:ro
+    command: >-
+      sh -c 'exec storm jar /jars/topology-0.1.0-SNAPSHOT-storm.jar
+      org.stormslam.topology.cluster.SubmitTopology --name stormslam
+      --config /config/${STORMSLAM_CONFIG:-ros-defaults.yaml}
+      --parallelism ${STORMSLAM_PARALLELISM:-2} --workers ${STORMSLAM_WORKERS:-2}
+      --zk zookeeper:2181'
+
+  gateway:
+    build:
+      context: .
+      dockerfile: gateway/Dockerfile
+    image: stormslam-gateway:0.1.0
+    profiles: [gateway]
+    depends_on: [rabbitmq, zookeeper]
+    environment: *broker
+    volumes:
+      - ./data:/data:ro
+      - ./out/compose:/out
