@@ -7,8 +7,10 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
-echo "bench: building slam-core with its benchmarks..." >&2
-mvn -q -B -pl slam-core -DskipTests package >&2
+if [[ -z "${BENCH_SKIP_BUILD:-}" ]]; then # tools/bench-paper.sh builds once for all its runs
+  echo "bench: building slam-core with its benchmarks..." >&2
+  mvn -q -B -pl slam-core -DskipTests package >&2
+fi
 DATA="${STORMSLAM_DATA:-$ROOT/../shared/data}"
 CP="slam-core/target/test-classes:slam-core/target/classes:$(cat slam-core/target/bench-classpath.txt)"
 exec java -cp "$CP" -Dstormslam.root="$ROOT" -Dstormslam.data="$DATA" \

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The topology's speed-up benchmark in local mode (embedded broker, ZooKeeper, LocalCluster):
 # the serial core, then p = 1..4 ScanMatcher tasks, on the same readings in one JVM.
-#   tools/bench-topology.sh [DATA_FILE [CONFIG [PARTICLES [READINGS [P...]]]]]
+#   tools/bench-topology.sh [DATA_FILE [CONFIG [PARTICLES [READINGS [KEY=VALUE... P...]]]]]
 # Default: the paper's Simbad run (640 beams), its config (every reading processed),
 # 100 particles, the first 100 readings, p = 1 2 3 4. Prints CSV (see TopologyBenchmark).
 set -euo pipefail
@@ -14,8 +14,10 @@ PARTICLES="${3:-100}"
 READINGS="${4:-100}"
 shift $(( $# < 4 ? $# : 4 ))
 PS=("${@:-1 2 3 4}")
-echo "bench: building slam-core and the topology with its benchmarks..." >&2
-mvn -q -B -pl slam-core,topology -am -DskipTests install >&2
+if [[ -z "${BENCH_SKIP_BUILD:-}" ]]; then # tools/bench-paper.sh builds once for all its runs
+  echo "bench: building slam-core and the topology with its benchmarks..." >&2
+  mvn -q -B -pl slam-core,topology -am -DskipTests install >&2
+fi
 CP="topology/target/test-classes:topology/target/classes:$(cat topology/target/bench-classpath.txt)"
 # shellcheck disable=SC2068
 exec java ${BENCH_JAVA_OPTS:--Xmx4g -XX:+UseParallelGC} -cp "$CP" -Dlog4j2.configurationFile="$ROOT/topology/config/log4j2-local.xml" \

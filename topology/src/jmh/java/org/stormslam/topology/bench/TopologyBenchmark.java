@@ -4,6 +4,7 @@ import java.nio.file.Path;
 import java.time.Duration;
 import java.util.ArrayList;
 import java.util.Arrays;
+import java.util.LinkedHashMap;
 import java.util.List;
 import java.util.Locale;
 import java.util.Map;
@@ -36,19 +37,33 @@ import org.stormslam.topology.testing.WireGateway.Replies;
  * p = 1 … 4 ScanMatcher tasks on the same readings, in one JVM, every reading processed (the
  * paper's Simbad setting by default), both after an unmeasured warm-up run. Prints, per run,
  * the median and mean time per processed reading, the speed-up over the serial core, the
- * median I/O overhead (total − max task compute − resampling compute), the median imbalance
- * and the map bytes moved per resampling.
+ * median I/O overhead (total − max task compute − resampling compute), the median imbalance,
+ * the map bytes moved per resampling, the median GC time and the score evaluations per particle
+ * and reading (mean and standard deviation over the steps: the paper's "step count").
  *
- * <p>Arguments: {@code DATA_FILE CONFIG_YAML PARTICLES READINGS P...}; see tools/bench-topology.sh.
+ * <p>Arguments: {@code DATA_FILE CONFIG_YAML PARTICLES READINGS [KEY=VALUE...] P...}: the
+ * KEY=VALUE pairs override the file's parameters (as {@code --set} does); see
+ * tools/bench-topology.sh and tools/bench-paper.sh.
  */
 public final class TopologyBenchmark {
 
   public static void main(String[] args) throws Exception {
     Path data = Path.of(args[0]);
-    SlamConfig config = SlamConfigLoader.load(Path.of(args[1]))
-        .with(Parameter.particles, Integer.parseInt(args[2]));
+    Map<String, Object> overrides = new LinkedHashMap<>();
+    overrides.put(Parameter.particles.name(), Integer.parseInt(args[2]));
+    List<Integer> pList = new ArrayList<>();
+    for (String a : Arrays.copyOfRange(args, 4, args.length)) {
+      int eq = a.indexOf('=');
+      if (eq > 0) {
+        overrides.put(a.substring(0, eq), Double.valueOf(a.substring(eq + 1)));
+      } else {
+        pList.add(Integer.parseInt(a));
+      }
+    }
+    SlamConfig config = SlamConfigLoader.apply(SlamConfigLoader.load(Path.of(args[1])),
+        overrides, "arguments");
     int count = Integer.parseInt(args[3]);
-    int[] ps = Arrays.stream(args, 4, args.length).mapToInt(Integer::parseInt).toArray();
+    int[] ps = pList.stream().mapToInt(Integer::intValue).toArray();
     List<LaserReading> all = LogReaders.read(data);
     List<LaserReading> readings = all.subList(0, Math.min(count, all.size()));
     System.out.printf(Locale.ROOT, "# %s: %d readings, %d particles, %d beams; %d cores%n",
@@ -56,28 +71,35 @@ public final class TopologyBenchmark {
         readings.get(0).laser().beamCount(), Runtime.getRuntime().availableProcessors());
 
     List<Double> serialMs = new ArrayList<>();
+    List<Double> serialEvaluations = new ArrayList<>();
     for (int pass = 0; pass < 2; pass++) { // the first pass warms the JIT up, unmeasured
       serialMs.clear();
+      serialEvaluations.clear();
       SlamProcessor serial = new SlamProcessor(config);
       for (LaserReading r : readings) {
-        serial.process(r).ifPresent(s -> serialMs.add(s.report().totalMs()));
+        serial.process(r).ifPresent(s -> {
+          serialMs.add(s.report().totalMs());
+          serialEvaluations.add((double) s.report().scoreEvaluations() / config.particles());
+        });
       }
     }
     double serialMedian = median(serialMs);
+    // columns after bytes_per_resampling were added later: readers of the older ones keep working
     System.out.println("run,steps,median_ms,mean_ms,speedup_median,compute_max_median_ms,"
         + "compute_mean_median_ms,io_median_ms,imbalance_median_ms,transfer_median_ms,"
-        + "resamplings,bytes_per_resampling");
-    System.out.printf(Locale.ROOT, "serial,%d,%.1f,%.1f,1.00,%.1f,%.1f,0,0,0,,%n",
-        serialMs.size(), serialMedian, mean(serialMs), serialMedian, serialMedian);
+        + "resamplings,bytes_per_resampling,gc_median_ms,evaluations_mean,evaluations_sd");
+    System.out.printf(Locale.ROOT, "serial,%d,%.1f,%.1f,1.00,%.1f,%.1f,0,0,0,,,,%.1f,%.1f%n",
+        serialMs.size(), serialMedian, mean(serialMs), serialMedian, serialMedian,
+        mean(serialEvaluations), sd(serialEvaluations));
     // the machine's own ceiling: the particle updates alone, split over plain threads
     double oneThread = updateOnly(config, readings, 1);
     for (int threads : new int[] {1, 2}) {
       double ms = threads == 1 ? oneThread : updateOnly(config, readings, threads);
-      System.out.printf(Locale.ROOT, "updates-only-%d-threads,,%.1f,,%.2f,,,,,,,%n", threads, ms,
-          oneThread / ms);
+      System.out.printf(Locale.ROOT, "updates-only-%d-threads,,%.1f,,%.2f,,,,,,,,,,%n", threads,
+          ms, oneThread / ms);
     }
     double probe = twoThreadProbe();
-    System.out.printf(Locale.ROOT, "cpu-probe-2-threads,,,,%.2f,,,,,,,%n", probe);
+    System.out.printf(Locale.ROOT, "cpu-probe-2-threads,,,,%.2f,,,,,,,,,,%n", probe);
     try (LocalStack stack = LocalStack.start(null, null);
         CuratorFramework zk = CuratorFrameworkFactory.newClient(stack.zkConnect(),
             new RetryNTimes(3, 200))) {
@@ -92,6 +114,8 @@ public final class TopologyBenchmark {
         List<Double> computeMax = new ArrayList<>();
         List<Double> computeMean = new ArrayList<>();
         List<Double> transfer = new ArrayList<>();
+        List<Double> gc = new ArrayList<>();
+        List<Double> evaluations = new ArrayList<>();
         double bytes = 0;
         int resamplings = 0;
         for (PoseReply r : replies.poses().values()) {
@@ -104,16 +128,20 @@ public final class TopologyBenchmark {
           computeMax.add(timing(r, "compute_max_ms"));
           computeMean.add(timing(r, "compute_mean_ms"));
           transfer.add(timing(r, "transfer_ms"));
+          gc.add(timing(r, "gc_ms"));
+          evaluations.add(timing(r, "score_evaluations") / config.particles());
           if (timing(r, "resampled") == 1) {
             resamplings++;
             bytes += timing(r, "bytes_moved");
           }
         }
         double m = median(total);
-        System.out.printf(Locale.ROOT, "p=%d,%d,%.1f,%.1f,%.2f,%.1f,%.1f,%.2f,%.2f,%.2f,%d,%.0f%n",
+        System.out.printf(Locale.ROOT,
+            "p=%d,%d,%.1f,%.1f,%.2f,%.1f,%.1f,%.2f,%.2f,%.2f,%d,%.0f,%.1f,%.1f,%.1f%n",
             p, total.size(), m, mean(total), serialMedian / m, median(computeMax),
             median(computeMean), median(io), median(imbalance), median(transfer), resamplings,
-            resamplings == 0 ? 0 : bytes / resamplings);
+            resamplings == 0 ? 0 : bytes / resamplings, median(gc), mean(evaluations),
+            sd(evaluations));
       }
     }
     System.exit(0);
@@ -241,5 +269,11 @@ public final class TopologyBenchmark {
 
   private static double mean(List<Double> xs) {
     return xs.stream().mapToDouble(Double::doubleValue).average().orElse(Double.NaN);
+  }
+
+  private static double sd(List<Double> xs) {
+    double m = mean(xs);
+    return Math.sqrt(xs.stream().mapToDouble(x -> (x - m) * (x - m)).sum()
+        / Math.max(1, xs.size() - 1));
   }
 }

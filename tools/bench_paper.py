@@ -1,0 +1,460 @@
+"""Tables, plots, the scaling model and report.md of `./stormslam bench paper` (tools/bench-paper.sh).
+
+Reads what tools/bench-paper.sh measured in OUT/raw/ — JMH's CSV of FilterStepBenchmark
+(Table 2), TopologyBenchmark's CSV in local mode (Figures 4–8) and the timings.csv of each
+`map --cluster` run — and writes OUT/<name>.csv and OUT/<name>.png for table2, fig4, fig5a,
+fig5b, fig5c, fig6, fig7, fig8 and model, and OUT/report.md.
+
+    .venv/bin/python tools/bench_paper.py OUT [--paper ../shared/docs/paper.md]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import statistics
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+# Table 2 of the paper: serial ms per reading, (beams, cut-off) -> {particles: ms}
+PAPER_TABLE2 = {
+    (640, 0): {20: 987.8, 60: 2778.7, 100: 4633.84},
+    (640, 140): {20: 792.86, 60: 2391.4, 100: 4008.7},
+    (180, 0): {20: 180.0, 60: 537.0, 100: 927.2},
+}
+BEAMS = {"simbad": 640, "aces": 180}
+# the paper's cluster: 5 worker nodes x 4 cores, one task per core, 1 Gbit Ethernet
+PAPER_TASKS = (4, 8, 12, 16, 20)
+PAPER_BANDWIDTH_BYTES_PER_MS = 1e9 / 8 / 1000
+
+
+@dataclass
+class Run:
+    """One row of TopologyBenchmark (a p = N row) or one `map --cluster` run, per processed reading."""
+
+    p: int
+    steps: int
+    median_ms: float
+    compute_max_ms: float
+    compute_mean_ms: float
+    io_ms: float
+    imbalance_ms: float
+    gc_ms: float
+    resamplings: int
+    bytes_per_resampling: float
+    evaluations_mean: float
+    evaluations_sd: float
+
+
+@dataclass
+class LocalBench:
+    serial_ms: float
+    serial_evaluations: tuple[float, float]
+    probe: float
+    runs: dict[int, Run]
+
+
+def number(text: str) -> float:
+    return float(text) if text not in ("", None) else math.nan
+
+
+def read_local(path: Path) -> LocalBench:
+    rows = list(csv.DictReader(line for line in path.read_text().splitlines() if not line.startswith("#")))
+    by_run = {r["run"]: r for r in rows}
+    serial = by_run["serial"]
+    runs = {}
+    for r in rows:
+        if not r["run"].startswith("p="):
+            continue
+        p = int(r["run"][2:])
+        runs[p] = Run(p, int(r["steps"]), number(r["median_ms"]), number(r["compute_max_median_ms"]),
+                      number(r["compute_mean_median_ms"]), number(r["io_median_ms"]),
+                      number(r["imbalance_median_ms"]), number(r["gc_median_ms"]), int(r["resamplings"]),
+                      number(r["bytes_per_resampling"]), number(r["evaluations_mean"]),
+                      number(r["evaluations_sd"]))
+    return LocalBench(number(serial["median_ms"]),
+                      (number(serial["evaluations_mean"]), number(serial["evaluations_sd"])),
+                      number(by_run["cpu-probe-2-threads"]["speedup_median"]), runs)
+
+
+def read_cluster(path: Path, p: int, particles: int) -> Run:
+    """The per-reading timings.csv of a `map --cluster` run, summarised as TopologyBenchmark does."""
+    rows = [r for r in csv.DictReader(path.open()) if r["total_ms"] not in ("", None)]
+    col = lambda name: [float(r[name]) for r in rows]  # noqa: E731
+    resampled = [r for r in rows if float(r["resampled"]) == 1]
+    evaluations = [e / particles for e in col("score_evaluations")]
+    return Run(p, len(rows), statistics.median(col("total_ms")), statistics.median(col("compute_max_ms")),
+               statistics.median(col("compute_mean_ms")), statistics.median(col("io_ms")),
+               statistics.median(col("imbalance_ms")), statistics.median(col("gc_ms")), len(resampled),
+               statistics.mean(float(r["bytes_moved"]) for r in resampled) if resampled else 0.0,
+               statistics.mean(evaluations), statistics.stdev(evaluations) if len(evaluations) > 1 else 0.0)
+
+
+def read_jmh(path: Path) -> list[dict]:
+    if not path.exists():
+        return []
+    return list(csv.DictReader(path.open()))
+
+
+def write_csv(path: Path, header: list[str], rows: list[list]) -> None:
+    with path.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        for row in rows:
+            w.writerow([f"{v:.2f}" if isinstance(v, float) else v for v in row])
+
+
+def save(fig, path: Path) -> None:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+# --- the scaling model ---------------------------------------------------------------------
+
+
+@dataclass
+class ScalingModel:
+    """Time per reading against the number of ScanMatcher tasks p:
+
+        T(p) = c·N / min(p, cores) + σ·sqrt(2·(N/p)·ln p) + io(p) + φ·B(p) / W
+
+    c: compute per particle and reading (the serial core's median / N); cores: the cores the
+    tasks really get (here the two-thread probe, on the paper's cluster one per task); the
+    second term is the expected lead of the slowest of p tasks, each the sum of N/p particle
+    costs of standard deviation σ (fitted to the measured imbalance); io(p) = a + b·p (fitted
+    to the measured I/O per step); φ: resamplings per step; B(p) = β·N·(1 − 1/p): bytes of maps
+    moved per resampling (a particle's copy lands on another task with probability 1 − 1/p;
+    β fitted); W: bandwidth.
+    """
+
+    c: float
+    sigma: float
+    io_a: float
+    io_b: float
+    phi: float
+    beta: float
+
+    def predict(self, p: int, n: int, cores: float, bandwidth: float, c: float | None = None) -> float:
+        c = self.c if c is None else c
+        sigma = self.sigma * c / self.c  # the spread of a particle's cost scales with its cost
+        lead = sigma * math.sqrt(2 * (n / p) * math.log(p)) if p > 1 else 0.0
+        transfer = self.phi * self.beta * n * (1 - 1 / p) / bandwidth
+        return c * n / min(p, cores) + lead + self.io_a + self.io_b * p + transfer
+
+    @staticmethod
+    def fit(bench: LocalBench, n: int) -> "ScalingModel":
+        runs = sorted(bench.runs.values(), key=lambda r: r.p)
+        c = bench.serial_ms / n
+        # σ: least squares of imbalance = σ·sqrt(2 (N/p) ln p) over p > 1
+        xs = [(math.sqrt(2 * (n / r.p) * math.log(r.p)), r.imbalance_ms) for r in runs if r.p > 1]
+        sigma = sum(x * y for x, y in xs) / sum(x * x for x, _ in xs) if xs else 0.0
+        io_a, io_b = line_fit([r.p for r in runs], [r.io_ms for r in runs])
+        steps = sum(r.steps for r in runs)
+        phi = sum(r.resamplings for r in runs) / steps if steps else 0.0
+        moved = [(n * (1 - 1 / r.p), r.bytes_per_resampling) for r in runs if r.p > 1 and r.resamplings]
+        beta = sum(x * y for x, y in moved) / sum(x * x for x, _ in moved) if moved else 0.0
+        return ScalingModel(c, sigma, io_a, io_b, phi, beta)
+
+
+def line_fit(xs: list[float], ys: list[float]) -> tuple[float, float]:
+    if len(xs) < 2:
+        return (ys[0] if ys else 0.0), 0.0
+    mx, my = statistics.mean(xs), statistics.mean(ys)
+    sxx = sum((x - mx) ** 2 for x in xs)
+    b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx else 0.0
+    return my - b * mx, b
+
+
+# --- the report ------------------------------------------------------------------------------
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("out", type=Path)
+    ap.add_argument("--paper", type=Path, help="the paper's text (only to name it in the report)")
+    args = ap.parse_args()
+    out: Path = args.out
+    raw = out / "raw"
+    settings = dict(kv.split("=", 1) for kv in (raw / "settings.txt").read_text().split() if "=" in kv)
+    n = int(settings["particles"])
+    report: list[str] = []
+
+    # Table 2
+    jmh = read_jmh(raw / "table2.csv") + read_jmh(raw / "table2-cutoff.csv")
+    t2 = []
+    for r in jmh:
+        beams, cutoff, particles = BEAMS[r["Param: dataset"]], int(r["Param: cutoff"]), int(r["Param: particles"])
+        paper = PAPER_TABLE2.get((beams, cutoff), {}).get(particles, math.nan)
+        ours = float(r["Score"])
+        t2.append([beams, cutoff, particles, ours, float(r["Score Error (99.9%)"] or "nan"), paper, paper / ours])
+    t2.sort()
+    write_csv(out / "table2.csv", ["beams", "cutoff", "particles", "ms", "ms_error", "paper_ms", "paper_over_ours"], t2)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for (beams, cutoff) in sorted({(r[0], r[1]) for r in t2}):
+        rows = [r for r in t2 if (r[0], r[1]) == (beams, cutoff)]
+        label = f"{beams} beams" + (f", cut-off {cutoff}" if cutoff else "")
+        line, = ax.plot([r[2] for r in rows], [r[3] for r in rows], "o-", label=f"stormslam, {label}")
+        ax.plot([r[2] for r in rows], [r[5] for r in rows], "x--", color=line.get_color(), label=f"paper, {label}")
+    ax.set(xlabel="particles", ylabel="ms per reading (serial)", yscale="log", title="Table 2: serial time per reading")
+    ax.legend(fontsize=7)
+    save(fig, out / "table2.png")
+
+    local = read_local(raw / "local.csv")
+    cutoff = read_local(raw / "local-cutoff.csv")
+    resample = read_local(raw / "local-resample.csv")
+    cluster = {}
+    for d in sorted(raw.glob("cluster-p*")):
+        if (d / "timings.csv").exists():
+            p = int(d.name[len("cluster-p"):])
+            cluster[p] = read_cluster(d / "timings.csv", p, n)
+
+    # Figure 4: time and speed-up against p, local and on the cluster
+    f4 = [["local", r.p, r.median_ms, local.serial_ms / r.median_ms] for r in sorted(local.runs.values(), key=lambda r: r.p)]
+    f4 += [["cluster", r.p, r.median_ms, local.serial_ms / r.median_ms] for r in cluster.values()]
+    write_csv(out / "fig4.csv", ["mode", "p", "median_ms", "speedup"], [["serial", 1, local.serial_ms, 1.0]] + f4)
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
+    for mode in ("local", "cluster"):
+        rows = [r for r in f4 if r[0] == mode]
+        if rows:
+            a1.plot([r[1] for r in rows], [r[2] for r in rows], "o-", label=mode)
+            a2.plot([r[1] for r in rows], [r[3] for r in rows], "o-", label=mode)
+    a1.axhline(local.serial_ms, color="grey", ls=":", label="serial")
+    a2.axhline(local.probe, color="grey", ls=":", label=f"2-thread probe {local.probe:.2f}")
+    a1.set(xlabel="ScanMatcher tasks p", ylabel="ms per reading", title=f"Figure 4: Simbad 640 beams, {n} particles")
+    a2.set(xlabel="ScanMatcher tasks p", ylabel="speed-up over serial", title="speed-up (2 cores: p > 2 oversubscribed)")
+    a1.legend(fontsize=8)
+    a2.legend(fontsize=8)
+    save(fig, out / "fig4.png")
+
+    def split_rows(mode, runs):
+        return [[mode, r.p, r.median_ms, r.compute_max_ms, r.compute_mean_ms, r.io_ms, r.gc_ms, r.imbalance_ms,
+                 r.evaluations_mean, r.evaluations_sd, r.resamplings, r.bytes_per_resampling]
+                for r in sorted(runs.values(), key=lambda r: r.p)]
+
+    split = split_rows("local", local.runs) + split_rows("cluster", cluster)
+    header = ["mode", "p", "total_ms", "compute_max_ms", "compute_mean_ms", "io_ms", "gc_ms", "imbalance_ms",
+              "evaluations_mean", "evaluations_sd", "resamplings", "bytes_per_resampling"]
+
+    # Figure 5a: I/O, GC and compute
+    write_csv(out / "fig5a.csv", ["mode", "p", "total_ms", "compute_max_ms", "io_ms", "gc_ms"],
+              [[r[0], r[1], r[2], r[3], r[5], r[6]] for r in split])
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    labels = [f"{r[0][0]}{r[1]}" for r in split]
+    ax.bar(labels, [r[3] for r in split], label="compute (slowest task)")
+    ax.bar(labels, [r[5] for r in split], bottom=[r[3] for r in split], label="I/O")
+    ax.bar(labels, [r[6] for r in split], bottom=[r[3] + r[5] for r in split], label="GC (max over tasks)")
+    ax.set(xlabel="l = local, c = cluster; p", ylabel="ms per reading (medians)", title="Figure 5a: I/O, GC and compute")
+    ax.legend(fontsize=8)
+    save(fig, out / "fig5a.png")
+
+    # Figure 5b: imbalance against total
+    write_csv(out / "fig5b.csv", ["mode", "p", "total_ms", "imbalance_ms"], [[r[0], r[1], r[2], r[7]] for r in split])
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    for mode in ("local", "cluster"):
+        rows = [r for r in split if r[0] == mode]
+        if rows:
+            ax.plot([r[1] for r in rows], [r[7] for r in rows], "o-", label=f"{mode}: imbalance (max − mean)")
+            ax.plot([r[1] for r in rows], [r[2] for r in rows], "s--", label=f"{mode}: total")
+    ax.set(xlabel="p", ylabel="ms per reading (medians)", yscale="log", title="Figure 5b: overhead of imbalance")
+    ax.legend(fontsize=7)
+    save(fig, out / "fig5b.png")
+
+    # Figure 5c: score evaluations per particle and reading
+    f5c = [["serial", 1, *local.serial_evaluations]] + [[r[0], r[1], r[8], r[9]] for r in split]
+    write_csv(out / "fig5c.csv", ["mode", "p", "evaluations_mean", "evaluations_sd"], f5c)
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    ax.errorbar([f"{r[0][0]}{r[1]}" for r in f5c], [r[2] for r in f5c], yerr=[r[3] for r in f5c], fmt="o", capsize=4)
+    ax.set(xlabel="s = serial, l = local, c = cluster; p", ylabel="score() calls per particle and reading",
+           title="Figure 5c: step count, mean ± sd over readings")
+    save(fig, out / "fig5c.png")
+
+    # Figures 6 and 7: the cut-off of 140
+    f6 = []
+    for p in sorted(cutoff.runs):
+        without = local.runs.get(p)
+        f6.append([p, without.median_ms if without else math.nan, cutoff.runs[p].median_ms,
+                   local.serial_ms / without.median_ms if without else math.nan, cutoff.serial_ms / cutoff.runs[p].median_ms,
+                   without.imbalance_ms if without else math.nan, cutoff.runs[p].imbalance_ms])
+    write_csv(out / "fig6.csv", ["p", "median_ms", "median_ms_cutoff", "speedup", "speedup_cutoff"], [r[:5] for r in f6])
+    write_csv(out / "fig7.csv", ["p", "imbalance_ms", "imbalance_ms_cutoff"], [[r[0], r[5], r[6]] for r in f6])
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
+    a1.plot([r[0] for r in f6], [r[1] for r in f6], "o-", label="no cut-off")
+    a1.plot([r[0] for r in f6], [r[2] for r in f6], "s-", label="cut-off 140")
+    a2.plot([r[0] for r in f6], [r[3] for r in f6], "o-", label="no cut-off")
+    a2.plot([r[0] for r in f6], [r[4] for r in f6], "s-", label="cut-off 140 (its own serial)")
+    a1.set(xlabel="p", ylabel="ms per reading", title="Figure 6: time after the cut-off")
+    a2.set(xlabel="p", ylabel="speed-up", title="speed-up after the cut-off")
+    a1.legend(fontsize=8)
+    a2.legend(fontsize=8)
+    save(fig, out / "fig6.png")
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    ax.plot([r[0] for r in f6], [r[5] for r in f6], "o-", label="no cut-off")
+    ax.plot([r[0] for r in f6], [r[6] for r in f6], "s-", label="cut-off 140")
+    ax.set(xlabel="p", ylabel="imbalance ms (median)", title="Figure 7: imbalance after the cut-off")
+    ax.legend(fontsize=8)
+    save(fig, out / "fig7.png")
+
+    # Figure 8: resampling at every step
+    f8 = []
+    for p in sorted(resample.runs):
+        base = local.runs.get(p)
+        rr = resample.runs[p]
+        f8.append([p, base.median_ms if base else math.nan, rr.median_ms, rr.median_ms - (base.median_ms if base else math.nan),
+                   rr.resamplings, rr.steps, rr.bytes_per_resampling])
+    write_csv(out / "fig8.csv", ["p", "median_ms", "median_ms_resample_every_step", "overhead_ms", "resamplings",
+                                 "steps", "bytes_per_resampling"], f8)
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
+    a1.plot([r[0] for r in f8], [r[1] for r in f8], "o-", label="Neff threshold 0.5")
+    a1.plot([r[0] for r in f8], [r[2] for r in f8], "s-", label="resample every step")
+    a2.plot([r[0] for r in f8], [r[6] / 1e3 for r in f8], "s-")
+    a1.set(xlabel="p", ylabel="ms per reading", title="Figure 8: resampling overhead")
+    a2.set(xlabel="p", ylabel="KB of maps moved per resampling", title="bytes moved per resampling")
+    a1.legend(fontsize=8)
+    save(fig, out / "fig8.png")
+
+    # the scaling model: fitted here, checked here, predicted for the paper's cluster
+    model = ScalingModel.fit(local, n)
+    check = []
+    for mode, runs in (("local", local.runs), ("cluster", cluster)):
+        for r in sorted(runs.values(), key=lambda r: r.p):
+            predicted = model.predict(r.p, n, local.probe, PAPER_BANDWIDTH_BYTES_PER_MS)
+            check.append([mode, r.p, r.median_ms, predicted, 100 * (predicted - r.median_ms) / r.median_ms])
+    paper_c = PAPER_TABLE2[(640, 0)][100] / 100
+    paper_rows = []
+    for p in PAPER_TASKS:
+        t = model.predict(p, 100, p, PAPER_BANDWIDTH_BYTES_PER_MS, c=paper_c)
+        paper_rows.append(["paper cluster (predicted)", p, t, PAPER_TABLE2[(640, 0)][100] / t])
+    write_csv(out / "model.csv", ["mode", "p", "measured_ms", "predicted_ms", "error_percent"], check)
+    write_csv(out / "model-paper.csv", ["mode", "p", "predicted_ms", "predicted_speedup"], paper_rows)
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
+    for mode in ("local", "cluster"):
+        rows = [r for r in check if r[0] == mode]
+        if rows:
+            a1.plot([r[1] for r in rows], [r[2] for r in rows], "o", label=f"{mode}: measured")
+            a1.plot([r[1] for r in rows], [r[3] for r in rows], "x--", label=f"{mode}: model")
+    a1.set(xlabel="p", ylabel="ms per reading", title="model against this machine")
+    a1.legend(fontsize=7)
+    a2.plot([r[1] for r in paper_rows], [r[3] for r in paper_rows], "o-", label="model, paper's cluster")
+    a2.plot(PAPER_TASKS, PAPER_TASKS, ":", color="grey", label="ideal")
+    a2.set(xlabel="tasks (one per core)", ylabel="speed-up", title="Simbad 640, 100 particles, 20 cores, 1 Gbit")
+    a2.legend(fontsize=7)
+    save(fig, out / "model.png")
+
+    within = [abs(r[4]) <= 10 for r in check if r[0] == "local" and r[1] <= 4]
+    report += [
+        "# The paper's evaluation, reproduced on this machine",
+        "",
+        f"`./stormslam bench paper{' --quick' if settings['quick'] == '1' else ''}`: Simbad (640 beams), "
+        f"{n} particles, the first {settings['readings']} readings, every reading processed, the paper's "
+        "config (`config/paper-simbad.yaml`, the reference's proposal) without the cut-off unless said; "
+        "local mode = one LocalCluster with the embedded broker (TopologyBenchmark); cluster = "
+        "`./stormslam map --cluster` on 2 simulated hosts (network namespaces), RabbitMQ. Times are medians "
+        "per processed reading. The machine: "
+        f"{cpu_name()}, {cores()} cores; two-thread probe in this run {local.probe:.2f}. The paper's "
+        f"numbers come from {args.paper.name if args.paper else 'paper.md'}: only Table 2 is given as "
+        "numbers; its Figures 4–8 are plots, so we set their text's statements beside ours.",
+        "",
+        "## Table 2: serial time per reading (ms)",
+        "",
+        "| beams | cut-off | particles | stormslam | paper | paper / ours |",
+        "|---|---|---|---|---|---|",
+        *[f"| {r[0]} | {r[1] or '–'} | {r[2]} | {r[3]:.1f} ± {r[4]:.1f} | {r[5]:.1f} | {r[6]:.1f}× |" for r in t2],
+        "",
+        "## Figure 4: time and speed-up against the ScanMatcher tasks",
+        "",
+        f"Serial core: {local.serial_ms:.1f} ms per reading.",
+        "",
+        "| mode | p | ms per reading | speed-up | speed-up / probe |",
+        "|---|---|---|---|---|",
+        *[f"| {r[0]} | {r[1]} | {r[2]:.1f} | {r[3]:.2f} | {r[3] / local.probe:.2f} |" for r in f4],
+        "",
+        "Paper: speed-up grows with the tasks up to 20 (5 nodes × 4 cores), less than ideal; for ACES "
+        "(180 beams) it flattens after 12 tasks. Here 2 cores bound every speed-up by the probe; p > 2 "
+        "is oversubscribed and shows what the extra tasks cost.",
+        "",
+        "## Figures 5a, 5b, 5c: I/O, GC, compute, imbalance, step count",
+        "",
+        "| " + " | ".join(header) + " |",
+        "|" + "---|" * len(header),
+        *["| " + " | ".join(f"{v:.1f}" if isinstance(v, float) else str(v) for v in r) + " |" for r in split],
+        f"| serial | 1 | {local.serial_ms:.1f} | | | | | | {local.serial_evaluations[0]:.1f} | {local.serial_evaluations[1]:.1f} | | |",
+        "",
+        "Paper: a nearly constant I/O overhead per reading against p (5a), GC negligible on average; the "
+        "imbalance overhead about constant while the total falls with p (5b); the step count's standard "
+        "deviation is large, single particles take 2–3× the mean (5c).",
+        "",
+        "## Figures 6 and 7: the cut-off of 140 score evaluations",
+        "",
+        "| p | ms | ms with cut-off | speed-up | speed-up with cut-off | imbalance ms | imbalance ms with cut-off |",
+        "|---|---|---|---|---|---|---|",
+        *["| " + " | ".join(f"{v:.2f}" if isinstance(v, float) else str(v) for v in r) + " |" for r in f6],
+        "",
+        f"Serial with the cut-off: {cutoff.serial_ms:.1f} ms. Paper: the cut-off removes the large peaks "
+        "but gives no large gain in speed-up or average time; the imbalance overhead shrinks (Figure 7).",
+        "",
+        "## Figure 8: resampling at every step",
+        "",
+        "| p | ms (Neff threshold) | ms (resample every step) | overhead ms | resamplings / steps | bytes per resampling |",
+        "|---|---|---|---|---|---|",
+        *[f"| {r[0]} | {r[1]:.1f} | {r[2]:.1f} | {r[3]:.1f} | {r[4]} / {r[5]} | {r[6]:.0f} |" for r in f8],
+        "",
+        "Paper: resampling at every step adds a large overhead through the I/O of redistributing the "
+        "particles and their maps.",
+        "",
+        "## Scaling model",
+        "",
+        "Code: `ScalingModel` in `tools/bench_paper.py`. " + " ".join(
+            line.strip() for line in ScalingModel.__doc__.splitlines() if line.strip()),
+        "",
+        f"Fitted here: c = {model.c:.2f} ms per particle, σ = {model.sigma:.2f} ms, io(p) = {model.io_a:.2f} + "
+        f"{model.io_b:.2f}·p ms, φ = {model.phi:.2f} resamplings per step, β = {model.beta:.0f} bytes per moved "
+        f"particle; cores = the probe ({local.probe:.2f}).",
+        "",
+        "Check against this machine:",
+        "",
+        "| mode | p | measured ms | model ms | error |",
+        "|---|---|---|---|---|",
+        *[f"| {r[0]} | {r[1]} | {r[2]:.1f} | {r[3]:.1f} | {r[4]:+.1f}% |" for r in check],
+        "",
+        f"Within 10% at p = 1…4 in local mode: {sum(within)} of {len(within)}.",
+        "",
+        f"Prediction for the paper's cluster (5 nodes × 4 cores, 1 Gbit; c from its Table 2: "
+        f"{paper_c:.1f} ms per particle, σ scaled with c, our io(p) and β):",
+        "",
+        "| tasks | predicted ms | predicted speed-up |",
+        "|---|---|---|",
+        *[f"| {r[1]} | {r[2]:.0f} | {r[3]:.1f} |" for r in paper_rows],
+        "",
+        "Paper (Figure 4, read from its text): below ideal at 20 tasks, the losses being the I/O and the "
+        "imbalance — the two terms that grow in the model.",
+        "",
+    ]
+    (out / "report.md").write_text("\n".join(report))
+    print(f"bench paper: wrote {out / 'report.md'} and {len(list(out.glob('*.png')))} plots")
+
+
+def cpu_name() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return "unknown CPU"
+
+
+def cores() -> int:
+    import os
+
+    return os.cpu_count() or 0
+
+
+if __name__ == "__main__":
+    main()
