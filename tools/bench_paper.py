@@ -143,7 +143,8 @@ class ScalingModel:
 
     def predict(self, p: int, n: int, cores: float, bandwidth: float, c: float | None = None) -> float:
         c = self.c if c is None else c
-        sigma = self.sigma * c / self.c  # the spread of a particle's cost scales with its cost
+        # the spread of a particle's cost scales with its cost
+        sigma = self.sigma * c / self.c if self.c > 0 else self.sigma
         lead = sigma * math.sqrt(2 * (n / p) * math.log(p)) if p > 1 else 0.0
         transfer = self.phi * self.beta * n * (1 - 1 / p) / bandwidth
         return c * n / min(p, cores) + lead + self.io_a + self.io_b * p + transfer

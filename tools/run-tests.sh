@@ -18,6 +18,9 @@ if [[ -d gateway ]]; then
   (cd gateway && ../.venv/bin/python -m pytest -rs)
 fi
 
+echo "== The benchmark report's scaling model (pytest tools/test_bench_paper.py) =="
+.venv/bin/python -m pytest -rs tools/test_bench_paper.py
+
 echo "== End-to-end tests (pytest src/test/e2e) =="
 tools/setup-python.sh
 .venv/bin/python -m pytest -rs src/test/e2e

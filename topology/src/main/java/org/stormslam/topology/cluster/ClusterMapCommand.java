@@ -2,7 +2,6 @@ package org.stormslam.topology.cluster;
 
 import java.io.PrintWriter;
 import java.nio.file.Path;
-import java.time.Duration;
 import java.util.List;
 import java.util.Locale;
 import java.util.concurrent.Callable;
@@ -12,6 +11,7 @@ import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.topology.TopologySettings;
 import org.stormslam.topology.gateway.GatewayReplay;
+import org.stormslam.topology.gateway.MapRunOptions;
 import picocli.CommandLine;
 import picocli.CommandLine.Command;
 import picocli.CommandLine.Mixin;
@@ -43,41 +43,20 @@ public final class ClusterMapCommand implements Callable<Integer> {
 
   @Mixin ConfigOptions configOptions;
 
+  @Mixin MapRunOptions run;
+
   @Option(names = "--cluster", description = "(the launcher's switch to this command)")
   boolean cluster;
-
-  @Option(names = "--parallelism", paramLabel = "P", defaultValue = "2",
-      description = "ScanMatcher tasks (default: ${DEFAULT-VALUE})")
-  int parallelism;
 
   @Option(names = "--workers", paramLabel = "W", defaultValue = "2",
       description = "worker processes (default: ${DEFAULT-VALUE}; the scheduler spreads them"
           + " over the supervisors)")
   int workers;
 
-  @Option(names = "--rate", defaultValue = "lossless",
-      description = "lossless | realtime | max (default: ${DEFAULT-VALUE})")
-  String rate;
-
-  @Option(names = "--window", paramLabel = "N", defaultValue = "8",
-      description = "lossless: scans in flight at most (default: ${DEFAULT-VALUE})")
-  int window;
-
   @Option(names = "--zk", paramLabel = "CONNECT", required = true,
       description = "the cluster's ZooKeeper, where the gateway registers (tools/cluster.sh"
           + " passes it)")
   String zk;
-
-  @Option(names = "--out", paramLabel = "DIR", defaultValue = "out",
-      description = "output folder (default: ${DEFAULT-VALUE})")
-  Path out;
-
-  @Option(names = "--step-timeout", paramLabel = "SECONDS", defaultValue = "10",
-      description = "longest wait of any step phase (default: ${DEFAULT-VALUE})")
-  int stepTimeoutSeconds;
-
-  @Option(names = "--no-progress", description = "no progress bar")
-  boolean noProgress;
 
   public static void main(String[] args) {
     System.exit(new CommandLine(new ClusterMapCommand()).execute(args));
@@ -94,14 +73,14 @@ public final class ClusterMapCommand implements Callable<Integer> {
       return fail(err, 2, "--workers must be ≥ 1: " + workers);
     }
     Path root = Path.of(System.getProperty("stormslam.root", ".")).toAbsolutePath();
-    GatewayReplay gateway = new GatewayReplay(root, input, out, err);
+    GatewayReplay gateway = new GatewayReplay(root, input, run, err);
     SlamConfig config;
     TopologySettings settings;
     try {
       config = configOptions.effective();
       // the workers read the broker URL from their own environment (see SubmitTopology)
       settings = new TopologySettings(TopologySettings.BROKER_FROM_WORKER_ENVIRONMENT, zk,
-          gateway.session(), parallelism, config, Duration.ofSeconds(stepTimeoutSeconds));
+          gateway.session(), run.parallelism, config, run.stepTimeout());
     } catch (ConfigException | IllegalArgumentException e) {
       return fail(err, 2, e.getMessage());
     }
@@ -118,10 +97,9 @@ public final class ClusterMapCommand implements Callable<Integer> {
         return fail(err, 1, name + " did not start on the cluster (see the supervisors' logs)");
       }
       err.printf(Locale.ROOT, "stormslam: topology %s with %d ScanMatcher tasks on %d workers,"
-          + " %d particles; replaying %s (%s)%n", name, parallelism, workers, config.particles(),
-          input, rate);
-      code = gateway.replay(System.getenv(SubmitTopology.BROKER_URL_ENV), zk, rate, window,
-          Math.max(30, 4 * stepTimeoutSeconds), noProgress);
+          + " %d particles; replaying %s (%s)%n", name, run.parallelism, workers,
+          config.particles(), input, run.rate);
+      code = gateway.replay(System.getenv(SubmitTopology.BROKER_URL_ENV), zk, run);
     } finally {
       ClusterControl.run("kill", name, "--wait", "0", "--timeout", "30");
     }
@@ -130,8 +108,8 @@ public final class ClusterMapCommand implements Callable<Integer> {
     }
     gateway.finish(readings, config);
     err.printf(Locale.ROOT, "stormslam: %d readings, %d particles, %d ScanMatcher tasks on the"
-        + " cluster, %.1f s; outputs in %s%n", readings.size(), config.particles(), parallelism,
-        (System.nanoTime() - t0) / 1e9, out);
+        + " cluster, %.1f s; outputs in %s%n", readings.size(), config.particles(),
+        run.parallelism, (System.nanoTime() - t0) / 1e9, run.out);
     return 0;
   }
 

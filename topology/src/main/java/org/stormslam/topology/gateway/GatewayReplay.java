@@ -34,10 +34,11 @@ public final class GatewayReplay {
   private Path replayed;
 
   /** {@code root}: the repository, whose {@code .venv} holds the gateway. */
-  public GatewayReplay(Path root, Path input, Path out, PrintWriter err) throws IOException {
+  public GatewayReplay(Path root, Path input, MapRunOptions run, PrintWriter err)
+      throws IOException {
     this.python = root.resolve(".venv/bin/python");
     this.input = input;
-    this.out = out;
+    this.out = run.out;
     this.err = err;
     this.session = sessionId(input);
     Files.createDirectories(out);
@@ -68,13 +69,13 @@ public final class GatewayReplay {
    * Replays the prepared input to the topology that serves this session: the gateway registers
    * in ZooKeeper {@code zk} and talks to the broker at {@code brokerUrl}. Returns its exit code.
    */
-  public int replay(String brokerUrl, String zk, String rate, int window, int timeoutSeconds,
-      boolean noProgress) throws IOException, InterruptedException {
+  public int replay(String brokerUrl, String zk, MapRunOptions run)
+      throws IOException, InterruptedException {
     List<String> replay = new ArrayList<>(List.of(python.toString(), "-m", "stormslam_gateway",
-        "replay", replayed.toString(), "--zk", zk, "--session", session, "--rate", rate,
-        "--window", Integer.toString(window), "--out", out.toString(),
-        "--timeout", Integer.toString(timeoutSeconds)));
-    if (noProgress) {
+        "replay", replayed.toString(), "--zk", zk, "--session", session, "--rate", run.rate,
+        "--window", Integer.toString(run.window), "--out", out.toString(),
+        "--timeout", Integer.toString(run.replyTimeoutSeconds())));
+    if (run.noProgress) {
       replay.add("--no-progress");
     }
     // the password travels in the environment, never on a command line

@@ -2,7 +2,6 @@ package org.stormslam.topology.local;
 
 import java.io.PrintWriter;
 import java.nio.file.Path;
-import java.time.Duration;
 import java.util.List;
 import java.util.Locale;
 import java.util.Map;
@@ -12,6 +11,7 @@ import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.topology.TopologySettings;
 import org.stormslam.topology.gateway.GatewayReplay;
+import org.stormslam.topology.gateway.MapRunOptions;
 import picocli.CommandLine;
 import picocli.CommandLine.Command;
 import picocli.CommandLine.Mixin;
@@ -35,18 +35,7 @@ public final class LocalMapCommand implements Callable<Integer> {
 
   @Mixin ConfigOptions configOptions;
 
-  @Option(names = "--parallelism", paramLabel = "P", defaultValue = "2",
-      description = "ScanMatcher tasks (default: ${DEFAULT-VALUE})")
-  int parallelism;
-
-  @Option(names = "--rate", defaultValue = "lossless",
-      description = "lossless | realtime | max (default: ${DEFAULT-VALUE})")
-  String rate;
-
-  @Option(names = "--window", paramLabel = "N", defaultValue = "8",
-      description = "lossless: scans in flight at most (default: ${DEFAULT-VALUE}); gated scans"
-          + " are answered at once, so a few in flight keep the topology busy")
-  int window;
+  @Mixin MapRunOptions run;
 
   @Option(names = "--broker", paramLabel = "URL",
       description = "a running AMQP broker (default: $STORMSLAM_BROKER_URL, else embedded)")
@@ -56,23 +45,12 @@ public final class LocalMapCommand implements Callable<Integer> {
       description = "a running ZooKeeper (default: embedded)")
   String zk;
 
-  @Option(names = "--out", paramLabel = "DIR", defaultValue = "out",
-      description = "output folder (default: ${DEFAULT-VALUE})")
-  Path out;
-
-  @Option(names = "--step-timeout", paramLabel = "SECONDS", defaultValue = "10",
-      description = "longest wait of any step phase (default: ${DEFAULT-VALUE})")
-  int stepTimeoutSeconds;
-
-  @Option(names = "--no-progress", description = "no progress bar")
-  boolean noProgress;
-
   @Override
   public Integer call() throws Exception {
     PrintWriter err = new PrintWriter(System.err, true);
     SlamConfig config = configOptions.effective();
     Path root = Path.of(System.getProperty("stormslam.root", ".")).toAbsolutePath();
-    GatewayReplay gateway = new GatewayReplay(root, input, out, err);
+    GatewayReplay gateway = new GatewayReplay(root, input, run, err);
     List<LaserReading> readings = gateway.prepare();
     if (broker == null) {
       broker = System.getenv("STORMSLAM_BROKER_URL");
@@ -83,13 +61,13 @@ public final class LocalMapCommand implements Callable<Integer> {
         + " and a LocalCluster");
     try (LocalStack stack = LocalStack.start(broker, zk)) {
       TopologySettings settings = new TopologySettings(stack.amqpUrl(), stack.zkConnect(), null,
-          parallelism, config, Duration.ofSeconds(stepTimeoutSeconds));
+          run.parallelism, config, run.stepTimeout());
       String topology = "stormslam-" + gateway.session();
       stack.submit(topology, settings, Map.of());
       err.printf(Locale.ROOT, "stormslam: topology %s with %d ScanMatcher tasks, %d particles;"
-          + " replaying %s (%s)%n", topology, parallelism, config.particles(), input, rate);
-      int code = gateway.replay(stack.amqpUrl(), stack.zkConnect(), rate, window,
-          Math.max(30, 4 * stepTimeoutSeconds), noProgress);
+          + " replaying %s (%s)%n", topology, run.parallelism, config.particles(), input,
+          run.rate);
+      int code = gateway.replay(stack.amqpUrl(), stack.zkConnect(), run);
       stack.kill(topology);
       if (code != 0) {
         err.println("stormslam: the gateway replay failed (exit " + code + ")");
@@ -98,8 +76,8 @@ public final class LocalMapCommand implements Callable<Integer> {
     }
     gateway.finish(readings, config);
     err.printf(Locale.ROOT, "stormslam: %d readings, %d particles, %d ScanMatcher tasks, %.1f s;"
-        + " outputs in %s%n", readings.size(), config.particles(), parallelism,
-        (System.nanoTime() - t0) / 1e9, out);
+        + " outputs in %s%n", readings.size(), config.particles(), run.parallelism,
+        (System.nanoTime() - t0) / 1e9, run.out);
     return 0;
   }
 

@@ -1,0 +1,50 @@
+"""The scaling model of `bench paper` (tools/bench_paper.py): what it predicts and what it fits."""
+
+import math
+
+from bench_paper import LocalBench, Run, ScalingModel
+
+
+def run(p, median, imbalance, io, resamplings=0, bytes_per_resampling=0.0, steps=10):
+    return Run(p, steps, median, median, median, io, imbalance, 0.0, resamplings, bytes_per_resampling, 0.0, 0.0)
+
+
+def test_one_task_is_the_serial_compute_plus_the_io_of_one_task():
+    model = ScalingModel(c=2.0, sigma=1.0, io_a=3.0, io_b=0.5, phi=0.0, beta=0.0)
+    assert model.predict(1, 100, cores=2, bandwidth=1.0) == 2.0 * 100 + 3.0 + 0.5
+
+
+def test_tasks_beyond_the_cores_do_not_divide_the_compute_further():
+    model = ScalingModel(c=2.0, sigma=0.0, io_a=0.0, io_b=0.0, phi=0.0, beta=0.0)
+    assert model.predict(2, 100, cores=2, bandwidth=1.0) == 100.0
+    assert model.predict(8, 100, cores=2, bandwidth=1.0) == 100.0
+    assert model.predict(8, 100, cores=8, bandwidth=1.0) == 25.0
+
+
+def test_the_slowest_task_leads_by_sigma_times_the_spread_of_its_particle_count():
+    model = ScalingModel(c=1.0, sigma=0.5, io_a=0.0, io_b=0.0, phi=0.0, beta=0.0)
+    lead = model.predict(4, 100, cores=4, bandwidth=1.0) - 25.0
+    assert math.isclose(lead, 0.5 * math.sqrt(2 * 25 * math.log(4)))
+
+
+def test_map_transfer_grows_with_the_share_of_particles_that_change_task():
+    model = ScalingModel(c=0.0, sigma=0.0, io_a=0.0, io_b=0.0, phi=0.5, beta=1000.0)
+    assert model.predict(1, 100, cores=1, bandwidth=10.0) == 0.0
+    assert math.isclose(model.predict(2, 100, cores=2, bandwidth=10.0), 0.5 * 1000 * 100 * 0.5 / 10)
+    # a faster link, a proportionally smaller term
+    assert math.isclose(model.predict(4, 100, cores=4, bandwidth=100.0),
+                        model.predict(4, 100, cores=4, bandwidth=10.0) / 10)
+
+
+def test_the_fit_recovers_the_parameters_of_measurements_made_by_the_model():
+    truth = ScalingModel(c=3.0, sigma=0.8, io_a=2.0, io_b=0.25, phi=0.5, beta=4000.0)
+    n = 60
+    runs = {}
+    for p in (1, 2, 3, 4):
+        lead = truth.sigma * math.sqrt(2 * (n / p) * math.log(p)) if p > 1 else 0.0
+        moved = truth.beta * n * (1 - 1 / p)
+        runs[p] = run(p, truth.predict(p, n, cores=p, bandwidth=1e9), lead, truth.io_a + truth.io_b * p,
+                      resamplings=5, bytes_per_resampling=moved)
+    fitted = ScalingModel.fit(LocalBench(serial_ms=truth.c * n, serial_evaluations=(0, 0), probe=2.0, runs=runs), n)
+    for name in ("c", "sigma", "io_a", "io_b", "phi", "beta"):
+        assert math.isclose(getattr(fitted, name), getattr(truth, name), rel_tol=1e-9, abs_tol=1e-9), name
