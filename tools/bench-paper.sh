@@ -29,8 +29,8 @@ export STORMSLAM_BROKER_URL="${STORMSLAM_BROKER_URL:-amqp://guest:guest@127.0.0.
 # the paper's Simbad runs (640 beams, every reading processed, 100 particles), without the
 # cut-off for Figures 4 and 5 (the paper's cut-off comes in with Figure 6)
 if ((quick)); then
-  PARTICLES=60 READINGS=30 LOCAL_PS="1 2 3 4 6 8" SHORT_PS="1 2 4" CLUSTER_PS="1 2 4"
-  JMH=(-f 1 -wi 1 -w 3s -i 1 -r 4s)
+  PARTICLES=30 READINGS=60 LOCAL_PS="1 2 3 4 6 8" SHORT_PS="2 4" CLUSTER_PS="1 2 4"
+  JMH=(-f 1 -wi 1 -w 2s -i 1 -r 3s)
 else
   PARTICLES=100 READINGS=100 LOCAL_PS="1 2 3 4 5 6 7 8" SHORT_PS="1 2 3 4" CLUSTER_PS="1 2 3 4"
   JMH=()

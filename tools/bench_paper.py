@@ -125,7 +125,7 @@ class ScalingModel:
 
         T(p) = c·N / min(p, cores) + σ·sqrt(2·(N/p)·ln p) + io(p) + φ·B(p) / W
 
-    c: compute per particle and reading (the serial core's median / N); cores: the cores the
+    c: compute per particle and reading (the p = 1 run's task compute / N); cores: the cores the
     tasks really get (here the two-thread probe, on the paper's cluster one per task); the
     second term is the expected lead of the slowest of p tasks, each the sum of N/p particle
     costs of standard deviation σ (fitted to the measured imbalance); io(p) = a + b·p (fitted
@@ -150,16 +150,20 @@ class ScalingModel:
         return c * n / min(p, cores) + lead + self.io_a + self.io_b * p + transfer
 
     @staticmethod
-    def fit(bench: LocalBench, n: int) -> "ScalingModel":
+    def fit(bench: LocalBench, n: int, transfers: LocalBench | None = None) -> "ScalingModel":
+        """Fitted to `bench`; β to the resamplings of `transfers` (e.g. a run that resamples at
+        every step) when given, since a short run may not resample at all."""
         runs = sorted(bench.runs.values(), key=lambda r: r.p)
-        c = bench.serial_ms / n
+        # the compute of one task holding every particle: measured in the same run as the others
+        c = (bench.runs[1].compute_mean_ms if 1 in bench.runs else bench.serial_ms) / n
         # σ: least squares of imbalance = σ·sqrt(2 (N/p) ln p) over p > 1
         xs = [(math.sqrt(2 * (n / r.p) * math.log(r.p)), r.imbalance_ms) for r in runs if r.p > 1]
         sigma = sum(x * y for x, y in xs) / sum(x * x for x, _ in xs) if xs else 0.0
         io_a, io_b = line_fit([r.p for r in runs], [r.io_ms for r in runs])
         steps = sum(r.steps for r in runs)
         phi = sum(r.resamplings for r in runs) / steps if steps else 0.0
-        moved = [(n * (1 - 1 / r.p), r.bytes_per_resampling) for r in runs if r.p > 1 and r.resamplings]
+        moved = [(n * (1 - 1 / r.p), r.bytes_per_resampling)
+                 for r in (transfers or bench).runs.values() if r.p > 1 and r.resamplings]
         beta = sum(x * y for x, y in moved) / sum(x * x for x, _ in moved) if moved else 0.0
         return ScalingModel(c, sigma, io_a, io_b, phi, beta)
 
@@ -321,7 +325,7 @@ def main() -> None:
     save(fig, out / "fig8.png")
 
     # the scaling model: fitted here, checked here, predicted for the paper's cluster
-    model = ScalingModel.fit(local, n)
+    model = ScalingModel.fit(local, n, transfers=resample)
     check = []
     for mode, runs in (("local", local.runs), ("cluster", cluster)):
         for r in sorted(runs.values(), key=lambda r: r.p):
@@ -366,7 +370,8 @@ def main() -> None:
         "",
         "| beams | cut-off | particles | stormslam | paper | paper / ours |",
         "|---|---|---|---|---|---|",
-        *[f"| {r[0]} | {r[1] or '–'} | {r[2]} | {r[3]:.1f} ± {r[4]:.1f} | {r[5]:.1f} | {r[6]:.1f}× |" for r in t2],
+        *[f"| {r[0]} | {r[1] or '–'} | {r[2]} | {r[3]:.1f}{'' if math.isnan(r[4]) else f' ± {r[4]:.1f}'} | "
+          f"{r[5]:.1f} | {r[6]:.1f}× |" for r in t2],
         "",
         "## Figure 4: time and speed-up against the ScanMatcher tasks",
         "",
@@ -411,8 +416,9 @@ def main() -> None:
         "",
         "## Scaling model",
         "",
-        "Code: `ScalingModel` in `tools/bench_paper.py`. " + " ".join(
-            line.strip() for line in ScalingModel.__doc__.splitlines() if line.strip()),
+        "Code: `ScalingModel` in `tools/bench_paper.py`:",
+        "",
+        *[line[4:] if line.startswith("    ") else line for line in ScalingModel.__doc__.splitlines()],
         "",
         f"Fitted here: c = {model.c:.2f} ms per particle, σ = {model.sigma:.2f} ms, io(p) = {model.io_a:.2f} + "
         f"{model.io_b:.2f}·p ms, φ = {model.phi:.2f} resamplings per step, β = {model.beta:.0f} bytes per moved "

@@ -5,8 +5,9 @@ import math
 from bench_paper import LocalBench, Run, ScalingModel
 
 
-def run(p, median, imbalance, io, resamplings=0, bytes_per_resampling=0.0, steps=10):
-    return Run(p, steps, median, median, median, io, imbalance, 0.0, resamplings, bytes_per_resampling, 0.0, 0.0)
+def run(p, median, compute, imbalance, io, resamplings=0, bytes_per_resampling=0.0, steps=10):
+    return Run(p, steps, median, compute + imbalance, compute, io, imbalance, 0.0, resamplings,
+               bytes_per_resampling, 0.0, 0.0)
 
 
 def test_one_task_is_the_serial_compute_plus_the_io_of_one_task():
@@ -43,8 +44,9 @@ def test_the_fit_recovers_the_parameters_of_measurements_made_by_the_model():
     for p in (1, 2, 3, 4):
         lead = truth.sigma * math.sqrt(2 * (n / p) * math.log(p)) if p > 1 else 0.0
         moved = truth.beta * n * (1 - 1 / p)
-        runs[p] = run(p, truth.predict(p, n, cores=p, bandwidth=1e9), lead, truth.io_a + truth.io_b * p,
-                      resamplings=5, bytes_per_resampling=moved)
-    fitted = ScalingModel.fit(LocalBench(serial_ms=truth.c * n, serial_evaluations=(0, 0), probe=2.0, runs=runs), n)
+        runs[p] = run(p, truth.predict(p, n, cores=p, bandwidth=1e9), truth.c * n / p, lead,
+                      truth.io_a + truth.io_b * p, resamplings=5, bytes_per_resampling=moved)
+    # the serial core measured at a worse moment: c comes from the p = 1 run of the same series
+    fitted = ScalingModel.fit(LocalBench(serial_ms=2 * truth.c * n, serial_evaluations=(0, 0), probe=2.0, runs=runs), n)
     for name in ("c", "sigma", "io_a", "io_b", "phi", "beta"):
         assert math.isclose(getattr(fitted, name), getattr(truth, name), rel_tol=1e-9, abs_tol=1e-9), name
