@@ -75,7 +75,8 @@ head -n "$READINGS" "$SIMBAD" >"$RAW/simbad-$READINGS.txt"
 started=0
 if ! tools/cluster.sh status 2>&1 | grep -q "nimbus running"; then
   tools/ci-services.sh >"$RAW/services.log" 2>&1
-  tools/cluster.sh up --supervisors 2 >"$RAW/cluster-up.log" 2>&1 || { tail -5 "$RAW/cluster-up.log" >&2; exit 1; }
+  # the paper's network: 1 Gbit per host
+  tools/cluster.sh up --supervisors 2 --bandwidth 1gbit >"$RAW/cluster-up.log" 2>&1 || { tail -5 "$RAW/cluster-up.log" >&2; exit 1; }
   started=1
 fi
 trap 'if ((started)); then tools/cluster.sh down >"$RAW/cluster-down.log" 2>&1; fi' EXIT
