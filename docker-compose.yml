@@ -11,6 +11,7 @@
 # gateway on this machine); Nimbus, the supervisors and their worker slots stay on the compose
 # network. tools/check-compose.sh validates this file and checks it against the scripts.
 
+# every storm command names ZooKeeper and Nimbus by their service names
 x-storm: &storm
   image: storm:2.8.3
   restart: unless-stopped
@@ -40,20 +41,22 @@ services:
   nimbus:
     <<: *storm
     # every Storm daemon advertises its container's address, as tools/cluster.sh's hosts do
-    command: sh -c 'exec storm nimbus -c storm.local.hostname="$$(hostname -i)" -c nimbus.thrift.port=6627'
+    command: >-
+      sh -c 'exec storm nimbus -c "storm.zookeeper.servers=[zookeeper]" -c "nimbus.seeds=[nimbus]"
+      -c storm.local.hostname="$$(hostname -i)" -c nimbus.thrift.port=6627'
 
   supervisor:
     <<: *storm
     depends_on: [zookeeper, nimbus, rabbitmq]
     environment: *broker
     command: >-
-      sh -c 'exec storm supervisor -c storm.local.hostname="$$(hostname -i)"
+      sh -c 'exec storm supervisor -c "storm.zookeeper.servers=[zookeeper]" -c "nimbus.seeds=[nimbus]" -c storm.local.hostname="$$(hostname -i)"
       -c supervisor.thrift.port=6628 -c "supervisor.slots.ports=[6700, 6701]"'
 
   ui:
     <<: *storm
     depends_on: [nimbus]
-    command: storm ui -c ui.port=8080
+    command: sh -c 'exec storm ui -c "storm.zookeeper.servers=[zookeeper]" -c "nimbus.seeds=[nimbus]" -c ui.port=8080'
     ports:
       - "127.0.0.1:8080:8080"
 
@@ -68,7 +71,7 @@ services:
       - ./topology/target:/jars:ro
       - ./config:/config:ro
     command: >-
-      sh -c 'exec storm jar /jars/topology-0.1.0-SNAPSHOT-storm.jar
+      sh -c 'exec storm jar -c "storm.zookeeper.servers=[zookeeper]" -c "nimbus.seeds=[nimbus]" /jars/topology-0.1.0-SNAPSHOT-storm.jar
       org.stormslam.topology.cluster.SubmitTopology --name stormslam
       --config /config/${STORMSLAM_CONFIG:-ros-defaults.yaml}
       --parallelism ${STORMSLAM_PARALLELISM:-2} --workers ${STORMSLAM_WORKERS:-2}
