@@ -3,7 +3,7 @@
 Reads what tools/bench-paper.sh measured in OUT/raw/ — JMH's CSV of FilterStepBenchmark
 (Table 2), TopologyBenchmark's CSV in local mode (Figures 4–8) and the timings.csv of each
 `map --cluster` run — and writes OUT/<name>.csv and OUT/<name>.png for table2, fig4, fig5a,
-fig5b, fig5c, fig6, fig7, fig8 and model, and OUT/report.md.
+fig5b, fig5c, fig6, fig7, fig8 and model (tools/scaling_model.py), and OUT/report.md.
 
     .venv/bin/python tools/bench_paper.py OUT [--paper ../shared/docs/paper.md]
 """
@@ -14,13 +14,14 @@ import argparse
 import csv
 import math
 import statistics
-from dataclasses import dataclass
 from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+from scaling_model import LocalBench, Run, ScalingModel  # noqa: E402
 
 # Table 2 of the paper: serial ms per reading, (beams, cut-off) -> {particles: ms}
 PAPER_TABLE2 = {
@@ -32,32 +33,6 @@ BEAMS = {"simbad": 640, "aces": 180}
 # the paper's cluster: 5 worker nodes x 4 cores, one task per core, 1 Gbit Ethernet
 PAPER_TASKS = (4, 8, 12, 16, 20)
 PAPER_BANDWIDTH_BYTES_PER_MS = 1e9 / 8 / 1000
-
-
-@dataclass
-class Run:
-    """One row of TopologyBenchmark (a p = N row) or one `map --cluster` run, per processed reading."""
-
-    p: int
-    steps: int
-    median_ms: float
-    compute_max_ms: float
-    compute_mean_ms: float
-    io_ms: float
-    imbalance_ms: float
-    gc_ms: float
-    resamplings: int
-    bytes_per_resampling: float
-    evaluations_mean: float
-    evaluations_sd: float
-
-
-@dataclass
-class LocalBench:
-    serial_ms: float
-    serial_evaluations: tuple[float, float]
-    probe: float
-    runs: dict[int, Run]
 
 
 def number(text: str) -> float:
@@ -114,67 +89,6 @@ def save(fig, path: Path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
-
-
-# --- the scaling model ---------------------------------------------------------------------
-
-
-@dataclass
-class ScalingModel:
-    """Time per reading against the number of ScanMatcher tasks p:
-
-        T(p) = c·N / min(p, cores) + σ·sqrt(2·(N/p)·ln p) + io(p) + φ·B(p) / W
-
-    c: compute per particle and reading (the p = 1 run's task compute / N); cores: the cores the
-    tasks really get (here the two-thread probe, on the paper's cluster one per task); the
-    second term is the expected lead of the slowest of p tasks, each the sum of N/p particle
-    costs of standard deviation σ (fitted to the measured imbalance); io(p) = a + b·p (fitted
-    to the measured I/O per step); φ: resamplings per step; B(p) = β·N·(1 − 1/p): bytes of maps
-    moved per resampling (a particle's copy lands on another task with probability 1 − 1/p;
-    β fitted); W: bandwidth.
-    """
-
-    c: float
-    sigma: float
-    io_a: float
-    io_b: float
-    phi: float
-    beta: float
-
-    def predict(self, p: int, n: int, cores: float, bandwidth: float, c: float | None = None) -> float:
-        c = self.c if c is None else c
-        # the spread of a particle's cost scales with its cost
-        sigma = self.sigma * c / self.c if self.c > 0 else self.sigma
-        lead = sigma * math.sqrt(2 * (n / p) * math.log(p)) if p > 1 else 0.0
-        transfer = self.phi * self.beta * n * (1 - 1 / p) / bandwidth
-        return c * n / min(p, cores) + lead + self.io_a + self.io_b * p + transfer
-
-    @staticmethod
-    def fit(bench: LocalBench, n: int, transfers: LocalBench | None = None) -> "ScalingModel":
-        """Fitted to `bench`; β to the resamplings of `transfers` (e.g. a run that resamples at
-        every step) when given, since a short run may not resample at all."""
-        runs = sorted(bench.runs.values(), key=lambda r: r.p)
-        # the compute of one task holding every particle: measured in the same run as the others
-        c = (bench.runs[1].compute_mean_ms if 1 in bench.runs else bench.serial_ms) / n
-        # σ: least squares of imbalance = σ·sqrt(2 (N/p) ln p) over p > 1
-        xs = [(math.sqrt(2 * (n / r.p) * math.log(r.p)), r.imbalance_ms) for r in runs if r.p > 1]
-        sigma = sum(x * y for x, y in xs) / sum(x * x for x, _ in xs) if xs else 0.0
-        io_a, io_b = line_fit([r.p for r in runs], [r.io_ms for r in runs])
-        steps = sum(r.steps for r in runs)
-        phi = sum(r.resamplings for r in runs) / steps if steps else 0.0
-        moved = [(n * (1 - 1 / r.p), r.bytes_per_resampling)
-                 for r in (transfers or bench).runs.values() if r.p > 1 and r.resamplings]
-        beta = sum(x * y for x, y in moved) / sum(x * x for x, _ in moved) if moved else 0.0
-        return ScalingModel(c, sigma, io_a, io_b, phi, beta)
-
-
-def line_fit(xs: list[float], ys: list[float]) -> tuple[float, float]:
-    if len(xs) < 2:
-        return (ys[0] if ys else 0.0), 0.0
-    mx, my = statistics.mean(xs), statistics.mean(ys)
-    sxx = sum((x - mx) ** 2 for x in xs)
-    b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx else 0.0
-    return my - b * mx, b
 
 
 # --- the report ------------------------------------------------------------------------------
@@ -416,7 +330,7 @@ def main() -> None:
         "",
         "## Scaling model",
         "",
-        "Code: `ScalingModel` in `tools/bench_paper.py`:",
+        "Code: `ScalingModel` in `tools/scaling_model.py`:",
         "",
         *[line[4:] if line.startswith("    ") else line for line in ScalingModel.__doc__.splitlines()],
         "",

@@ -18,8 +18,8 @@ if [[ -d gateway ]]; then
   (cd gateway && ../.venv/bin/python -m pytest -rs)
 fi
 
-echo "== The benchmark report's scaling model (pytest tools/test_bench_paper.py) =="
-.venv/bin/python -m pytest -rs tools/test_bench_paper.py
+echo "== The benchmark report's scaling model (pytest tools/test_scaling_model.py) =="
+.venv/bin/python -m pytest -rs tools/test_scaling_model.py
 
 echo "== End-to-end tests (pytest src/test/e2e) =="
 tools/setup-python.sh

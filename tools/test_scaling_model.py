@@ -1,8 +1,8 @@
-"""The scaling model of `bench paper` (tools/bench_paper.py): what it predicts and what it fits."""
+"""The scaling model of `bench paper` (tools/scaling_model.py): what it predicts and what it fits."""
 
 import math
 
-from bench_paper import LocalBench, Run, ScalingModel
+from scaling_model import LocalBench, Run, ScalingModel
 
 
 def run(p, median, compute, imbalance, io, resamplings=0, bytes_per_resampling=0.0, steps=10):
