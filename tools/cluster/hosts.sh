@@ -121,7 +121,7 @@ net_reach() { # NAME HOST:PORT
 # Removes the forwarders, the namespaces and the bridge this file made.
 net_down() {
   local pid name ns
-  for name in broker zookeeper; do
+  for name in broker zookeeper gateway-zookeeper; do
     if pid="$(alive_pid "forward-$name")"; then kill "$pid" 2>/dev/null || true; fi
     rm -f "$RUN/forward-$name.pid"
   done
