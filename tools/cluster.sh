@@ -400,7 +400,11 @@ cmd_submit() {
   jar="$(storm_jar)"
   # the gateways register in the cluster's ZooKeeper unless told otherwise; a loopback one is
   # reached from the hosts through the bridge
-  if [[ -n "$zk" ]]; then zk="$(net_reach gateway-zookeeper "$zk")"; else zk="$(cat "$RUN/zk.connect")"; fi
+  if [[ -z "$zk" || "$zk" == "$(cat "$RUN/zk.origin")" ]]; then
+    zk="$(cat "$RUN/zk.connect")"
+  else
+    zk="$(net_reach gateway-zookeeper "$zk")"
+  fi
   say "submitting $(basename "$jar") as $name"
   client_java "$jar" org.stormslam.topology.cluster.SubmitTopology --name "$name" --zk "$zk" "${args[@]}" ||
     die "submission failed (client log: $LOGS/client.log)"
