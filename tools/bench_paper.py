@@ -334,8 +334,8 @@ def main() -> None:
         "",
         *[line[4:] if line.startswith("    ") else line for line in ScalingModel.__doc__.splitlines()],
         "",
-        f"Fitted here: c = {model.c:.2f} ms per particle, σ = {model.sigma:.2f} ms, io(p) = {model.io_a:.2f} + "
-        f"{model.io_b:.2f}·p ms, φ = {model.phi:.2f} resamplings per step, β = {model.beta:.0f} bytes per moved "
+        f"Fitted here: c = {model.c:.2f} ms per particle, σ = {model.sigma:.2f} ms, io(p) = {model.io_a:.2f} "
+        f"{'+' if model.io_b >= 0 else '−'} {abs(model.io_b):.2f}·p ms, φ = {model.phi:.2f} resamplings per step, β = {model.beta:.0f} bytes per moved "
         f"particle; cores = the probe ({local.probe:.2f}).",
         "",
         "Check against this machine:",

@@ -72,7 +72,10 @@ public final class TopologyBenchmark {
 
     List<Double> serialMs = new ArrayList<>();
     List<Double> serialEvaluations = new ArrayList<>();
-    for (int pass = 0; pass < 2; pass++) { // the first pass warms the JIT up, unmeasured
+    // unmeasured passes warm the JIT up: at least one, and as many as ~10 000 particle updates
+    // take (the default run's one pass), or a short run measures a half-compiled serial core
+    int warmups = Math.max(1, 10_000 / (readings.size() * config.particles()));
+    for (int pass = 0; pass <= warmups; pass++) {
       serialMs.clear();
       serialEvaluations.clear();
       SlamProcessor serial = new SlamProcessor(config);
