@@ -1,5 +1,6 @@
 package org.stormslam.cli;
 
+import java.util.ArrayList;
 import java.util.List;
 import picocli.CommandLine.Option;
 
@@ -22,6 +23,19 @@ public final class ReplayOptions {
       description = "a running AMQP broker (default: $STORMSLAM_BROKER_URL, else embedded)")
   String broker;
 
+  @Option(names = "--view", paramLabel = "[HOST:]PORT",
+      description = "serve the live page during the run (host default 127.0.0.1; docs/live-view.md)")
+  String view;
+
+  @Option(names = "--foxglove", paramLabel = "[HOST:]PORT", arity = "0..1",
+      fallbackValue = "8765",
+      description = "stream the run over the Foxglove WebSocket protocol (default 127.0.0.1:8765)")
+  String foxglove;
+
+  @Option(names = "--whole-maps",
+      description = "the gateway acknowledges no maps: every map travels whole (wire version 1's way)")
+  boolean wholeMaps;
+
   private static final List<String> RATES = List.of("lossless", "realtime", "max");
 
   public String rate() {
@@ -36,6 +50,21 @@ public final class ReplayOptions {
       throw new UsageException("--window " + window + ": must be at least 1");
     }
     return window;
+  }
+
+  /** The gateway's own options for these: the live outputs and how maps travel. */
+  List<String> gatewayFlags() {
+    List<String> flags = new ArrayList<>();
+    if (wholeMaps) {
+      flags.add("--whole-maps");
+    }
+    if (view != null) {
+      flags.addAll(List.of("--view", view));
+    }
+    if (foxglove != null) {
+      flags.addAll(List.of("--foxglove", foxglove));
+    }
+    return flags;
   }
 
   /** The broker URL given, else {@code STORMSLAM_BROKER_URL}, else null (embedded). */

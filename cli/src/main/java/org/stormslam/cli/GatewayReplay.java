@@ -1,0 +1,106 @@
+package org.stormslam.cli;
+
+import java.io.IOException;
+import java.io.PrintWriter;
+import java.nio.file.Path;
+import java.time.ZoneOffset;
+import java.time.ZonedDateTime;
+import java.time.format.DateTimeFormatter;
+import java.util.ArrayList;
+import java.util.List;
+import java.util.Map;
+import java.util.concurrent.TimeUnit;
+import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.input.TrajectoryReader;
+import org.stormslam.core.sensor.LaserReading;
+
+/**
+ * What {@code stormslam map} does around a running topology, wherever it runs (local mode or a
+ * Storm cluster): names the session, has the gateway convert a bag once ({@link InputFile}),
+ * replays the input through the gateway (which writes the map, the trajectory and the timings),
+ * then adds the corrected CARMEN log and the configuration, as the serial path does.
+ */
+public final class GatewayReplay {
+
+  private final RunFiles files;
+  private final ReplayOptions options;
+  private final PrintWriter err;
+  private final String session;
+  private final InputFile input;
+
+  private GatewayReplay(RunFiles files, ReplayOptions options, PrintWriter err, String session,
+      InputFile input) {
+    this.files = files;
+    this.options = options;
+    this.err = err;
+    this.session = session;
+    this.input = input;
+  }
+
+  /** Checks the outputs and reads the input (a bag through the gateway's converter). */
+  public static GatewayReplay prepare(RunFiles files, ReplayOptions options, PrintWriter err)
+      throws IOException, InterruptedException {
+    options.rate();
+    options.window();
+    OutputDir.prepare(files.out());
+    String session = sessionId(files.input());
+    return new GatewayReplay(files, options, err, session,
+        InputFile.open(files.input(), files.out(), session, err));
+  }
+
+  public String session() {
+    return session;
+  }
+
+  public List<LaserReading> readings() {
+    return input.readings();
+  }
+
+  /**
+   * Replays the input to the topology that serves this session: the gateway registers in
+   * ZooKeeper {@code zk} and talks to the broker at {@code brokerUrl}; it waits for a reply at
+   * most what three step timeouts allow. Returns the gateway's exit code.
+   */
+  public int replay(String brokerUrl, String zk, int stepTimeoutSeconds)
+      throws IOException, InterruptedException {
+    List<String> command = new ArrayList<>(List.of(InputFile.gatewayPython().toString(), "-m",
+        "stormslam_gateway", "replay", input.file().toString(), "--zk", zk, "--session",
+        session, "--rate", options.rate(), "--window", Integer.toString(options.window()),
+        "--out", files.out().toString(), "--timeout",
+        Integer.toString(Math.max(30, 4 * stepTimeoutSeconds))));
+    if (!files.progress()) {
+      command.add("--no-progress");
+    }
+    command.addAll(options.gatewayFlags());
+    // the password travels in the environment, never on a command line
+    ProcessBuilder pb = new ProcessBuilder(command).inheritIO();
+    pb.environment().putAll(Map.of("STORMSLAM_BROKER_URL", brokerUrl));
+    Process p = pb.start();
+    if (!p.waitFor(6, TimeUnit.HOURS)) {
+      p.destroyForcibly();
+      err.println("stormslam: the gateway replay did not finish");
+      return 1;
+    }
+    return p.exitValue();
+  }
+
+  /** trajectory.clf (where the laser allows), config.yaml and the asked-for pictures. */
+  public void finish(SlamConfig config) throws IOException {
+    Path out = files.out();
+    RunOutputs.writeCorrectedLog(input.readings(),
+        TrajectoryReader.readTum(out.resolve("trajectory.tum")), out)
+        .ifPresent(why -> err.println("trajectory.clf not written: " + why));
+    RunOutputs.writeConfig(config, out);
+    files.drawTrajectoryIfAsked();
+  }
+
+  /** {@code <input stem>-<UTC time>-<pid>}, as the gateway names sessions. */
+  static String sessionId(Path input) {
+    String stem = input.getFileName().toString().replaceFirst("\\.[^.]*$", "")
+        .replaceAll("[^A-Za-z0-9_-]", "_");
+    String time = ZonedDateTime.now(ZoneOffset.UTC)
+        .format(DateTimeFormatter.ofPattern("yyyyMMdd'T'HHmmss"));
+    String id = stem + "-" + time + "-" + ProcessHandle.current().pid();
+    return id.length() <= 64 ? id : id.substring(id.length() - 64);
+  }
+}
