@@ -21,12 +21,17 @@ def record(session: str, broker_url: str, scan_queue: str, reply_queue: str, rat
             "created": datetime.now(timezone.utc).isoformat(timespec="seconds")}
 
 
+# kazoo's timeout is also the ZooKeeper session's: a gateway (or a ZooKeeper) starved of CPU for a
+# few seconds must not lose its ephemeral znode, which ends the session in the topology
+SESSION_TIMEOUT = 30.0
+
+
 class Registration:
     """Registers on construction; `close()` removes the znode and disconnects."""
 
     def __init__(self, connect: str, data: dict, timeout: float = 5.0):
         self.path = znode(data["session"])
-        self.zk = KazooClient(hosts=connect, timeout=timeout, connection_retry={"max_tries": 1})
+        self.zk = KazooClient(hosts=connect, timeout=SESSION_TIMEOUT, connection_retry={"max_tries": 1})
         try:
             self.zk.start(timeout=timeout)
         except KazooTimeoutError:

@@ -38,6 +38,14 @@ public final class LaserScanSpout extends BaseRichSpout {
   /** How often, at most, a broker that refused us is tried again. */
   private static final long RETRY_NANOS = 2_000_000_000L;
 
+  /**
+   * How long a gateway must stay gone before its session is ended everywhere (the topology
+   * setting {@code stormslam.session.end.grace.ms}, default 10 s): a ZooKeeper hiccup that hides
+   * the znode for a moment must not throw the session's particles away.
+   */
+  public static final String KEY_END_GRACE_MS = "stormslam.session.end.grace.ms";
+  private static final long DEFAULT_END_GRACE_MS = 10_000;
+
   private transient SpoutOutputCollector collector;
   private transient TopologySettings settings;
   private transient CuratorFramework zk;
@@ -46,12 +54,18 @@ public final class LaserScanSpout extends BaseRichSpout {
   private transient ScanSource source;
   private transient Gateway serving;
   private transient long nextAttempt;
+  private transient long endGraceNanos;
+  /** A session whose gateway went away, and when: ended once the grace has passed. */
+  private transient String ending;
+  private transient long goneAt;
 
   @Override
   public void open(Map<String, Object> conf, TopologyContext context,
       SpoutOutputCollector out) {
     this.collector = out;
     this.settings = TopologySettings.fromStormConf(conf);
+    this.endGraceNanos = ((Number) conf.getOrDefault(KEY_END_GRACE_MS, DEFAULT_END_GRACE_MS))
+        .longValue() * 1_000_000L;
     if (settings.zkConnect() != null) {
       int timeoutMs = (int) settings.stepTimeout().toMillis();
       zk = CuratorFrameworkFactory.newClient(settings.zkConnect(), timeoutMs, timeoutMs,
@@ -80,10 +94,13 @@ public final class LaserScanSpout extends BaseRichSpout {
       return;
     }
     if (serving != null && directory != null && !directory.contains(serving.session())) {
-      LOG.info("session {} is over", serving.session());
-      // its participants free what it held: task queues, checkpoints, particles
-      collector.emit(Streams.ENDS, new Values(serving.session()));
+      LOG.info("the gateway of session {} is gone", serving.session());
+      ending = serving.session();
+      goneAt = System.nanoTime();
       stop();
+    }
+    if (ending != null && System.nanoTime() - goneAt >= endGraceNanos) {
+      end();
     }
     if (System.nanoTime() < nextAttempt) {
       return;
@@ -91,6 +108,12 @@ public final class LaserScanSpout extends BaseRichSpout {
     Gateway next = next();
     if (next == null) {
       return;
+    }
+    if (next.session().equals(ending)) {
+      LOG.info("the gateway of session {} is back", ending);
+      ending = null;
+    } else if (ending != null) {
+      end();
     }
     stop();
     frames = new LinkedBlockingQueue<>(1024);
@@ -104,6 +127,13 @@ public final class LaserScanSpout extends BaseRichSpout {
       frames = null;
       nextAttempt = System.nanoTime() + RETRY_NANOS;
     }
+  }
+
+  /** The session is over: its participants free what it held (queues, checkpoints, particles). */
+  private void end() {
+    LOG.info("session {} is over", ending);
+    collector.emit(Streams.ENDS, new Values(ending));
+    ending = null;
   }
 
   private Gateway next() {

@@ -25,6 +25,7 @@ import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;
 import org.stormslam.topology.checkpoint.InMemoryCheckpointStore;
 import org.stormslam.topology.settings.TopologySettings;
+import org.stormslam.topology.spout.LaserScanSpout;
 import org.stormslam.topology.testing.SerialReference;
 import org.stormslam.topology.testing.TestConfigs;
 import org.stormslam.topology.testing.WireGateway.Replies;
@@ -105,7 +106,9 @@ abstract class DistributedEqualsSerial {
     String name = data + "-" + brokerName() + "-p" + p;
     TopologySettings settings = new TopologySettings(stack().amqpUrl(), stack.zkConnect(), null,
         p, config, Duration.ofSeconds(60));
-    stack.submit(name, settings, Map.of(Config.TOPOLOGY_TESTING_ALWAYS_TRY_SERIALIZE, true));
+    // a session ends 1 s after its gateway left (not the default 10 s: the test waits for it)
+    stack.submit(name, settings, Map.of(Config.TOPOLOGY_TESTING_ALWAYS_TRY_SERIALIZE, true,
+        LaserScanSpout.KEY_END_GRACE_MS, 1000));
     Replies replies;
     String session = name + "-" + System.nanoTime();
     try {
