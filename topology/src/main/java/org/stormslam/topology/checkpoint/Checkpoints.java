@@ -19,7 +19,7 @@ public final class Checkpoints {
 
   public static final String KEY_STORE = "stormslam.checkpoint.store";
   public static final String KEY_INTERVAL = "stormslam.checkpoint.interval";
-  public static final int DEFAULT_INTERVAL = 10;
+  public static final int DEFAULT_INTERVAL = 25;
   /** The step "before step 0": rewinding to it starts the session over. */
   public static final long START = -1;
 
