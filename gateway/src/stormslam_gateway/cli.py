@@ -1,14 +1,16 @@
-"""Command line: `python -m stormslam_gateway convert|replay|info ...`. Errors print one line on
+"""Command line: `python -m stormslam_gateway convert|degrade|replay|info ...`. Errors print one line on
 stderr and exit with status 2."""
 
 import argparse
 import logging
+import math
 import os
 import sys
 from pathlib import Path
 
 from .bag import BagOptions
 from .carmen import write_carmen
+from .degrade import DegradeOptions, degrade
 from .errors import GatewayError
 from .inputs import InputOptions, load_readings
 from .pairing import MODES
@@ -30,24 +32,45 @@ def _input_args(p: argparse.ArgumentParser) -> None:
                    help="odometry for a scan: latest at or before its stamp (default), or interpolated")
 
 
+def _output_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("out", type=Path, help="output: *.bin or *.sslm = wire scan file, anything else = CARMEN log")
+    p.add_argument("--carmen-message", choices=("auto", "FLASER", "ROBOTLASER1"), default="auto",
+                   help="CARMEN message type; auto = FLASER when the beams fit its implied angles, else ROBOTLASER1")
+    p.add_argument("--session", help="session id written into wire frames")
+
+
 def _load(args):
     bag = BagOptions(args.scan_topic, args.odom_topic, args.odom_frame, args.base_frame)
     return load_readings(args.input, InputOptions(bag, args.pairing))
 
 
-def cmd_convert(args) -> None:
-    readings = _load(args)
-    out: Path = args.out
+def _write_readings(out: Path, readings, args) -> str:
+    """Writes a wire scan file (by suffix) or a CARMEN log; returns what it wrote."""
     if out.suffix.lower() in WIRE_SUFFIXES:
         session = check_session(args.session or new_session(args.input))
         try:
             write_scan_file(out, [ScanFrame(session, i, r) for i, r in enumerate(readings)])
         except WireFormatError as e:
             raise GatewayError(f"cannot encode {args.input}: {e}") from None
-        kind = "wire scan file"
-    else:
-        kind = write_carmen(out, readings, args.carmen_message) + " CARMEN log"
-    print(f"wrote {len(readings)} readings to {out} ({kind})", file=sys.stderr)
+        return "wire scan file"
+    return write_carmen(out, readings, args.carmen_message) + " CARMEN log"
+
+
+def cmd_convert(args) -> None:
+    readings = _load(args)
+    kind = _write_readings(args.out, readings, args)
+    print(f"wrote {len(readings)} readings to {args.out} ({kind})", file=sys.stderr)
+
+
+def cmd_degrade(args) -> None:
+    options = DegradeOptions(turn_slip=args.turn_slip, turn_rate=args.turn_rate, scale_error=args.scale_error,
+                             drift=math.radians(args.drift) / 60, reverse_sign_loss=args.reverse_sign_loss,
+                             dropout=args.dropout, dropout_every=args.dropout_every,
+                             time_offset=args.time_offset, seed=args.seed)
+    readings, report = degrade(_load(args), options)
+    kind = _write_readings(args.out, readings, args)
+    print(f"wrote {len(readings)} readings with degraded odometry to {args.out} ({kind}): {report.summary()}",
+          file=sys.stderr)
 
 
 def cmd_replay(args) -> None:
@@ -84,11 +107,28 @@ def parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True)
     c = sub.add_parser("convert", help="write a CARMEN log or wire scan file (.bin) from any input")
     _input_args(c)
-    c.add_argument("out", type=Path, help="output: *.bin or *.sslm = wire scan file, anything else = CARMEN log")
-    c.add_argument("--carmen-message", choices=("auto", "FLASER", "ROBOTLASER1"), default="auto",
-                   help="CARMEN message type; auto = FLASER when the beams fit its implied angles, else ROBOTLASER1")
-    c.add_argument("--session", help="session id written into wire frames")
+    _output_args(c)
     c.set_defaults(run=cmd_convert)
+    d = sub.add_parser("degrade", help="a copy of an input with degraded odometry (robustness benchmarks)")
+    _input_args(d)
+    _output_args(d)
+    d.add_argument("--turn-slip", type=float, default=0.0, metavar="F",
+                   help="fraction of an in-place turn's rotation left out of the odometry (0..1)")
+    d.add_argument("--turn-rate", type=float, default=3.0, metavar="RAD_PER_M",
+                   help="an increment is an in-place turn above this rotation per metre travelled (default 3)")
+    d.add_argument("--scale-error", type=float, default=0.0, metavar="E",
+                   help="translations reported (1 + E) times as long (0.05 = 5%% too long)")
+    d.add_argument("--drift", type=float, default=0.0, metavar="DEG_PER_MIN", help="heading drift")
+    d.add_argument("--reverse-sign-loss", action="store_true",
+                   help="backward motion reported as forward motion")
+    d.add_argument("--dropout", type=float, default=0.0, metavar="S",
+                   help="odometry frozen for S seconds at a time (the motion meanwhile is lost)")
+    d.add_argument("--dropout-every", type=float, default=60.0, metavar="S",
+                   help="mean gap between dropouts, exponentially distributed (default 60)")
+    d.add_argument("--time-offset", type=float, default=0.0, metavar="S",
+                   help="each scan gets the odometry of S seconds after its stamp (negative: before)")
+    d.add_argument("--seed", type=int, default=1, help="seed of the dropout times (default 1)")
+    d.set_defaults(run=cmd_degrade)
     r = sub.add_parser("replay", help="stream an input to the cloud through a broker and write the results")
     _input_args(r)
     r.add_argument("--broker", help="AMQP URL (default: $STORMSLAM_BROKER_URL)")

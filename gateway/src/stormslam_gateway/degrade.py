@@ -1,0 +1,140 @@
+"""Degraded odometry: a copy of a log whose odometry lies the way real robots' does, for the
+robustness benchmarks (`./stormslam degrade`, README "Robustness to bad odometry").
+
+The readings' odometry poses are taken apart into increments (each in the frame of the pose
+before it), each increment is degraded, and the poses are composed again from the first one.
+The laser data and the stamps stay as they are. Degradations, each off by default:
+
+- turn slip: in an in-place turn (an increment that rotates more than `turn_rate` rad per metre
+  it travels) only (1 − turn_slip) of the rotation is reported, as on carpet;
+- scale error: every translation is reported (1 + scale_error) times as long;
+- drift: the heading gains `drift` rad per second of log time;
+- reverse sign loss: an increment that moves backwards is reported as moving forwards (the pose
+  keeps advancing along the heading);
+- dropouts: the odometry freezes for `dropout` seconds (the motion in that time is lost) at
+  times drawn from `seed` with a mean gap of `dropout_every` seconds;
+- time offset: the odometry given with a scan is the (degraded) odometry `time_offset` seconds
+  after the scan's stamp (negative: before), interpolated between the readings' own odometry
+  poses and held at the ends. Only the readings' odometry is known here, not the odometry
+  stream the log was paired from, so the interpolation is between readings.
+"""
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from .errors import GatewayError
+from .geometry import Pose, normalize_angle, ominus, oplus
+from .reading import LaserReading
+
+KINDS = ("turns", "reversing", "frozen")
+
+
+@dataclass(frozen=True)
+class DegradeOptions:
+    turn_slip: float = 0.0
+    turn_rate: float = 3.0
+    scale_error: float = 0.0
+    drift: float = 0.0  # rad/s
+    reverse_sign_loss: bool = False
+    dropout: float = 0.0
+    dropout_every: float = 60.0
+    time_offset: float = 0.0
+    seed: int = 1
+
+    def check(self) -> "DegradeOptions":
+        if not 0 <= self.turn_slip <= 1:
+            raise GatewayError(f"--turn-slip must be in [0, 1]: {self.turn_slip}")
+        if not self.turn_rate > 0:
+            raise GatewayError(f"--turn-rate must be positive: {self.turn_rate}")
+        if not -1 < self.scale_error < 10:
+            raise GatewayError(f"--scale-error must be in (-1, 10): {self.scale_error}")
+        if not (self.dropout >= 0 and self.dropout_every > 0):
+            raise GatewayError(f"--dropout must be ≥ 0 and --dropout-every positive: "
+                               f"{self.dropout}, {self.dropout_every}")
+        for name in ("drift", "time_offset"):
+            if not math.isfinite(getattr(self, name)):
+                raise GatewayError(f"--{name.replace('_', '-')} must be finite")
+        return self
+
+
+@dataclass
+class DegradeReport:
+    """How many increments each degradation changed (of `increments`)."""
+
+    increments: int = 0
+    counts: dict[str, int] = field(default_factory=lambda: dict.fromkeys(KINDS, 0))
+
+    def summary(self) -> str:
+        return ", ".join(f"{k} {v}" for k, v in self.counts.items()) + f" of {self.increments} increments"
+
+
+def dropout_windows(start: float, end: float, options: DegradeOptions) -> list[tuple[float, float]]:
+    """The [from, to) intervals of log time in which the odometry is frozen: gaps between them
+    drawn exponentially with mean dropout_every, from a generator seeded with options.seed."""
+    if options.dropout <= 0:
+        return []
+    rng = np.random.default_rng(options.seed)
+    windows, t = [], start
+    while True:
+        t += rng.exponential(options.dropout_every)
+        if t >= end:
+            return windows
+        windows.append((t, t + options.dropout))
+        t += options.dropout
+
+
+def _frozen(t: float, windows: list[tuple[float, float]]) -> bool:
+    return any(a <= t < b for a, b in windows)
+
+
+def degrade_increment(d: Pose, seconds: float, options: DegradeOptions, report: DegradeReport) -> Pose:
+    """One odometry increment (in the frame of the pose before it) as the degraded odometry
+    reports it; `seconds` is the log time it spans."""
+    dx, dy, dt = d
+    travel = math.hypot(dx, dy)
+    if options.turn_slip and abs(dt) > options.turn_rate * travel:
+        dt *= 1 - options.turn_slip
+        report.counts["turns"] += 1
+    if options.reverse_sign_loss and dx < 0:
+        dx = -dx
+        report.counts["reversing"] += 1
+    scale = 1 + options.scale_error
+    return dx * scale, dy * scale, dt + options.drift * seconds
+
+
+def _interpolate(stamps: np.ndarray, poses: list[Pose], t: float) -> Pose:
+    """The pose at time t between the two readings around it (held before the first and after
+    the last); the heading is interpolated along the shorter way round."""
+    k = int(np.searchsorted(stamps, t, side="right"))
+    if k == 0:
+        return poses[0]
+    if k == len(poses):
+        return poses[-1]
+    t0, t1 = stamps[k - 1], stamps[k]
+    f = (t - t0) / (t1 - t0) if t1 > t0 else 0.0
+    a, b = poses[k - 1], poses[k]
+    dt = normalize_angle(b[2] - a[2])
+    return a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), normalize_angle(a[2] + f * dt)
+
+
+def degrade(readings: list[LaserReading], options: DegradeOptions) -> tuple[list[LaserReading], DegradeReport]:
+    """The readings with degraded odometry, and what was changed."""
+    options.check()
+    report = DegradeReport(increments=max(len(readings) - 1, 0))
+    if not readings:
+        return [], report
+    windows = dropout_windows(readings[0].stamp, readings[-1].stamp, options)
+    poses = [readings[0].odometry]
+    for prev, cur in zip(readings, readings[1:]):
+        if _frozen(cur.stamp, windows):
+            report.counts["frozen"] += 1
+            poses.append(poses[-1])
+            continue
+        d = ominus(cur.odometry, prev.odometry)
+        poses.append(oplus(poses[-1], degrade_increment(d, cur.stamp - prev.stamp, options, report)))
+    if options.time_offset:
+        stamps = np.array([r.stamp for r in readings])
+        poses = [_interpolate(stamps, poses, r.stamp + options.time_offset) for r in readings]
+    return [replace(r, odometry=p) for r, p in zip(readings, poses)], report

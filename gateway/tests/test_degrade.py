@@ -1,0 +1,143 @@
+"""`degrade`: each degradation does what it says on a hand-made trajectory, changes nothing
+else, and the command writes a log the readers take back."""
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import ACES_300, REPO
+from stormslam_gateway.carmen import read_carmen
+from stormslam_gateway.degrade import DegradeOptions, degrade, dropout_windows
+from stormslam_gateway.errors import GatewayError
+from stormslam_gateway.geometry import ominus
+from stormslam_gateway.reading import LaserReading
+from test_cli import assert_clear_error, run
+
+FIXTURE = REPO / "testdata" / "degraded" / "aces_300_slip50.clf"
+
+
+def reading(stamp, pose):
+    return LaserReading(stamp, pose, (0.0, 0.0, 0.0), -math.pi / 2, math.pi / 4, 0.0, 50.0,
+                        np.full(5, 3.0, dtype=np.float32))
+
+
+def track(*increments, start=(1.0, 2.0, 0.5), dt=0.1):
+    """Readings dt apart whose odometry moves by the given robot-frame increments."""
+    poses = [start]
+    for dx, dy, dth in increments:
+        x, y, t = poses[-1]
+        c, s = math.cos(t), math.sin(t)
+        poses.append((x + c * dx - s * dy, y + s * dx + c * dy, t + dth))
+    return [reading(10 + k * dt, p) for k, p in enumerate(poses)]
+
+
+def increments(readings):
+    return [ominus(b.odometry, a.odometry) for a, b in zip(readings, readings[1:])]
+
+
+DRIVE = (0.1, 0.0, 0.0)
+TURN = (0.0, 0.0, 0.2)  # in place: rotation, no travel
+CURVE = (0.1, 0.0, 0.1)  # 1 rad per metre: driving, not an in-place turn
+BACK = (-0.1, 0.0, 0.0)
+
+
+def test_no_option_changes_nothing():
+    r = track(DRIVE, TURN, CURVE, BACK)
+    out, report = degrade(r, DegradeOptions())
+    assert all(o.odometry == pytest.approx(a.odometry) for o, a in zip(out, r, strict=True))
+    assert report.counts == {"turns": 0, "reversing": 0, "frozen": 0}
+
+
+def test_turn_slip_leaves_out_part_of_in_place_turns_only():
+    r = track(DRIVE, TURN, CURVE, TURN)
+    out, report = degrade(r, DegradeOptions(turn_slip=0.5))
+    got = increments(out)
+    assert got[1] == pytest.approx((0, 0, 0.1)) and got[3] == pytest.approx((0, 0, 0.1))
+    assert got[0] == pytest.approx(DRIVE) and got[2] == pytest.approx(CURVE)
+    assert report.counts["turns"] == 2
+    # the turn-rate threshold decides what an in-place turn is
+    out, _ = degrade(r, DegradeOptions(turn_slip=0.5, turn_rate=0.5))
+    assert increments(out)[2] == pytest.approx((0.1, 0, 0.05))
+
+
+def test_scale_error_lengthens_translation_and_keeps_rotation():
+    out, _ = degrade(track(DRIVE, CURVE, TURN), DegradeOptions(scale_error=0.05))
+    assert increments(out) == [pytest.approx((0.105, 0, 0)), pytest.approx((0.105, 0, 0.1)),
+                               pytest.approx(TURN)]
+
+
+def test_drift_turns_the_heading_at_a_constant_rate():
+    r = track(*[DRIVE] * 600)  # 60 s
+    out, _ = degrade(r, DegradeOptions(drift=math.radians(2) / 60))
+    turned = out[-1].odometry[2] - out[0].odometry[2]
+    assert turned == pytest.approx(math.radians(2))
+
+
+def test_reverse_sign_loss_moves_forwards_instead():
+    out, report = degrade(track(DRIVE, BACK, BACK), DegradeOptions(reverse_sign_loss=True))
+    assert increments(out) == [pytest.approx(DRIVE)] * 3
+    assert report.counts["reversing"] == 2
+    assert out[-1].odometry[0] - out[0].odometry[0] == pytest.approx(0.3 * math.cos(0.5))
+
+
+def test_dropouts_freeze_the_odometry_and_lose_the_motion():
+    r = track(*[DRIVE] * 3000)  # 300 s
+    o = DegradeOptions(dropout=2.0, dropout_every=30.0, seed=7)
+    windows = dropout_windows(r[0].stamp, r[-1].stamp, o)
+    assert windows == dropout_windows(r[0].stamp, r[-1].stamp, o)  # seeded
+    assert windows != dropout_windows(r[0].stamp, r[-1].stamp, DegradeOptions(dropout=2.0, dropout_every=30.0, seed=8))
+    assert 4 <= len(windows) <= 20 and all(b - a == pytest.approx(2.0) for a, b in windows)
+    out, report = degrade(r, o)
+    frozen = [k for k, a in enumerate(r[1:], start=1) if any(w0 <= a.stamp < w1 for w0, w1 in windows)]
+    assert report.counts["frozen"] == len(frozen) > 0
+    assert all(out[k].odometry == out[k - 1].odometry for k in frozen)
+    travelled = sum(math.hypot(d[0], d[1]) for d in increments(out))
+    assert travelled == pytest.approx(0.1 * (3000 - len(frozen)))
+
+
+def test_time_offset_gives_each_scan_the_odometry_of_later():
+    r = track(*[DRIVE] * 10, dt=0.1)
+    out, _ = degrade(r, DegradeOptions(time_offset=0.05))
+    # half a reading ahead: half an increment further, and held after the last reading
+    assert ominus(out[3].odometry, r[3].odometry) == pytest.approx((0.05, 0, 0))
+    assert out[-1].odometry == pytest.approx(r[-1].odometry)
+    out, _ = degrade(r, DegradeOptions(time_offset=-0.1))
+    assert out[4].odometry == pytest.approx(r[3].odometry) and out[0].odometry == r[0].odometry
+
+
+def test_time_offset_interpolates_the_heading_the_short_way_round():
+    r = track((0, 0, 0.2), start=(0, 0, math.pi - 0.1))
+    out, _ = degrade(r, DegradeOptions(time_offset=0.05))
+    assert abs(out[0].odometry[2]) == pytest.approx(math.pi, abs=1e-9)
+
+
+def test_laser_data_and_stamps_are_kept():
+    r = read_carmen(ACES_300)
+    out, _ = degrade(r, DegradeOptions(turn_slip=0.5, scale_error=0.05, drift=0.001, time_offset=0.1))
+    assert all(a.ranges.tobytes() == b.ranges.tobytes() and a.stamp == b.stamp for a, b in zip(r, out, strict=True))
+
+
+@pytest.mark.parametrize("options, text", [
+    (DegradeOptions(turn_slip=1.5), "--turn-slip"),
+    (DegradeOptions(scale_error=-1), "--scale-error"),
+    (DegradeOptions(dropout=1, dropout_every=0), "--dropout"),
+    (DegradeOptions(time_offset=math.nan), "--time-offset"),
+])
+def test_bad_options_are_refused(options, text):
+    with pytest.raises(GatewayError, match=text):
+        degrade(track(DRIVE), options)
+
+
+def test_command_writes_the_shipped_fixture(tmp_path):
+    """The fixture testdata/degraded/aces_300_slip50.clf is this command's output."""
+    out = tmp_path / "slip.clf"
+    proc = run("degrade", ACES_300, out, "--turn-slip", "0.5")
+    assert proc.returncode == 0, proc.stderr
+    assert "turns" in proc.stderr
+    assert out.read_bytes() == FIXTURE.read_bytes()
+    assert len(read_carmen(out)) == len(read_carmen(ACES_300))
+
+
+def test_command_refuses_a_bad_option_in_one_line(tmp_path):
+    assert_clear_error(run("degrade", ACES_300, tmp_path / "x.clf", "--turn-slip", "2"), "--turn-slip")
