@@ -37,6 +37,13 @@ public enum Parameter {
       0.01, 0, 1, false),
   lasamplerange("improved proposal: angular offset of the points sampled around the match (rad)",
       0.005, 0, 1, false),
+  correlativeScore("search a window around the guess (correlative, coarse to fine) when the"
+      + " climbed match scores below this fraction of the matched beams; 0 = off (the reference)",
+      0, 0, 1, false),
+  correlativeLinearWindow("correlative search: half-width of the window in x and y (m)",
+      0.2, 0, 5, false),
+  correlativeAngularWindow("correlative search: half-width of the window in theta (rad)",
+      0.5, 0, 3.2, false),
   srr("odometry error in translation as a function of translation", 0.1, 0, 100, false),
   srt("odometry error in rotation as a function of translation", 0.2, 0, 100, false),
   str("odometry error in translation as a function of rotation", 0.1, 0, 100, false),

@@ -158,6 +158,18 @@ public final class SlamConfig {
     return get(Parameter.lasamplerange);
   }
 
+  public double correlativeScore() {
+    return get(Parameter.correlativeScore);
+  }
+
+  public double correlativeLinearWindow() {
+    return get(Parameter.correlativeLinearWindow);
+  }
+
+  public double correlativeAngularWindow() {
+    return get(Parameter.correlativeAngularWindow);
+  }
+
   public double srr() {
     return get(Parameter.srr);
   }

@@ -6,6 +6,7 @@ import org.stormslam.core.map.MapUpdater;
 import org.stormslam.core.map.PatchedGrid;
 import org.stormslam.core.map.PatchIds;
 import org.stormslam.core.matching.ScanMatcher;
+import org.stormslam.core.matching.WindowSearch;
 import org.stormslam.core.motion.MotionModel;
 import org.stormslam.core.random.CounterRng;
 import org.stormslam.core.sensor.BeamSet;
@@ -28,6 +29,7 @@ public final class ParticleUpdater {
   private final SlamConfig config;
   private final PatchIds ids;
   private final ImprovedProposal proposal;
+  private final WindowSearch search;
 
   public ParticleUpdater(SlamConfig config, PatchIds ids) {
     this.config = config;
@@ -37,6 +39,7 @@ public final class ParticleUpdater {
     this.proposal = config.improvedProposal()
         ? new ImprovedProposal(matcher, config.llsamplerange(), config.lasamplerange())
         : null;
+    this.search = WindowSearch.enabled(config) ? new WindowSearch(config, matcher) : null;
   }
 
   /** What one call cost. */
@@ -57,6 +60,7 @@ public final class ParticleUpdater {
       int[] indices,
       Particle[] particles) {
     BeamSet beams = new BeamSet(reading, config);
+    BeamSet coarse = search != null && step > 0 ? search.coarseBeams(reading) : null;
     long evaluationsBefore = matcher.evaluations();
     long matchNanos = 0;
     long mapNanos = 0;
@@ -64,7 +68,7 @@ public final class ParticleUpdater {
       Particle p = particles[k];
       long t0 = System.nanoTime();
       if (step > 0) {
-        double l = move(p, beams, previousOdometry, reading.odometry(), motionNoise,
+        double l = move(p, beams, coarse, previousOdometry, reading.odometry(), motionNoise,
             new CounterRng(seed, step, indices[k]));
         p.logWeight += l;
         p.weightSum += l;
@@ -84,10 +88,13 @@ public final class ParticleUpdater {
    * explore the optima within the motion noise (climbing from the noiseless odometry prediction
    * instead, as Grisetti et al. do, lost Intel on two of four seeds: 1.3 and 1.5 m).
    */
-  private double move(Particle p, BeamSet beams, Pose2D previousOdometry, Pose2D odometry,
+  private double move(Particle p, BeamSet beams, BeamSet coarse, Pose2D previousOdometry, Pose2D odometry,
       Pose2D motionNoise, CounterRng rng) {
     Pose2D guess = MotionModel.sample(p.pose, previousOdometry, odometry, motionNoise, rng);
     ScanMatcher.Match match = matcher.match(p.grid, beams, guess);
+    if (search != null && search.isPoor(match, beams)) {
+      match = search.rematch(p.grid, beams, coarse, guess, match);
+    }
     if (proposal != null && match.score() > config.minimumScore()) {
       ImprovedProposal.Draw d = proposal.draw(p.grid, beams, match.pose(), p.pose,
           odometry.ominus(previousOdometry), motionNoise, rng);

@@ -1,0 +1,116 @@
+package org.stormslam.core.matching;
+
+import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertFalse;
+import static org.junit.jupiter.api.Assertions.assertSame;
+import static org.junit.jupiter.api.Assertions.assertTrue;
+
+import org.junit.jupiter.api.Test;
+import org.stormslam.core.config.Parameter;
+import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.geometry.Pose2D;
+import org.stormslam.core.map.MapUpdater;
+import org.stormslam.core.map.PatchIds;
+import org.stormslam.core.map.PatchedGrid;
+import org.stormslam.core.sensor.BeamSet;
+import org.stormslam.core.sensor.LaserParams;
+import org.stormslam.core.sensor.LaserReading;
+import org.stormslam.core.testing.Scans;
+
+class WindowSearchTest {
+
+  // A cluttered scene (posts, furniture): ranges of 1.5–5 m that jump from beam to beam, so the
+  // score has no slope that leads a climber from a wrong heading to the right one.
+  private static final SlamConfig CONFIG = Scans.config(Parameter.correlativeScore, 0.5);
+  private static final Pose2D TRUTH = new Pose2D(0.3, -0.2, 0.1);
+  private static final LaserParams RING =
+      new LaserParams(360, -Math.PI, Math.PI / 180, 0, 20, Pose2D.ZERO);
+
+  private static LaserReading reading() {
+    float[] r = new float[RING.beamCount()];
+    for (int i = 0; i < r.length; i++) {
+      double u = Math.abs(Math.sin(i * 12.9898) * 43758.5453) % 1;
+      r[i] = (float) (1.5 + 3.5 * u);
+    }
+    return new LaserReading(0, Pose2D.ZERO, RING, r);
+  }
+
+  private static PatchedGrid map(BeamSet scan) {
+    PatchedGrid g = new PatchedGrid(CONFIG.delta(), -10, -10, 10, 10);
+    MapUpdater.registerHits(g, scan, TRUTH, new PatchIds(0));
+    return g;
+  }
+
+  /** An in-place turn under-reported by 0.3 rad (17°), and 12 cm of translation error. */
+  private static final Pose2D FAR_GUESS =
+      new Pose2D(TRUTH.x() + 0.08, TRUTH.y() - 0.09, TRUTH.theta() - 0.3);
+
+  private static double distance(Pose2D a, Pose2D b) {
+    return Math.hypot(a.x() - b.x(), a.y() - b.y());
+  }
+
+  @Test
+  void theHillClimberAloneCannotRecoverATurnThatIsThirtyStepsAway() {
+    BeamSet scan = new BeamSet(reading(), CONFIG);
+    ScanMatcher.Match climbed = new ScanMatcher(CONFIG).match(map(scan), scan, FAR_GUESS);
+    assertTrue(Math.abs(climbed.pose().theta() - TRUTH.theta()) > 0.1, climbed.toString());
+  }
+
+  @Test
+  void aPoorClimbIsRematchedFromTheWindowAndEndsAtTheTruth() {
+    LaserReading reading = reading();
+    BeamSet scan = new BeamSet(reading, CONFIG);
+    PatchedGrid g = map(scan);
+    ScanMatcher matcher = new ScanMatcher(CONFIG);
+    WindowSearch search = new WindowSearch(CONFIG, matcher);
+    ScanMatcher.Match climbed = matcher.match(g, scan, FAR_GUESS);
+    assertTrue(search.isPoor(climbed, scan), climbed.toString());
+
+    ScanMatcher.Match m =
+        search.rematch(g, scan, search.coarseBeams(reading), FAR_GUESS, climbed);
+    assertTrue(distance(m.pose(), TRUTH) < 0.01, m.toString());
+    assertEquals(TRUTH.theta(), m.pose().theta(), 0.003, m.toString());
+    assertTrue(m.score() > climbed.score());
+    assertFalse(search.isPoor(m, scan), "the match at the truth is not poor");
+  }
+
+  @Test
+  void theCoarseStageScoresEveryFourthBeamOnALatticeOfTwoCellsAndTheAngleOfTwoCellsAtFourMetres() {
+    LaserReading reading = reading();
+    WindowSearch search = new WindowSearch(CONFIG, new ScanMatcher(CONFIG));
+    assertEquals(90, search.coarseBeams(reading).matchedBeams());
+    // ±0.2 m in 0.1 m steps (5 × 5), ±0.5 rad in 0.025 rad steps (41)
+    assertEquals(5 * 5 * 41, search.latticeSize());
+    SlamConfig narrow = CONFIG.with(Parameter.correlativeLinearWindow, 0)
+        .with(Parameter.correlativeAngularWindow, 0.05);
+    assertEquals(5, new WindowSearch(narrow, new ScanMatcher(narrow)).latticeSize());
+  }
+
+  @Test
+  void theBestLatticePoseIsWithinHalfAStepOfTheTruth() {
+    LaserReading reading = reading();
+    BeamSet scan = new BeamSet(reading, CONFIG);
+    WindowSearch search = new WindowSearch(CONFIG, new ScanMatcher(CONFIG));
+    Pose2D best = search.bestInWindow(map(scan), search.coarseBeams(reading), FAR_GUESS);
+    assertTrue(Math.abs(best.x() - TRUTH.x()) <= 0.05 + 1e-9, best.toString());
+    assertTrue(Math.abs(best.y() - TRUTH.y()) <= 0.05 + 1e-9, best.toString());
+    assertTrue(Math.abs(best.theta() - TRUTH.theta()) <= 0.0125 + 1e-9, best.toString());
+  }
+
+  @Test
+  void aWindowThatHoldsNothingBetterKeepsTheOrdinaryClimb() {
+    LaserReading reading = reading();
+    BeamSet scan = new BeamSet(reading, CONFIG);
+    PatchedGrid g = map(scan);
+    ScanMatcher matcher = new ScanMatcher(CONFIG);
+    WindowSearch search = new WindowSearch(CONFIG, matcher);
+    ScanMatcher.Match climbed = matcher.match(g, scan, TRUTH);
+    assertSame(climbed, search.rematch(g, scan, search.coarseBeams(reading), TRUTH, climbed));
+  }
+
+  @Test
+  void offByDefaultAsInTheReference() {
+    assertFalse(WindowSearch.enabled(SlamConfig.defaults()));
+    assertTrue(WindowSearch.enabled(CONFIG));
+  }
+}
