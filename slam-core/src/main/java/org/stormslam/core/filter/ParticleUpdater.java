@@ -88,11 +88,12 @@ public final class ParticleUpdater {
    * explore the optima within the motion noise (climbing from the noiseless odometry prediction
    * instead, as Grisetti et al. do, lost Intel on two of four seeds: 1.3 and 1.5 m).
    */
-  private double move(Particle p, BeamSet beams, BeamSet coarse, Pose2D previousOdometry, Pose2D odometry,
-      Pose2D motionNoise, CounterRng rng) {
+  private double move(Particle p, BeamSet beams, BeamSet coarse, Pose2D previousOdometry,
+      Pose2D odometry, Pose2D motionNoise, CounterRng rng) {
     Pose2D guess = MotionModel.sample(p.pose, previousOdometry, odometry, motionNoise, rng);
     ScanMatcher.Match match = matcher.match(p.grid, beams, guess);
     if (search != null && search.isPoor(match, beams)) {
+      // the odometry may have lied by more than the climber's reach: search a window
       match = search.rematch(p.grid, beams, coarse, guess, match);
     }
     if (proposal != null && match.score() > config.minimumScore()) {
