@@ -41,6 +41,14 @@ class WindowSearchTest {
     return g;
   }
 
+  private static final LaserReading READING = reading();
+  private static final BeamSet SCAN = new BeamSet(READING, CONFIG);
+  /** The map of the scan at the truth (the search only reads it). */
+  private static final PatchedGrid MAP = map(SCAN);
+
+  private final ScanMatcher matcher = new ScanMatcher(CONFIG);
+  private final WindowSearch search = new WindowSearch(CONFIG, matcher);
+
   /** An in-place turn under-reported by 0.3 rad (17°), and 12 cm of translation error. */
   private static final Pose2D FAR_GUESS =
       new Pose2D(TRUTH.x() + 0.08, TRUTH.y() - 0.09, TRUTH.theta() - 0.3);
@@ -51,34 +59,26 @@ class WindowSearchTest {
 
   @Test
   void theHillClimberAloneCannotRecoverATurnThatIsThirtyStepsAway() {
-    BeamSet scan = new BeamSet(reading(), CONFIG);
-    ScanMatcher.Match climbed = new ScanMatcher(CONFIG).match(map(scan), scan, FAR_GUESS);
+    ScanMatcher.Match climbed = matcher.match(MAP, SCAN, FAR_GUESS);
     assertTrue(Math.abs(climbed.pose().theta() - TRUTH.theta()) > 0.1, climbed.toString());
   }
 
   @Test
   void aPoorClimbIsRematchedFromTheWindowAndEndsAtTheTruth() {
-    LaserReading reading = reading();
-    BeamSet scan = new BeamSet(reading, CONFIG);
-    PatchedGrid g = map(scan);
-    ScanMatcher matcher = new ScanMatcher(CONFIG);
-    WindowSearch search = new WindowSearch(CONFIG, matcher);
-    ScanMatcher.Match climbed = matcher.match(g, scan, FAR_GUESS);
-    assertTrue(search.isPoor(climbed, scan), climbed.toString());
+    ScanMatcher.Match climbed = matcher.match(MAP, SCAN, FAR_GUESS);
+    assertTrue(search.isPoor(climbed, SCAN), climbed.toString());
 
     ScanMatcher.Match m =
-        search.rematch(g, scan, search.coarseBeams(reading), FAR_GUESS, climbed);
+        search.rematch(MAP, SCAN, search.coarseBeams(READING), FAR_GUESS, climbed);
     assertTrue(distance(m.pose(), TRUTH) < 0.01, m.toString());
     assertEquals(TRUTH.theta(), m.pose().theta(), 0.003, m.toString());
     assertTrue(m.score() > climbed.score());
-    assertFalse(search.isPoor(m, scan), "the match at the truth is not poor");
+    assertFalse(search.isPoor(m, SCAN), "the match at the truth is not poor");
   }
 
   @Test
   void theCoarseStageScoresEveryFourthBeamOnALatticeOfTwoCellsAndTheAngleOfTwoCellsAtFourMetres() {
-    LaserReading reading = reading();
-    WindowSearch search = new WindowSearch(CONFIG, new ScanMatcher(CONFIG));
-    assertEquals(90, search.coarseBeams(reading).matchedBeams());
+    assertEquals(90, search.coarseBeams(READING).matchedBeams());
     // ±0.2 m in 0.1 m steps (5 × 5), ±0.5 rad in 0.025 rad steps (41)
     assertEquals(5 * 5 * 41, search.latticeSize());
     SlamConfig narrow = CONFIG.with(Parameter.correlativeLinearWindow, 0)
@@ -88,10 +88,7 @@ class WindowSearchTest {
 
   @Test
   void theBestLatticePoseIsWithinHalfAStepOfTheTruth() {
-    LaserReading reading = reading();
-    BeamSet scan = new BeamSet(reading, CONFIG);
-    WindowSearch search = new WindowSearch(CONFIG, new ScanMatcher(CONFIG));
-    Pose2D best = search.bestInWindow(map(scan), search.coarseBeams(reading), FAR_GUESS);
+    Pose2D best = search.bestInWindow(MAP, search.coarseBeams(READING), FAR_GUESS);
     assertTrue(Math.abs(best.x() - TRUTH.x()) <= 0.05 + 1e-9, best.toString());
     assertTrue(Math.abs(best.y() - TRUTH.y()) <= 0.05 + 1e-9, best.toString());
     assertTrue(Math.abs(best.theta() - TRUTH.theta()) <= 0.0125 + 1e-9, best.toString());
@@ -99,13 +96,8 @@ class WindowSearchTest {
 
   @Test
   void aWindowThatHoldsNothingBetterKeepsTheOrdinaryClimb() {
-    LaserReading reading = reading();
-    BeamSet scan = new BeamSet(reading, CONFIG);
-    PatchedGrid g = map(scan);
-    ScanMatcher matcher = new ScanMatcher(CONFIG);
-    WindowSearch search = new WindowSearch(CONFIG, matcher);
-    ScanMatcher.Match climbed = matcher.match(g, scan, TRUTH);
-    assertSame(climbed, search.rematch(g, scan, search.coarseBeams(reading), TRUTH, climbed));
+    ScanMatcher.Match climbed = matcher.match(MAP, SCAN, TRUTH);
+    assertSame(climbed, search.rematch(MAP, SCAN, search.coarseBeams(READING), TRUTH, climbed));
   }
 
   @Test
