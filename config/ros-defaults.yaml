@@ -24,7 +24,7 @@ minimumScore:        0      # below this score the particle keeps its odometry g
 improvedProposal:    1      # 1: sample around the scan-matched pose (Grisetti et al. 2007); 0: the reference's proposal
 llsamplerange:       0.01   # improved proposal: offset in x and y of the points sampled around the match (m)
 lasamplerange:       0.005  # improved proposal: angular offset of the points sampled around the match (rad)
-correlativeScore:    0      # correlative window search when the climbed match scores below this fraction of the beams; 0 = off (the reference)
+correlativeScore:    0.5    # correlative window search when the climbed match scores below this fraction of the beams; 0 = off (the reference)
 correlativeLinearWindow: 0.2  # correlative search: half-width of the window in x and y (m)
 correlativeAngularWindow: 0.5 # correlative search: half-width of the window in theta (rad)
 srr:                 0.1    # odometry error in translation as a function of translation

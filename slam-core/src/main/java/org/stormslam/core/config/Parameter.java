@@ -39,7 +39,7 @@ public enum Parameter {
       0.005, 0, 1, false),
   correlativeScore("search a window around the guess (correlative, coarse to fine) when the"
       + " climbed match scores below this fraction of the matched beams; 0 = off (the reference)",
-      0, 0, 1, false),
+      0.5, 0, 1, false),
   correlativeLinearWindow("correlative search: half-width of the window in x and y (m)",
       0.2, 0, 5, false),
   correlativeAngularWindow("correlative search: half-width of the window in theta (rad)",

@@ -16,12 +16,13 @@ import org.stormslam.core.sensor.LaserReading;
  * coarse lattice over the window (on a subset of the beams), then climbs from the best one with
  * every beam; the better of that climb and the ordinary one wins.
  *
- * <p>Not in the reference. It runs only when the ordinary climb is poor — it scored below
- * {@code correlativeScore} times the number of matched beams — which is about 1% of the matches
- * on the clean ACES log and about 14% with half of every in-place turn left out of the
- * odometry. The lattice step is two map cells in x and y, so the true pose is within a cell of
- * a lattice pose in each axis, where the score's (2·kernelSize+1)² correspondence window still
- * finds the walls; in theta it is the angle that moves a 4 m beam's endpoint by two cells.
+ * <p>Not in the reference: on by default, {@code correlativeScore: 0} turns it off. It runs
+ * only when the ordinary climb is poor — it scored below {@code correlativeScore} times the
+ * number of matched beams — which is about 1% of the matches on the clean ACES log and about
+ * 14% with half of every in-place turn left out of the odometry. The lattice step is two map
+ * cells in x and y, so the true pose is within a cell of a lattice pose in each axis, where the
+ * score's (2·kernelSize+1)² correspondence window still finds the walls; in theta it is the
+ * angle that moves a 4 m beam's endpoint by two cells.
  *
  * <p>Uses its {@link ScanMatcher} and so, like it, one thread.
  */

@@ -12,6 +12,7 @@ import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.geometry.StampedPose;
 import org.stormslam.core.io.CarmenLogReader;
+import org.stormslam.core.matching.WindowSearch;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;
 
@@ -55,13 +56,13 @@ class DegradedOdometryTest {
   @Test
   void withoutTheWindowSearchTheMissingHalfTurnsBendTheTrajectoryByAMetre() {
     SlamConfig reference = SlamConfig.defaults().with(Parameter.correlativeScore, 0);
+    assertTrue(WindowSearch.enabled(SlamConfig.defaults()));
     assertTrue(worstDistance(clean, run(reference, slipped)) > 1.0);
   }
 
   @Test
-  void withTheWindowSearchTheTrajectoryStaysWithinTwentyFiveCentimetresOfTheCleanOne() {
-    SlamConfig search = SlamConfig.defaults().with(Parameter.correlativeScore, 0.5);
-    double worst = worstDistance(clean, run(search, slipped));
+  void withTheDefaultWindowSearchTheTrajectoryStaysWithinAQuarterMetreOfTheCleanOne() {
+    double worst = worstDistance(clean, run(SlamConfig.defaults(), slipped));
     assertTrue(worst < 0.25, "worst distance " + worst + " m");
   }
 }

@@ -101,8 +101,8 @@ class WindowSearchTest {
   }
 
   @Test
-  void offByDefaultAsInTheReference() {
-    assertFalse(WindowSearch.enabled(SlamConfig.defaults()));
-    assertTrue(WindowSearch.enabled(CONFIG));
+  void onByDefaultAndOffAtZeroAsInTheReference() {
+    assertTrue(WindowSearch.enabled(SlamConfig.defaults()));
+    assertFalse(WindowSearch.enabled(CONFIG.with(Parameter.correlativeScore, 0)));
   }
 }
