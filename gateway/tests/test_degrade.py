@@ -134,7 +134,8 @@ def test_command_writes_the_shipped_fixture(tmp_path):
     out = tmp_path / "slip.clf"
     proc = run("degrade", ACES_300, out, "--turn-slip", "0.5")
     assert proc.returncode == 0, proc.stderr
-    assert "turns" in proc.stderr
+    assert "turns 84," in proc.stderr
+    assert out.read_text().startswith("# written by stormslam degrade from aces_300.clf: turn_slip=0.5\n")
     assert out.read_bytes() == FIXTURE.read_bytes()
     assert len(read_carmen(out)) == len(read_carmen(ACES_300))
 

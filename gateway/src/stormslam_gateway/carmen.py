@@ -148,11 +148,12 @@ def fits_flaser(r: LaserReading) -> bool:
             and r.mounting[1] == 0 and r.mounting[2] == 0)
 
 
-def write_carmen(path: Path, readings: list[LaserReading], message: str = "auto") -> str:
+def write_carmen(path: Path, readings: list[LaserReading], message: str = "auto",
+                 comment: str = "written by stormslam convert") -> str:
     """Writes ODOM + FLASER lines or ROBOTLASER1 lines (which keep every angle, range limit and
     mounting). message "auto" takes FLASER when every reading fits its implied geometry with one
     range limit and mounting; "FLASER" forces it (beam angles then follow FLASER's convention).
-    Returns the message type used."""
+    The first line is `# comment`. Returns the message type used."""
     uniform = len({(r.range_max, r.mounting) for r in readings}) <= 1
     if message == "auto":
         flaser = uniform and all(fits_flaser(r) for r in readings)
@@ -161,7 +162,7 @@ def write_carmen(path: Path, readings: list[LaserReading], message: str = "auto"
         if flaser and not uniform:
             raise GatewayError("FLASER needs one range limit and one laser mounting for the whole log")
     with open(path, "w", encoding="utf-8") as out:
-        out.write("# written by stormslam convert\n")
+        out.write(f"# {comment}\n")
         if flaser and readings:
             out.write(f"PARAM robot_front_laser_max {_fmt(readings[0].range_max)} nohost 0\n")
             out.write(f"PARAM {OFFSET_PARAM} {_fmt(readings[0].mounting[0])} nohost 0\n")

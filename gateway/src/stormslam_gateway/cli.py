@@ -44,8 +44,9 @@ def _load(args):
     return load_readings(args.input, InputOptions(bag, args.pairing))
 
 
-def _write_readings(out: Path, readings, args) -> str:
-    """Writes a wire scan file (by suffix) or a CARMEN log; returns what it wrote."""
+def _write_readings(out: Path, readings, args, comment: str = "written by stormslam convert") -> str:
+    """Writes a wire scan file (by suffix) or a CARMEN log (headed by `# comment`); returns what it
+    wrote."""
     if out.suffix.lower() in WIRE_SUFFIXES:
         session = check_session(args.session or new_session(args.input))
         try:
@@ -53,7 +54,7 @@ def _write_readings(out: Path, readings, args) -> str:
         except WireFormatError as e:
             raise GatewayError(f"cannot encode {args.input}: {e}") from None
         return "wire scan file"
-    return write_carmen(out, readings, args.carmen_message) + " CARMEN log"
+    return write_carmen(out, readings, args.carmen_message, comment) + " CARMEN log"
 
 
 def cmd_convert(args) -> None:
@@ -68,7 +69,7 @@ def cmd_degrade(args) -> None:
                              dropout=args.dropout, dropout_every=args.dropout_every,
                              time_offset=args.time_offset, seed=args.seed)
     readings, report = degrade(_load(args), options)
-    kind = _write_readings(args.out, readings, args)
+    kind = _write_readings(args.out, readings, args, f"written by stormslam degrade from {args.input.name}: {options.describe()}")
     print(f"wrote {len(readings)} readings with degraded odometry to {args.out} ({kind}): {report.summary()}",
           file=sys.stderr)
 

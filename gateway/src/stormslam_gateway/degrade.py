@@ -20,7 +20,7 @@ The laser data and the stamps stay as they are. Degradations, each off by defaul
 """
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
@@ -42,6 +42,13 @@ class DegradeOptions:
     dropout_every: float = 60.0
     time_offset: float = 0.0
     seed: int = 1
+
+    def describe(self) -> str:
+        """The options that differ from the defaults, as name=value (drift in rad/s)."""
+        default = DegradeOptions()
+        changed = [f"{f.name}={getattr(self, f.name)}" for f in fields(self)
+                   if getattr(self, f.name) != getattr(default, f.name)]
+        return " ".join(changed) or "no degradation"
 
     def check(self) -> "DegradeOptions":
         if not 0 <= self.turn_slip <= 1:
