@@ -26,7 +26,7 @@ llsamplerange:       0.01   # improved proposal: offset in x and y of the points
 lasamplerange:       0.005  # improved proposal: angular offset of the points sampled around the match (rad)
 correlativeScore:    0.5    # correlative window search when the climbed match scores below this fraction of the beams; 0 = off (the reference)
 correlativeLinearWindow: 0.2  # correlative search: half-width of the window in x and y (m)
-correlativeAngularWindow: 0.5 # correlative search: half-width of the window in theta (rad)
+correlativeAngularWindow: 0.8 # correlative search: half-width of the window in theta (rad)
 srr:                 0.1    # odometry error in translation as a function of translation
 srt:                 0.2    # odometry error in rotation as a function of translation
 str:                 0.1    # odometry error in translation as a function of rotation

@@ -43,7 +43,7 @@ public enum Parameter {
   correlativeLinearWindow("correlative search: half-width of the window in x and y (m)",
       0.2, 0, 5, false),
   correlativeAngularWindow("correlative search: half-width of the window in theta (rad)",
-      0.5, 0, 3.2, false),
+      0.8, 0, 3.2, false),
   srr("odometry error in translation as a function of translation", 0.1, 0, 100, false),
   srt("odometry error in rotation as a function of translation", 0.2, 0, 100, false),
   str("odometry error in translation as a function of rotation", 0.1, 0, 100, false),

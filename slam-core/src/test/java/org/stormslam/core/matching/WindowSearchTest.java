@@ -79,8 +79,8 @@ class WindowSearchTest {
   @Test
   void theCoarseStageScoresEveryFourthBeamOnALatticeOfTwoCellsAndTheAngleOfTwoCellsAtFourMetres() {
     assertEquals(90, search.coarseBeams(READING).matchedBeams());
-    // ±0.2 m in 0.1 m steps (5 × 5), ±0.5 rad in 0.025 rad steps (41)
-    assertEquals(5 * 5 * 41, search.latticeSize());
+    // ±0.2 m in 0.1 m steps (5 × 5), ±0.8 rad in 0.025 rad steps (65)
+    assertEquals(5 * 5 * 65, search.latticeSize());
     SlamConfig narrow = CONFIG.with(Parameter.correlativeLinearWindow, 0)
         .with(Parameter.correlativeAngularWindow, 0.05);
     assertEquals(5, new WindowSearch(narrow, new ScanMatcher(narrow)).latticeSize());
