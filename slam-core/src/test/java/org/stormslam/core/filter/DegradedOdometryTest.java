@@ -11,7 +11,7 @@ import org.stormslam.core.config.Parameter;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.geometry.StampedPose;
-import org.stormslam.core.io.CarmenLogReader;
+import org.stormslam.core.input.CarmenLogReader;
 import org.stormslam.core.matching.WindowSearch;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;
