@@ -1,6 +1,7 @@
 """Replay against a real RabbitMQ (and ZooKeeper), answered by the FakeCloud test fixture."""
 
 import csv
+import json
 import logging
 import subprocess
 import sys
@@ -92,13 +93,38 @@ def test_realtime_keeps_the_recording_pace(broker_url, cloud_factory):
     assert result.answered == 12
 
 
-def test_cloud_that_stops_answering_fails_clearly(broker_url, cloud_factory):
+def test_cloud_that_stops_answering_ends_the_run_with_what_was_answered(broker_url, cloud_factory):
     session = f"t-stop-{time.time_ns()}"
     cloud_factory(session=session, stop_after=5)
     start = time.monotonic()
+    result = replay(READINGS, options(broker_url, session, rate="lossless", timeout=2.0))
+    assert time.monotonic() - start < 10
+    assert result.partial.startswith("the cloud stopped answering: no reply for 2 s")
+    assert result.answered == 5 and result.last_answered == 4
+
+
+def test_a_cloud_that_answers_nothing_is_an_error(broker_url, cloud_factory):
+    session = f"t-none-{time.time_ns()}"
+    cloud_factory(session=session, stop_after=0)
     with pytest.raises(GatewayError, match="the cloud stopped answering: no reply for 2 s"):
         replay(READINGS, options(broker_url, session, rate="lossless", timeout=2.0))
-    assert time.monotonic() - start < 10
+
+
+def test_a_run_that_ends_early_writes_what_was_answered_and_says_so(broker_url, cloud_factory,
+                                                                     tmp_path):
+    session = f"t-partial-{time.time_ns()}"
+    cloud_factory(session=session, stop_after=7, map_every=3)
+    out = tmp_path / "out"
+    proc = subprocess.run([sys.executable, "-m", "stormslam_gateway", "replay", str(ACES_300),
+                           "--broker", broker_url, "--session", session, "--out", str(out),
+                           "--timeout", "2", "--linger", "0.3", "--no-progress"],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 1, proc.stderr
+    assert "partial run (the cloud stopped answering" in proc.stderr
+    run = json.loads((out / "run.json").read_text())
+    assert run["partial"] and run["answered"] == 7 and run["session"] == session
+    assert "guest" not in (out / "run.json").read_text()
+    assert len((out / "trajectory.tum").read_text().splitlines()) == 7
 
 
 def test_unreachable_broker():

@@ -2,6 +2,7 @@
 stderr and exit with status 2."""
 
 import argparse
+import json
 import logging
 import math
 import os
@@ -11,7 +12,7 @@ from pathlib import Path
 from .bag import BagOptions
 from .carmen import write_carmen
 from .degrade import DegradeOptions, degrade
-from .errors import GatewayError
+from .errors import GatewayError, PartialRun
 from .foxglove_feed import FoxgloveFeed
 from .inputs import InputOptions, load_readings
 from .live import LiveFeed, LiveView, parse_address, publish_outputs
@@ -118,14 +119,23 @@ def _close(watchers) -> None:
         w.close()
 
 
-def _report(args, readings, result) -> None:
+def _report(args, readings, result, session: str) -> None:
     written = write_outputs(args.out, readings, result, args.ros_bag)
     maps, map_bytes = result.map_replies
+    run = {"session": session, "input": str(getattr(args, "input", "live")), "rate": args.rate,
+           "sent": result.sent, "answered": result.answered, "dropped": result.dropped(final=True),
+           "malformed": result.malformed, "ignored": result.ignored, "map_replies": maps,
+           "map_bytes": map_bytes, "elapsed_s": round(result.elapsed, 3),
+           "partial": result.partial is not None, "reason": result.partial, "outputs": written}
+    (args.out / "run.json").write_text(json.dumps(run, indent=2) + "\n")
     print(f"sent {result.sent}, answered {result.answered}, dropped {result.dropped(final=True)}, "
           f"malformed replies {result.malformed}, ignored {result.ignored}, "
           f"{maps} map replies of {map_bytes} bytes ({map_bytes / max(maps, 1):.0f} per map), "
-          f"{result.answered / result.elapsed:.1f} replies/s; wrote {', '.join(written)} to {args.out}",
-          file=sys.stderr)
+          f"{result.answered / max(result.elapsed, 1e-9):.1f} replies/s; wrote {', '.join(written)}, "
+          f"run.json to {args.out}", file=sys.stderr)
+    if result.partial is not None:
+        raise PartialRun(f"partial run ({result.partial}); the outputs in {args.out} cover the "
+                         f"{result.answered} scans answered")
 
 
 def cmd_replay(args) -> None:
@@ -138,7 +148,7 @@ def cmd_replay(args) -> None:
         result = replay(readings, _options(args, url, session, watchers))
     finally:
         _close(watchers)
-    _report(args, readings, result)
+    _report(args, readings, result, session)
 
 
 def cmd_live(args) -> None:
@@ -161,7 +171,7 @@ def cmd_live(args) -> None:
     if source.undecodable or source.without_odometry or source.overflow:
         print(f"live input: {source.undecodable} samples not decoded, {source.without_odometry} scans "
               f"before any odometry, {source.overflow} samples dropped (queue full)", file=sys.stderr)
-    _report(args, readings, result)
+    _report(args, readings, result, session)
 
 
 def cmd_view(args) -> None:
@@ -267,6 +277,9 @@ def main(argv: list[str] | None = None) -> int:
                         format="stormslam: warning: %(message)s")
     try:
         args.run(args)
+    except PartialRun as e:
+        print(f"stormslam: {e}", file=sys.stderr)
+        return 1
     except GatewayError as e:
         print(f"stormslam: error: {e}", file=sys.stderr)
         return 2

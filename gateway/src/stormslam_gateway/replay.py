@@ -62,6 +62,7 @@ class ReplayResult:
     malformed: int = 0
     ignored: int = 0
     elapsed: float = 0.0
+    partial: str | None = None  # why the run ended before every scan was answered, if it did
 
     @property
     def answered(self) -> int:
@@ -220,6 +221,11 @@ def _run(readings: list[LaserReading], options: ReplayOptions, drive) -> ReplayR
         s = _Session(readings, options, broker)
         try:
             drive(s)
+        except (GatewayError, KeyboardInterrupt) as e:
+            # nothing thrown away: what was answered is still the user's, marked partial
+            if s.result.answered == 0:
+                raise
+            s.result.partial = str(e) if isinstance(e, GatewayError) else "interrupted"
         finally:
             s.bar.close()
         s.result.elapsed = time.monotonic() - s.start
@@ -325,7 +331,10 @@ def smoothed_trajectory(readings: list[LaserReading], online: list[Pose],
 
 def write_outputs(directory: Path, readings: list[LaserReading], result: ReplayResult,
                   ros_bag: Path | None = None) -> list[str]:
+    """The run's outputs; of a partial run, those of the readings up to the last one answered."""
     directory.mkdir(parents=True, exist_ok=True)
+    if result.partial is not None:
+        readings = readings[:result.last_answered + 1]
     online = trajectory(readings, result.poses)
     poses = smoothed_trajectory(readings, online, result.trajectory)
     stamps = [r.stamp for r in readings]
