@@ -13,13 +13,13 @@ import org.stormslam.core.wire.MapStream;
 import org.stormslam.core.wire.WireCodec;
 import org.stormslam.core.wire.WireFormatException;
 import org.stormslam.core.wire.WireMessage;
-import org.stormslam.topology.settings.TopologySettings;
-import org.stormslam.topology.broker.MapAckSource;
+import org.stormslam.topology.broker.QueueSource;
 import org.stormslam.topology.broker.TransportException;
+import org.stormslam.topology.settings.TopologySettings;
 
 /**
  * The map send bolt's session state: the {@link MapStream} that decides between a whole map and
- * the changes, fed by the gateway's acknowledgements ({@link MapAckSource}; the broker's thread
+ * the changes, fed by the gateway's acknowledgements ({@link QueueSource#acks}; the broker's thread
  * only queues them, this class reads them on the executor). A bad acknowledgement is counted
  * and logged, and changes nothing.
  */
@@ -32,7 +32,7 @@ final class MapAcknowledgements implements AutoCloseable {
   private final BlockingQueue<byte[]> inbox = new LinkedBlockingQueue<>(1024);
   private String session;
   private MapStream stream;
-  private MapAckSource source;
+  private QueueSource source;
 
   MapAcknowledgements(TopologySettings settings, Counters counters) {
     this.settings = settings;
@@ -69,7 +69,7 @@ final class MapAcknowledgements implements AutoCloseable {
     session = id;
     stream = new MapStream(id);
     try {
-      source = MapAckSource.open(settings.amqpUrl(), id, settings.stepTimeout(), inbox);
+      source = QueueSource.acks(settings.amqpUrl(), id, settings.stepTimeout(), inbox);
     } catch (TransportException e) {
       LOG.warn("session {}: no map acknowledgements, maps go whole: {}", id, e.getMessage());
     }

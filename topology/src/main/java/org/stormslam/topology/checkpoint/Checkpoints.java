@@ -27,6 +27,8 @@ public final class Checkpoints {
 
   private final CheckpointStore store;
   private final int interval;
+  /** For reading task parts when a checkpoint completes (one thread: the dispatcher's). */
+  private Kryo kryo;
 
   private Checkpoints(CheckpointStore store, int interval) {
     this.store = store;
@@ -78,7 +80,9 @@ public final class Checkpoints {
    */
   public long complete(String session, long step) {
     store.put(session, COMPLETE, ByteBuffer.allocate(8).putLong(step).array());
-    Kryo kryo = SlamKryo.create();
+    if (kryo == null) {
+      kryo = SlamKryo.create();
+    }
     Set<String> keep = new HashSet<>();
     keep.add(COMPLETE);
     keep.add(resamplerKey(step));

@@ -15,7 +15,7 @@ import org.apache.curator.framework.recipes.cache.CuratorCacheListener;
 import org.apache.curator.utils.ZKPaths;
 import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
-import org.stormslam.topology.broker.ScanSource;
+import org.stormslam.topology.broker.QueueSource;
 import org.stormslam.topology.messages.MessageChecks;
 
 /**
@@ -116,7 +116,7 @@ public final class GatewayDirectory implements AutoCloseable {
           + WIRE_VERSION);
     }
     String queue = record.path("scan_queue").asText("");
-    if (!queue.equals(ScanSource.scanQueue(session))) {
+    if (!queue.equals(QueueSource.scanQueue(session))) {
       throw new IllegalArgumentException("scan queue " + queue + " is not the session's");
     }
     String rate = record.path("rate").asText("lossless");

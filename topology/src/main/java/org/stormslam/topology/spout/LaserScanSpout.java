@@ -14,7 +14,7 @@ import org.apache.storm.tuple.Fields;
 import org.apache.storm.tuple.Values;
 import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
-import org.stormslam.topology.broker.ScanSource;
+import org.stormslam.topology.broker.QueueSource;
 import org.stormslam.topology.broker.TransportException;
 import org.stormslam.topology.discovery.GatewayDirectory.Gateway;
 import org.stormslam.topology.discovery.GatewayDirectory;
@@ -51,7 +51,7 @@ public final class LaserScanSpout extends BaseRichSpout {
   private transient CuratorFramework zk;
   private transient GatewayDirectory directory;
   private transient BlockingQueue<byte[]> frames;
-  private transient ScanSource source;
+  private transient QueueSource source;
   private transient Gateway serving;
   private transient long nextAttempt;
   private transient long endGraceNanos;
@@ -118,7 +118,7 @@ public final class LaserScanSpout extends BaseRichSpout {
     stop();
     frames = new LinkedBlockingQueue<>(1024);
     try {
-      source = ScanSource.open(settings.amqpUrl(), next.scanQueue(), settings.stepTimeout(),
+      source = QueueSource.scans(settings.amqpUrl(), next.scanQueue(), settings.stepTimeout(),
           frames);
       serving = next;
       LOG.info("serving session {} ({})", next.session(), next.rate());
@@ -139,7 +139,7 @@ public final class LaserScanSpout extends BaseRichSpout {
   private Gateway next() {
     if (directory == null) {
       String s = settings.session();
-      return new Gateway(s, ScanSource.scanQueue(s), "lossless", 0);
+      return new Gateway(s, QueueSource.scanQueue(s), "lossless", 0);
     }
     return directory.gateways().stream().findFirst().orElse(null);
   }
