@@ -41,7 +41,9 @@ public final class SlamTopology {
         .globalGrouping(Components.SPOUT)
         .globalGrouping(Components.SCAN_MATCHER, Streams.READY)
         .globalGrouping(Components.RESAMPLER, Streams.OUTCOMES)
-        .globalGrouping(Components.RESAMPLER, Streams.REWINDS);
+        .globalGrouping(Components.RESAMPLER, Streams.REWINDS)
+        .globalGrouping(Components.SCAN_MATCHER, Streams.REJOINS)
+        .globalGrouping(Components.MAP_BUILDER, Streams.REJOINS);
     b.setBolt(Components.SCAN_MATCHER, new ScanMatcherBolt(), settings.scanMatchers())
         .allGrouping(Components.DISPATCHER, Streams.READINGS)
         .allGrouping(Components.SPOUT, Streams.ENDS)

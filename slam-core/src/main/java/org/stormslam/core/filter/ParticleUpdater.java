@@ -41,6 +41,11 @@ public final class ParticleUpdater {
         : null;
     this.search = WindowSearch.enabled(config) ? new WindowSearch(config, matcher) : null;
   }
+  /** The allocator of the patches this updater makes. */
+  public PatchIds patchIds() {
+    return ids;
+  }
+
 
   /** What one call cost. */
   public record Work(long scoreEvaluations, long scanMatchNanos, long mapUpdateNanos) {}

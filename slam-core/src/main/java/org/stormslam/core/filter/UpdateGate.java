@@ -42,19 +42,43 @@ public final class UpdateGate {
     this.temporalUpdate = config.temporalUpdate();
   }
 
+  /**
+   * What a gate has seen, all of it: with the configuration it was made with, enough to go on
+   * exactly where it was (a checkpoint kept outside the process).
+   */
+  public record State(Pose2D lastOdometry, double lastProcessedStamp, double linear,
+      double angular, boolean started, double varX, double varY, double varTheta,
+      Pose2D noise) {}
+
+  public State state() {
+    return new State(lastOdometry, lastProcessedStamp, linear, angular, started, varX, varY,
+        varTheta, noise);
+  }
+
+  /** A gate of {@code config} in state {@code s}. */
+  public static UpdateGate restore(SlamConfig config, State s) {
+    UpdateGate g = new UpdateGate(config);
+    g.set(s);
+    return g;
+  }
+
   /** A gate in this one's state that goes on independently (a checkpoint of the gate). */
   public UpdateGate copy() {
     UpdateGate c = new UpdateGate(motion, linearUpdate, angularUpdate, temporalUpdate);
-    c.lastOdometry = lastOdometry;
-    c.lastProcessedStamp = lastProcessedStamp;
-    c.linear = linear;
-    c.angular = angular;
-    c.started = started;
-    c.varX = varX;
-    c.varY = varY;
-    c.varTheta = varTheta;
-    c.noise = noise;
+    c.set(state());
     return c;
+  }
+
+  private void set(State s) {
+    lastOdometry = s.lastOdometry();
+    lastProcessedStamp = s.lastProcessedStamp();
+    linear = s.linear();
+    angular = s.angular();
+    started = s.started();
+    varX = s.varX();
+    varY = s.varY();
+    varTheta = s.varTheta();
+    noise = s.noise();
   }
 
   private UpdateGate(MotionModel motion, double linearUpdate, double angularUpdate,

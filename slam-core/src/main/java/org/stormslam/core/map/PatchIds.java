@@ -19,6 +19,17 @@ public final class PatchIds {
     this.base = (long) namespace << COUNTER_BITS;
   }
 
+  /**
+   * Never hands out {@code id} or a lower one of this namespace: an allocator that starts again
+   * (a restarted task) must not repeat the ids its earlier self handed out and that particles
+   * still hold.
+   */
+  public void skipPast(long id) {
+    if ((id & ~((1L << COUNTER_BITS) - 1)) == base) {
+      next = Math.max(next, (id & ((1L << COUNTER_BITS) - 1)) + 1);
+    }
+  }
+
   public long next() {
     if (next == (1L << COUNTER_BITS)) {
       throw new IllegalStateException("patch id space exhausted");

@@ -34,6 +34,19 @@ class UpdateGateTest {
     UpdateGate gate = new UpdateGate(SlamConfig.defaults());
     feed(gate, xy(0, 0), xy(0.4, 0), th(0.3));
     UpdateGate copy = gate.copy();
+    assertGoesOnAlike(gate, copy);
+  }
+
+  @Test
+  void aGateRestoredFromItsStateGoesOnExactlyAsTheOriginal() {
+    UpdateGate gate = new UpdateGate(SlamConfig.defaults());
+    feed(gate, xy(0, 0), xy(0.4, 0), th(0.3), xy(1.4, 0));
+    UpdateGate restored = UpdateGate.restore(SlamConfig.defaults(), gate.state());
+    assertEquals(gate.state(), restored.state());
+    assertGoesOnAlike(gate, restored);
+  }
+
+  private static void assertGoesOnAlike(UpdateGate gate, UpdateGate other) {
     Pose2D[] rest = {xy(0.8, 0), xy(1.3, 0.1), th(0.9), xy(2, 0)};
     boolean[] original = new boolean[rest.length];
     Pose2D[] noises = new Pose2D[rest.length];
@@ -42,8 +55,8 @@ class UpdateGateTest {
       noises[k] = gate.motionNoise();
     }
     for (int k = 0; k < rest.length; k++) {
-      assertEquals(original[k], copy.accept(Scans.odometryOnly(3 + k, rest[k])), "reading " + k);
-      assertEquals(noises[k], copy.motionNoise(), "noise of reading " + k);
+      assertEquals(original[k], other.accept(Scans.odometryOnly(3 + k, rest[k])), "reading " + k);
+      assertEquals(noises[k], other.motionNoise(), "noise of reading " + k);
     }
   }
 

@@ -37,6 +37,20 @@ class PatchIdsTest {
   }
 
   @Test
+  void anAllocatorThatStartsAgainSkipsPastTheIdsItsEarlierSelfHandedOut() {
+    PatchIds before = new PatchIds(2);
+    long held = 0;
+    for (int k = 0; k < 10; k++) {
+      held = before.next();
+    }
+    PatchIds restarted = new PatchIds(2);
+    restarted.skipPast(held);
+    restarted.skipPast((3L << 48) + 500); // another namespace's: changes nothing
+    restarted.skipPast(before.next() - 5); // lower than one seen already: changes nothing
+    assertEquals(held + 1, restarted.next());
+  }
+
+  @Test
   void namespacesOutsideSixteenBitsAreRefused() {
     assertThrows(IllegalArgumentException.class, () -> new PatchIds(-1));
     assertThrows(IllegalArgumentException.class, () -> new PatchIds(65536));

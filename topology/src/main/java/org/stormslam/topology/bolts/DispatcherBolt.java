@@ -22,6 +22,7 @@ import org.stormslam.topology.ids.Components;
 import org.stormslam.topology.ids.Streams;
 import org.stormslam.topology.messages.ReadingMessage;
 import org.stormslam.topology.messages.ReadyMessage;
+import org.stormslam.topology.messages.RejoinMessage;
 import org.stormslam.topology.messages.RewindMessage;
 import org.stormslam.topology.messages.StepOutcome;
 import org.stormslam.topology.settings.TopologySettings;
@@ -32,7 +33,8 @@ import org.stormslam.topology.step.DispatchSession;
  * Decodes the gateway's scans and hands them to the session's {@link DispatchSession} (gate,
  * broadcast to every ScanMatcher task, wait for all ready + the resampler's outcome, answer);
  * a tick a second checks the step timeout. One session at a time: a scan of another session
- * starts it.
+ * starts it — or, when the session has begun without this bolt (its worker was restarted),
+ * resumes it from the checkpoint store.
  */
 public final class DispatcherBolt extends BaseRichBolt implements DispatchSession.Out {
 
@@ -44,6 +46,7 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
   private transient DispatchSession state;
   private transient Counters counters;
   private transient Checkpoints checkpoints;
+  private transient RestartFault restartFault;
 
   @Override
   public void prepare(Map<String, Object> conf, TopologyContext context, OutputCollector out) {
@@ -51,15 +54,17 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
     this.settings = TopologySettings.fromStormConf(conf);
     this.scanMatchers = context.getComponentTasks(Components.SCAN_MATCHER).size();
     this.counters = new Counters(context, "dispatcher",
-        "rejected", "dropped", "gated", "processed", "stale", "abandoned", "rewinds");
+        "rejected", "dropped", "gated", "processed", "stale", "abandoned", "rewinds", "resumed",
+        "rejoins");
     this.checkpoints = Checkpoints.fromStormConf(conf);
+    this.restartFault = RestartFault.of(conf, "dispatcher");
   }
 
   @Override
   public void execute(Tuple t) {
     if (TupleUtils.isTick(t)) {
       if (state != null) {
-        state.checkTimeout(System.nanoTime(), scanMatchers, this);
+        state.checkTimeout(System.nanoTime(), this);
       }
     } else if (t.getSourceComponent().equals(Components.SPOUT)) {
       scan(t.getStringByField(LaserScanSpout.SESSION), t.getStringByField(LaserScanSpout.RATE),
@@ -72,6 +77,8 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
       state.outcome((StepOutcome) t.getValueByField(Streams.MESSAGE));
     } else if (t.getSourceStreamId().equals(Streams.REWINDS)) {
       state.rewind((RewindMessage) t.getValueByField(Streams.MESSAGE));
+    } else if (t.getSourceStreamId().equals(Streams.REJOINS)) {
+      state.rejoin((RejoinMessage) t.getValueByField(Streams.MESSAGE));
     }
     if (state != null) {
       state.drain(this);
@@ -90,13 +97,22 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
       reject(session, "scan of session " + frame.session() + " on the queue of " + session);
       return;
     }
+    if (state != null && restartFault.due(state.steps())) {
+      LOG.warn("fault injection: state of session {} lost at step {}", state.session(),
+          state.steps());
+      state = null;
+    }
     if (state == null || !state.session().equals(session)) {
       if (state != null) {
         LOG.info("session {} ends after {} steps; serving {}", state.session(), state.steps(),
             session);
       }
-      state = new DispatchSession(session, !"lossless".equals(rate), settings.slam(),
-          settings.stepTimeout(), counters::inc, checkpoints);
+      boolean realtime = !"lossless".equals(rate);
+      state = checkpoints != null && checkpoints.hasSession(session)
+          ? DispatchSession.resume(session, realtime, settings.slam(), settings.stepTimeout(),
+              scanMatchers, counters::inc, checkpoints)
+          : new DispatchSession(session, realtime, settings.slam(), settings.stepTimeout(),
+              scanMatchers, counters::inc, checkpoints);
     }
     state.scan(frame);
   }

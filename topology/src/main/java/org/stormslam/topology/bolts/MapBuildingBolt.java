@@ -26,9 +26,12 @@ import org.stormslam.core.map.OccupancyMap;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.wire.MapReply;
 import org.stormslam.core.wire.TrajectoryReply;
+import org.stormslam.topology.checkpoint.Checkpoints.TakenScan;
+import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.ids.Streams;
 import org.stormslam.topology.messages.BestPathMessage;
 import org.stormslam.topology.messages.ReadingMessage;
+import org.stormslam.topology.messages.RejoinMessage;
 import org.stormslam.topology.settings.TopologySettings;
 
 /**
@@ -41,6 +44,10 @@ import org.stormslam.topology.settings.TopologySettings;
  * and trajectory of a replay are those of its last step, equal to the serial core's. Each build
  * ray-traces only the readings since the last snapshot the best path still shares (counter
  * {@code mapbuilder.registered}).
+ *
+ * <p>A map builder that lost a session that has begun (its worker was restarted) takes the
+ * readings from the session's log in the checkpoint store and asks the dispatcher to be taken in
+ * again: the rewind that follows makes the resampler send the whole best path.
  */
 public final class MapBuildingBolt extends BaseRichBolt {
 
@@ -50,13 +57,17 @@ public final class MapBuildingBolt extends BaseRichBolt {
   private transient SlamConfig config;
   private transient Counters counters;
   private transient Session session;
+  private transient Checkpoints checkpoints;
+  private transient RestartFault restartFault;
 
   @Override
   public void prepare(Map<String, Object> conf, TopologyContext context, OutputCollector out) {
     this.collector = out;
     this.config = TopologySettings.fromStormConf(conf).slam();
     this.counters = new Counters(context, "mapbuilder", "stale", "maps", "incomplete",
-        "registered");
+        "registered", "restored");
+    this.checkpoints = Checkpoints.fromStormConf(conf);
+    this.restartFault = RestartFault.of(conf, "mapbuilder");
   }
 
   private static final class Session {
@@ -99,12 +110,22 @@ public final class MapBuildingBolt extends BaseRichBolt {
           session.processed.put(m.readingIndex(), m.reading());
         }
       }
-      case Streams.PATHS -> path((BestPathMessage) t.getValueByField(Streams.MESSAGE));
+      case Streams.PATHS -> {
+        BestPathMessage m = (BestPathMessage) t.getValueByField(Streams.MESSAGE);
+        if (session != null && restartFault.due(m.step())) {
+          LOG.warn("fault injection: state of session {} lost at step {}", session.id, m.step());
+          session = null;
+        }
+        path(m);
+      }
       default -> counters.inc("stale");
     }
   }
 
-  /** Whether a message of {@code id} belongs to the session served; a new one starts at 0. */
+  /**
+   * Whether a message of {@code id} belongs to the session served; a new one starts at 0, one
+   * that has begun without this bolt is restored from the checkpoint store.
+   */
   private boolean current(String id, boolean first) {
     if (session != null && session.id.equals(id)) {
       return true;
@@ -113,8 +134,27 @@ public final class MapBuildingBolt extends BaseRichBolt {
       session = new Session(id, config);
       return true;
     }
+    if (checkpoints != null && checkpoints.hasSession(id)) {
+      restore(id);
+      return true;
+    }
     counters.inc("stale");
     return false;
+  }
+
+  private void restore(String id) {
+    session = new Session(id, config);
+    for (TakenScan s : checkpoints.scansFrom(id, 0)) {
+      session.odometry.add(new StampedPose(s.reading().stamp(), s.reading().odometry()));
+      session.sequences.add(s.sequence());
+      if (s.processed()) {
+        session.processed.put(s.index(), s.reading());
+      }
+    }
+    counters.inc("restored");
+    LOG.warn("session {}: taken up again from its log of {} scans; asking for the whole path",
+        id, session.odometry.size());
+    collector.emit(Streams.REJOINS, new Values(new RejoinMessage(id, "mapbuilder")));
   }
 
   private void odometry(String id, int index, long sequence, double stamp, Pose2D odometry) {
@@ -193,5 +233,6 @@ public final class MapBuildingBolt extends BaseRichBolt {
   @Override
   public void declareOutputFields(OutputFieldsDeclarer d) {
     d.declareStream(Streams.MAPS, new Fields("map", "trajectory"));
+    d.declareStream(Streams.REJOINS, new Fields(Streams.MESSAGE));
   }
 }

@@ -41,6 +41,7 @@ public final class ResamplingBolt extends BaseRichBolt {
   private transient Counters counters;
   private transient Checkpoints checkpoints;
   private transient ResamplerSession session;
+  private transient RestartFault restartFault;
 
   @Override
   public void prepare(Map<String, Object> conf, TopologyContext context, OutputCollector out) {
@@ -51,6 +52,7 @@ public final class ResamplingBolt extends BaseRichBolt {
     this.counters = new Counters(context, "resampler", "stale", "invalid", "resamplings",
         "broker_errors", "tasks_lost", "rewinds");
     this.checkpoints = Checkpoints.fromStormConf(conf);
+    this.restartFault = RestartFault.of(conf, "resampler");
   }
 
   @Override
@@ -63,9 +65,16 @@ public final class ResamplingBolt extends BaseRichBolt {
     }
     if (t.getSourceStreamId().equals(Streams.REWINDS)) {
       RewindMessage r = (RewindMessage) t.getValueByField(Streams.MESSAGE);
-      if (session != null && session.id().equals(r.session())) {
-        session.rewind(r);
+      if (session == null || !session.id().equals(r.session())) {
+        // a resampler that lost the session (its worker was restarted) takes it up again
+        // from the checkpoint the rewind names
+        if (checkpoints == null || !checkpoints.hasSession(r.session())
+            || !startSession(r.session())) {
+          counters.inc("stale");
+          return;
+        }
       }
+      session.rewind(r);
       return;
     }
     if (t.getSourceStreamId().equals(Streams.ENDS)) {
@@ -77,6 +86,11 @@ public final class ResamplingBolt extends BaseRichBolt {
       return;
     }
     TaskStepReport r = (TaskStepReport) t.getValueByField(Streams.MESSAGE);
+    if (session != null && restartFault.due(r.step())) {
+      LOG.warn("fault injection: state of session {} lost at step {}", session.id(), r.step());
+      session.close();
+      session = null;
+    }
     if (session == null || !session.id().equals(r.session())) {
       if (r.step() != 0 || !startSession(r.session())) {
         counters.inc("stale");

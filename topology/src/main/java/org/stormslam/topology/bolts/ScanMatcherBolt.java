@@ -16,6 +16,7 @@ import org.stormslam.topology.broker.TransportException;
 import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.ids.Streams;
 import org.stormslam.topology.messages.ReadingMessage;
+import org.stormslam.topology.messages.RejoinMessage;
 import org.stormslam.topology.messages.RewindMessage;
 import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.step.TaskPartition;
@@ -26,6 +27,10 @@ import org.stormslam.topology.transport.ParticleTransports;
  * One ScanMatcher task: owns a partition of the particles with their maps
  * ({@link TaskPartition}). Per reading it runs the particle updates, reports their values to
  * the resampler, takes part in the reassignment and reports ready to the dispatcher.
+ *
+ * <p>A task that finds itself outside a session that has begun (its worker was restarted, or
+ * the resampler gave up on it) asks the dispatcher to be taken in again, and restores its share
+ * from the checkpoint that the dispatcher's rewind names.
  */
 public final class ScanMatcherBolt extends BaseRichBolt {
 
@@ -47,6 +52,9 @@ public final class ScanMatcherBolt extends BaseRichBolt {
   private transient Counters counters;
   private transient TaskPartition partition;
   private transient long silentFromStep;
+  private transient RestartFault restartFault;
+  /** The session this task asked to rejoin (once, until it is taken in). */
+  private transient String rejoinAsked;
 
   @Override
   public void prepare(Map<String, Object> conf, TopologyContext context, OutputCollector out) {
@@ -59,7 +67,8 @@ public final class ScanMatcherBolt extends BaseRichBolt {
     this.transports = ParticleTransports.opener(conf, settings.amqpUrl(), taskId);
     this.checkpoints = Checkpoints.fromStormConf(conf);
     this.counters = new Counters(context, "scanmatcher." + taskId,
-        "stale", "undecodable", "timeouts", "substituted", "restored");
+        "stale", "undecodable", "timeouts", "substituted", "restored", "rejoins");
+    this.restartFault = RestartFault.of(conf, participant());
     this.silentFromStep = Long.MAX_VALUE;
     if (conf.get(SILENT_TASK) instanceof String f && f.startsWith(taskId + ":")) {
       silentFromStep = Long.parseLong(f.substring(f.indexOf(':') + 1));
@@ -77,19 +86,22 @@ public final class ScanMatcherBolt extends BaseRichBolt {
       return;
     }
     if (t.getSourceStreamId().equals(Streams.REWINDS)) {
-      RewindMessage r = (RewindMessage) t.getValueByField(Streams.MESSAGE);
-      if (partition != null && partition.session().equals(r.session())
-          && r.abortedStep() < silentFromStep) {
-        partition.rewind(r);
-        // the resampler goes back on the first task's word, before any report done again
-        collector.emit(Streams.REWINDS, new Values(r));
-      }
+      rewind((RewindMessage) t.getValueByField(Streams.MESSAGE));
       return;
     }
     ReadingMessage m = (ReadingMessage) t.getValueByField(Streams.MESSAGE);
+    if (m.step() >= silentFromStep) {
+      return;
+    }
+    if (partition != null && restartFault.due(m.step())) {
+      LOG.warn("task {}: fault injection: state of session {} lost at step {}", taskId,
+          partition.session(), m.step());
+      partition.close();
+      partition = null;
+    }
     if (partition == null || !partition.session().equals(m.session())) {
       if (m.step() != 0) {
-        counters.inc("stale");
+        askToRejoin(m.session());
         return;
       }
       if (!join(m.session())) {
@@ -97,14 +109,53 @@ public final class ScanMatcherBolt extends BaseRichBolt {
       }
     }
     if (!partition.expects(m)) {
+      if (!partition.isLive()) {
+        askToRejoin(m.session());
+      }
       counters.inc("stale");
       return;
     }
-    if (m.step() >= silentFromStep) {
-      return;
-    }
+    rejoinAsked = null;
     collector.emit(Streams.REPORTS, new Values(partition.update(m)));
     collector.emit(Streams.READY, new Values(partition.migrate(m.step())));
+  }
+
+  /**
+   * Goes back to the rewind's checkpoint — restoring the session first when this task lost it —
+   * and forwards the rewind: the resampler goes back on the first task's word, before any
+   * report done again.
+   */
+  private void rewind(RewindMessage r) {
+    if (r.abortedStep() >= silentFromStep) {
+      return;
+    }
+    if ((partition == null || !partition.session().equals(r.session()))
+        && (checkpoints == null || !checkpoints.hasSession(r.session())
+            || !join(r.session()))) {
+      counters.inc("stale");
+      return;
+    }
+    partition.rewind(r);
+    collector.emit(Streams.REWINDS, new Values(r));
+  }
+
+  /** Outside a session that has begun: asks once to be taken in at the next checkpoint. */
+  private void askToRejoin(String session) {
+    if (checkpoints == null || !checkpoints.hasSession(session)) {
+      counters.inc("stale");
+      return;
+    }
+    if (!session.equals(rejoinAsked)) {
+      rejoinAsked = session;
+      counters.inc("rejoins");
+      LOG.warn("task {}: not taking part in session {}: asking to be taken in again", taskId,
+          session);
+      collector.emit(Streams.REJOINS, new Values(new RejoinMessage(session, participant())));
+    }
+  }
+
+  private String participant() {
+    return "scanmatcher-" + taskId;
   }
 
   private boolean join(String session) {
@@ -134,5 +185,6 @@ public final class ScanMatcherBolt extends BaseRichBolt {
     d.declareStream(Streams.REPORTS, new Fields(Streams.MESSAGE));
     d.declareStream(Streams.READY, new Fields(Streams.MESSAGE));
     d.declareStream(Streams.REWINDS, new Fields(Streams.MESSAGE));
+    d.declareStream(Streams.REJOINS, new Fields(Streams.MESSAGE));
   }
 }

@@ -1,10 +1,15 @@
 package org.stormslam.topology.checkpoint;
 
 import com.esotericsoftware.kryo.Kryo;
+import com.esotericsoftware.kryo.io.Input;
+import com.esotericsoftware.kryo.io.Output;
 import java.nio.ByteBuffer;
+import java.util.ArrayList;
 import java.util.HashSet;
+import java.util.List;
 import java.util.Map;
 import java.util.Set;
+import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.topology.kryo.SlamKryo;
 import org.stormslam.topology.messages.MapTransferMessage;
 import org.stormslam.topology.messages.TaskCheckpoint;
@@ -24,11 +29,13 @@ public final class Checkpoints {
   public static final long START = -1;
 
   private static final String COMPLETE = "complete";
+  private static final String SCAN = "scan.";
+
+  /** A Kryo per thread: the participants of a JVM share its checkpoints. */
+  private static final ThreadLocal<Kryo> KRYO = ThreadLocal.withInitial(SlamKryo::create);
 
   private final CheckpointStore store;
   private final int interval;
-  /** For reading task parts when a checkpoint completes (one thread: the dispatcher's). */
-  private Kryo kryo;
 
   private Checkpoints(CheckpointStore store, int interval) {
     this.store = store;
@@ -71,25 +78,76 @@ public final class Checkpoints {
     return "resampler." + step;
   }
 
+  public static String dispatcherKey(long step) {
+    return "dispatcher." + step;
+  }
+
+  public static String scanKey(int readingIndex) {
+    return SCAN + readingIndex;
+  }
+
+  /**
+   * A scan the dispatcher took, as the session's log keeps it: what a restarted dispatcher takes
+   * again after its last checkpoint, and what a restarted map builder builds from.
+   *
+   * @param processed whether the update gate let it through (a step was made of it)
+   */
+  public record TakenScan(int index, long sequence, boolean processed, LaserReading reading) {}
+
+  /** Adds {@code s} to the session's log (kept until the session ends). */
+  public void log(String session, TakenScan s) {
+    Output out = new Output(1024, SlamKryo.MAX_MESSAGE_BYTES);
+    out.writeVarLong(s.sequence(), true);
+    out.writeBoolean(s.processed());
+    KRYO.get().writeObject(out, s.reading());
+    store.put(session, scanKey(s.index()), out.toBytes());
+  }
+
+  /** The logged scans from reading {@code from} on, in order. */
+  public List<TakenScan> scansFrom(String session, int from) {
+    List<TakenScan> out = new ArrayList<>();
+    for (int i = from; ; i++) {
+      byte[] bytes = store.get(session, scanKey(i));
+      if (bytes == null) {
+        return out;
+      }
+      Input in = new Input(bytes);
+      long sequence = in.readVarLong(true);
+      boolean processed = in.readBoolean();
+      out.add(new TakenScan(i, sequence, processed,
+          KRYO.get().readObject(in, LaserReading.class)));
+    }
+  }
+
+  /**
+   * Whether the session has begun here and not ended: a participant that does not know it lost
+   * its state (its worker was restarted) and restores from the store.
+   */
+  public boolean hasSession(String session) {
+    return store.has(session, scanKey(0));
+  }
+
   /**
    * Checkpoint {@code step} is complete: every part of it is written. What only older
    * checkpoints needed goes: their parts, and the patches no particle of this one holds (a
-   * patch id never comes back once no particle holds it).
+   * patch id never comes back once no particle holds it); the log of scans stays.
    *
    * @return the bytes the store holds for the session now
    */
   public long complete(String session, long step) {
     store.put(session, COMPLETE, ByteBuffer.allocate(8).putLong(step).array());
-    if (kryo == null) {
-      kryo = SlamKryo.create();
-    }
     Set<String> keep = new HashSet<>();
     keep.add(COMPLETE);
     keep.add(resamplerKey(step));
-    for (String key : store.keys(session)) {
-      if (key.startsWith("task." + step + ".")) {
+    keep.add(dispatcherKey(step));
+    Set<String> keys = store.keys(session);
+    for (String key : keys) {
+      if (key.startsWith(SCAN)) {
         keep.add(key);
-        TaskCheckpoint part = SlamKryo.decode(kryo, store.get(session, key), TaskCheckpoint.class);
+      } else if (key.startsWith("task." + step + ".")) {
+        keep.add(key);
+        TaskCheckpoint part = SlamKryo.decode(KRYO.get(), store.get(session, key),
+            TaskCheckpoint.class);
         for (MapTransferMessage m : part.maps()) {
           for (long id : m.allPatchIds()) {
             keep.add(patchKey(id));
@@ -97,7 +155,7 @@ public final class Checkpoints {
         }
       }
     }
-    for (String key : store.keys(session)) {
+    for (String key : keys) {
       if (!keep.contains(key)) {
         store.delete(session, key);
       }

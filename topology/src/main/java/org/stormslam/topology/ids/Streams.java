@@ -23,6 +23,11 @@ public final class Streams {
    * resampler (forwarded, ahead of the task's next report).
    */
   public static final String REWINDS = "rewinds";
+  /**
+   * RejoinMessage: a ScanMatcher or the map builder whose worker was restarted → dispatcher
+   * (take me in again at the next checkpoint).
+   */
+  public static final String REJOINS = "rejoins";
   /** Resampler → MapBuilding: BestPathMessage. */
   public static final String PATHS = "paths";
   /** MapBuilding → MapSend: a MapReply and the TrajectoryReply of the same step. */

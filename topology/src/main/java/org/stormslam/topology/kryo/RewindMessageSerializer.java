@@ -14,6 +14,7 @@ public final class RewindMessageSerializer extends Serializer<RewindMessage> {
 
   @Override
   public void write(Kryo kryo, Output out, RewindMessage m) {
+    out.writeLong(m.id());
     Limits.writeSession(out, m.session());
     out.writeVarLong(m.abortedStep(), true);
     // −1 (the session's start) is the one negative value
@@ -25,10 +26,11 @@ public final class RewindMessageSerializer extends Serializer<RewindMessage> {
 
   @Override
   public RewindMessage read(Kryo kryo, Input in, Class<? extends RewindMessage> type) {
+    long id = in.readLong();
     String session = Limits.readSession(in);
     long aborted = in.readVarLong(true);
     long to = in.readVarLong(true) - 1;
     int[] live = in.readInts(Limits.readLength(in, Limits.MAX_ELEMENTS, "live tasks"), true);
-    return Limits.validated("rewind message", () -> new RewindMessage(session, aborted, to, live));
+    return Limits.validated("rewind message", () -> new RewindMessage(id, session, aborted, to, live));
   }
 }

@@ -21,6 +21,7 @@ import org.stormslam.topology.messages.MapTransferMessage;
 import org.stormslam.topology.messages.ParticleValuesMessage;
 import org.stormslam.topology.messages.ReadingMessage;
 import org.stormslam.topology.messages.ReadyMessage;
+import org.stormslam.topology.messages.RejoinMessage;
 import org.stormslam.topology.messages.RewindMessage;
 import org.stormslam.topology.messages.StepOutcome;
 import org.stormslam.topology.messages.TaskCheckpoint;
@@ -36,7 +37,7 @@ public final class SlamKryo {
   /** Ids below this are Kryo's own defaults (primitives, String). */
   public static final int FIRST_ID = 100;
   /** The last registered id; ids FIRST_ID … LAST_ID are all taken. */
-  public static final int LAST_ID = 118;
+  public static final int LAST_ID = 119;
 
   /** Largest encoded message: the bound of the output buffer. */
   public static final int MAX_MESSAGE_BYTES = 256 << 20;
@@ -66,7 +67,8 @@ public final class SlamKryo {
       new Registration(MapReply.class, WireMessageSerializer.class, 115),
       new Registration(TrajectoryReply.class, WireMessageSerializer.class, 116),
       new Registration(RewindMessage.class, RewindMessageSerializer.class, 117),
-      new Registration(TaskCheckpoint.class, TaskCheckpointSerializer.class, 118));
+      new Registration(TaskCheckpoint.class, TaskCheckpointSerializer.class, 118),
+      new Registration(RejoinMessage.class, RejoinMessageSerializer.class, 119));
 
   public static Kryo create() {
     Kryo kryo = new Kryo();

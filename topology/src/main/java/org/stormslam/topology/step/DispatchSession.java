@@ -9,6 +9,8 @@ import java.util.HashSet;
 import java.util.List;
 import java.util.Map;
 import java.util.Set;
+import java.util.TreeSet;
+import com.esotericsoftware.kryo.Kryo;
 import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
 import org.stormslam.core.config.SlamConfig;
@@ -19,9 +21,12 @@ import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.wire.PoseReply.Timing;
 import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.ScanFrame;
+import org.stormslam.topology.checkpoint.Checkpoints.TakenScan;
 import org.stormslam.topology.checkpoint.Checkpoints;
+import org.stormslam.topology.kryo.SlamKryo;
 import org.stormslam.topology.messages.ReadingMessage;
 import org.stormslam.topology.messages.ReadyMessage;
+import org.stormslam.topology.messages.RejoinMessage;
 import org.stormslam.topology.messages.RewindMessage;
 import org.stormslam.topology.messages.StepOutcome;
 
@@ -35,6 +40,11 @@ import org.stormslam.topology.messages.StepOutcome;
  * <p>Every scan it takes in lossless mode is answered with a pose reply: processed ones with
  * the step's best pose and timing trace, gated ones with the last best pose composed with the
  * odometry since (the gateway's window needs an answer to every scan).
+ *
+ * <p>With checkpoints it logs every scan it takes, keeps its own state with each checkpoint
+ * ({@link DispatchSnapshot}), and decides the rewinds that are not the resampler's: a step whose
+ * reassignment was incomplete, a step past its deadline, a participant that asked to be taken
+ * in again ({@link #rejoin}), and its own restart ({@link #resume}).
  */
 public final class DispatchSession {
 
@@ -58,30 +68,36 @@ public final class DispatchSession {
     void rewind(RewindMessage r);
   }
 
-  /**
-   * The dispatcher's state after a checkpoint step (or at the start), and the scans it took
-   * since: a rewind to that checkpoint takes them again.
-   */
-  private record Snapshot(UpdateGate gate, int nextReadingIndex, long step,
-      Pose2D previousOdometry, Pose2D lastBest, Pose2D lastBestOdometry, double[] lastCovariance,
-      long lastStep) {}
+  /** How often a step may pass its deadline and be done again before it is abandoned. */
+  private static final int DEADLINE_REWINDS = 3;
 
   private final String session;
   private final boolean realtime;
+  private final SlamConfig config;
   private final Duration stepTimeout;
   private final StepEvents events;
   private final Checkpoints checkpoints;
+  private final int taskCount;
+  private final Kryo kryo = SlamKryo.create();
   private UpdateGate gate;
-  private Snapshot snapshot;
+  /** The state after the last complete checkpoint (or at the start); the scans taken since. */
+  private DispatchSnapshot snapshot;
   private final List<ScanFrame> takenSinceSnapshot = new ArrayList<>();
+  /** The highest reading index in the session's log of scans. */
+  private int loggedThrough = -1;
+  /** A rewind this dispatcher decided: sent, and gone back to, before the next scan is taken. */
+  private RewindMessage goBackNow;
+  /** Who asked to be taken in again at the next checkpoint. */
+  private final Set<String> rejoining = new TreeSet<>();
+  /** The step last given up at its deadline, and how often. */
+  private long deadlineStep = -1;
+  private int deadlineRewinds;
   /** The highest sequence answered: scans taken again after a rewind are not answered twice. */
   private long answeredThrough = -1;
   /** The rewind under way: waiting for every live task to have gone back. */
   private RewindMessage rewinding;
   private long rewindingSince;
   private final Set<Integer> rewound = new HashSet<>();
-  /** The step being completed is a complete checkpoint: snapshot once it is over. */
-  private boolean checkpointed;
   private final Deque<ScanFrame> pending = new ArrayDeque<>();
   private LaserParams laser;
   private long lastSequence = -1;
@@ -100,14 +116,18 @@ public final class DispatchSession {
   private long lastStep;
 
   /**
+   * @param taskCount the ScanMatcher tasks of the topology: a rewind this dispatcher decides
+   *     takes them all in
    * @param checkpoints the session's checkpoints (this session marks each one complete when
    *     its step is over, and keeps the scans since the last for a rewind); null: none
    */
   public DispatchSession(String session, boolean realtime, SlamConfig config,
-      Duration stepTimeout, StepEvents events, Checkpoints checkpoints) {
+      Duration stepTimeout, int taskCount, StepEvents events, Checkpoints checkpoints) {
     this.session = session;
     this.realtime = realtime;
+    this.config = config;
     this.stepTimeout = stepTimeout;
+    this.taskCount = taskCount;
     this.events = events;
     this.checkpoints = checkpoints;
     this.gate = new UpdateGate(config);
@@ -116,9 +136,42 @@ public final class DispatchSession {
     }
   }
 
+  /**
+   * The session as the store has it, for a dispatcher that lost it (its worker was restarted):
+   * its state at the last complete checkpoint and the scans it took since, taken again after a
+   * rewind of every task to that checkpoint (the first thing it sends). Scans it had received
+   * but not taken are lost with the worker: the gateway sends its unanswered scans again.
+   */
+  public static DispatchSession resume(String session, boolean realtime, SlamConfig config,
+      Duration stepTimeout, int taskCount, StepEvents events, Checkpoints checkpoints) {
+    DispatchSession d = new DispatchSession(session, realtime, config, stepTimeout, taskCount,
+        events, checkpoints);
+    long last = checkpoints.lastComplete(session);
+    if (last != Checkpoints.START) {
+      d.snapshot = DispatchSnapshot.decode(d.kryo,
+          checkpoints.store().get(session, Checkpoints.dispatcherKey(last)), config);
+    }
+    d.laser = d.snapshot.laser();
+    d.answeredThrough = d.snapshot.answeredThrough();
+    d.lastSequence = d.answeredThrough;
+    for (TakenScan s : checkpoints.scansFrom(session, d.snapshot.nextReadingIndex())) {
+      d.takenSinceSnapshot.add(new ScanFrame(session, s.sequence(), s.reading()));
+      d.lastSequence = Math.max(d.lastSequence, s.sequence());
+      d.loggedThrough = s.index();
+      d.laser = d.laser == null ? s.reading().laser() : d.laser;
+    }
+    d.loggedThrough = Math.max(d.loggedThrough, d.snapshot.nextReadingIndex() - 1);
+    d.goBackNow = new RewindMessage(session, d.snapshot.step(), last,
+        RewindMessage.allTasks(taskCount));
+    events.count("resumed");
+    LOG.warn("session {}: resumed from checkpoint {} (step {}): every task goes back to it, "
+        + "{} scans taken again", session, last, d.snapshot.step(), d.takenSinceSnapshot.size());
+    return d;
+  }
+
   private void takeSnapshot() {
-    snapshot = new Snapshot(gate.copy(), nextReadingIndex, step, previousOdometry, lastBest,
-        lastBestOdometry, lastCovariance, lastStep);
+    snapshot = new DispatchSnapshot(gate.copy(), nextReadingIndex, step, previousOdometry,
+        lastBest, lastBestOdometry, lastCovariance, lastStep, answeredThrough, laser);
     takenSinceSnapshot.clear();
   }
 
@@ -211,6 +264,24 @@ public final class DispatchSession {
     rewound.addAll(ready.keySet());
   }
 
+  /**
+   * A participant lost its state of the session (its worker was restarted) and asks to be taken
+   * in again: at the next complete checkpoint every task goes back to it (no step is done
+   * again), the restarted ones restore their share, the resampler sends the whole best path.
+   */
+  public void rejoin(RejoinMessage m) {
+    if (!m.session().equals(session) || checkpoints == null) {
+      events.count("stale");
+      LOG.warn("session {}: {} asks to rejoin session {}: {}", session, m.participant(),
+          m.session(), checkpoints == null ? "no checkpoints to restore from" : "not served");
+      return;
+    }
+    if (rejoining.add(m.participant())) {
+      LOG.warn("session {}: {} lost its state: taken in again at the next checkpoint", session,
+          m.participant());
+    }
+  }
+
   private boolean rewoundEverywhere() {
     for (int t : rewinding.liveTasks()) {
       if (!rewound.contains(t)) {
@@ -246,10 +317,12 @@ public final class DispatchSession {
     outcome = null;
     ready.clear();
     rewinding = null;
+    rejoining.clear();
   }
 
   /** Finishes the step in flight when it is complete, then takes waiting scans. */
   public void drain(Out out) {
+    goBackIfDecided(out);
     if (rewinding != null) {
       if (!rewoundEverywhere()) {
         return;
@@ -269,8 +342,17 @@ public final class DispatchSession {
         finishStep(out);
       }
     }
+    goBackIfDecided(out);
     while (!busy() && !pending.isEmpty()) {
       take(pending.poll(), out);
+    }
+  }
+
+  private void goBackIfDecided(Out out) {
+    if (goBackNow != null) {
+      RewindMessage r = goBackNow;
+      goBackNow = null;
+      goBack(r, out);
     }
   }
 
@@ -294,13 +376,19 @@ public final class DispatchSession {
   }
 
   private void take(ScanFrame frame, Out out) {
-    if (checkpoints != null) {
-      takenSinceSnapshot.add(frame);
-    }
     int index = nextReadingIndex++;
     LaserReading reading = frame.reading();
+    boolean processed = gate.accept(reading);
+    if (checkpoints != null) {
+      takenSinceSnapshot.add(frame);
+      if (index > loggedThrough) {
+        // before anything is sent of it: a restarted dispatcher takes it again
+        checkpoints.log(session, new TakenScan(index, frame.sequence(), processed, reading));
+        loggedThrough = index;
+      }
+    }
     out.odometry(session, index, frame.sequence(), reading);
-    if (!gate.accept(reading)) {
+    if (!processed) {
       events.count("gated");
       Pose2D since = reading.odometry().ominus(lastBestOdometry);
       answer(new PoseReply(session, lastStep, frame.sequence(), lastBest.oplus(since),
@@ -330,16 +418,35 @@ public final class DispatchSession {
     double computeMax = value(outcome.timings(), "compute_max_ms");
     double resampleMs = value(outcome.timings(), "resample_ms");
     timings.add(new Timing("io_ms", Math.max(0, totalMs - computeMax - resampleMs)));
-    if (checkpoints != null && checkpoints.isCheckpoint(step)) {
-      // every task wrote its part before its ready, the resampler before its outcome
+    long done = step;
+    PoseReply reply = new PoseReply(session, step, current.sequence(), outcome.bestPose(),
+        outcome.covariance(), timings);
+    if (checkpoints != null && checkpoints.isCheckpoint(done)) {
+      // every task wrote its part before its ready, the resampler before its outcome; this
+      // session's own part (its state after the step) last, then the mark
       long c0 = System.nanoTime();
-      long stored = checkpoints.complete(session, step);
+      advance(reply);
+      takeSnapshot();
+      checkpoints.store().put(session, Checkpoints.dispatcherKey(done), snapshot.encode(kryo));
+      long stored = checkpoints.complete(session, done);
       timings.add(new Timing("checkpoint_ms", (System.nanoTime() - c0) / 1e6));
       timings.add(new Timing("checkpoint_bytes", stored));
-      checkpointed = true;
+      answer(new PoseReply(session, done, reply.sequence(), reply.pose(), reply.covariance(),
+          timings), out);
+      takeInRejoining(done);
+    } else {
+      completeStep(reply, out);
     }
-    completeStep(new PoseReply(session, step, current.sequence(), outcome.bestPose(),
-        outcome.covariance(), timings), out);
+  }
+
+  /** After checkpoint {@code done}: the participants that asked to rejoin are taken in. */
+  private void takeInRejoining(long done) {
+    if (rejoining.isEmpty()) {
+      return;
+    }
+    LOG.warn("session {}: {} taken in again at checkpoint {}", session, rejoining, done);
+    events.count("rejoins");
+    goBackNow = new RewindMessage(session, step, done, RewindMessage.allTasks(taskCount));
   }
 
   private static double value(List<Timing> timings, String name) {
@@ -351,9 +458,14 @@ public final class DispatchSession {
     return 0;
   }
 
-  /** The step in flight is over (finished or abandoned): answer it and move on. */
+  /** The step in flight is over (abandoned, or finished without a checkpoint): answer, move on. */
   private void completeStep(PoseReply reply, Out out) {
+    advance(reply);
     answer(reply, out);
+  }
+
+  /** Past the step in flight, answered by {@code reply}. */
+  private void advance(PoseReply reply) {
     lastBest = reply.pose();
     lastBestOdometry = current.reading().odometry();
     lastCovariance = reply.covariance();
@@ -363,10 +475,6 @@ public final class DispatchSession {
     current = null;
     outcome = null;
     ready.clear();
-    if (checkpointed) {
-      takeSnapshot();
-      checkpointed = false;
-    }
   }
 
   private void answer(PoseReply reply, Out out) {
@@ -377,13 +485,15 @@ public final class DispatchSession {
   }
 
   /**
-   * A step that is not complete within three step timeouts is abandoned: answered with what is
-   * known (the resampler's outcome, or the last pose composed with the odometry), and the next
-   * scan is taken; late messages of the abandoned step are then stale and discarded. (Three:
-   * the resampler gives up on a silent task after one, the tasks on the assignment after two;
-   * a step that loses a task still completes.)
+   * A step that is not complete within three step timeouts (the resampler gives up on a silent
+   * task after one, the tasks on the assignment after two: a step that loses a task still
+   * completes) is past its deadline: something the step needed is gone (the resampler's worker,
+   * the broker). With checkpoints every task goes back to the last one and the step is done
+   * again — up to three times; then, as without checkpoints, it is abandoned: answered with what
+   * is known (the resampler's outcome, or the last pose composed with the odometry), and the next
+   * scan is taken; late messages of an abandoned step are stale and discarded.
    */
-  public void checkTimeout(long nowNanos, int scanMatchers, Out out) {
+  public void checkTimeout(long nowNanos, Out out) {
     if (rewinding != null) {
       if (nowNanos - rewindingSince > 3 * stepTimeout.toNanos()) {
         LOG.warn("session {}: only tasks {} confirmed the rewind; going back all the same",
@@ -399,9 +509,20 @@ public final class DispatchSession {
     if (waitedMs < 3 * stepTimeout.toMillis()) {
       return;
     }
+    if (checkpoints != null && (step != deadlineStep || deadlineRewinds < DEADLINE_REWINDS)) {
+      deadlineRewinds = step == deadlineStep ? deadlineRewinds + 1 : 1;
+      deadlineStep = step;
+      LOG.warn("session {}: step {} not complete after {} ms ({} of {} tasks ready, outcome {}):"
+          + " every task goes back to checkpoint {}", session, step, (long) waitedMs,
+          ready.size(), taskCount, outcome == null ? "missing" : "present",
+          snapshot.step() - 1);
+      goBack(new RewindMessage(session, step, snapshot.step() - 1,
+          RewindMessage.allTasks(taskCount)), out);
+      return;
+    }
     events.count("abandoned");
     LOG.warn("session {}: step {} abandoned after {} ms: {} of {} tasks ready, outcome {}",
-        session, step, (long) waitedMs, ready.size(), scanMatchers,
+        session, step, (long) waitedMs, ready.size(), taskCount,
         outcome == null ? "missing" : "present");
     Pose2D pose;
     double[] covariance;

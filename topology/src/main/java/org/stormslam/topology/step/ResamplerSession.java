@@ -161,12 +161,12 @@ public final class ResamplerSession implements AutoCloseable {
   }
 
   /**
-   * A rewind the dispatcher decided (a step's reassignment did not complete), as a task
-   * forwards it before its next report; applied once, whichever task's copy comes first.
+   * A rewind the dispatcher decided (a step's reassignment did not complete or passed its
+   * deadline, a participant rejoins, the dispatcher resumed), as a task forwards it before its
+   * next report; applied once, whichever task's copy comes first.
    */
   public void rewind(RewindMessage r) {
-    if (checkpoints != null && (applied == null || applied.abortedStep() != r.abortedStep()
-        || applied.toStep() != r.toStep())) {
+    if (checkpoints != null && (applied == null || applied.id() != r.id())) {
       goBack(r);
     }
   }

@@ -114,9 +114,13 @@ public final class TaskPartition implements AutoCloseable {
    * and a task the resampler gave up on takes no part any more).
    */
   public boolean expects(ReadingMessage m) {
-    return m.session().equals(session) && m.step() >= nextStep && position(live, taskId) >= 0;
+    return m.session().equals(session) && m.step() >= nextStep && isLive();
   }
 
+  /** Whether this task takes part in the session (the resampler has not given up on it). */
+  public boolean isLive() {
+    return position(live, taskId) >= 0;
+  }
 
 
   /** Runs the step's particle updates; the values go to the resampler. */
@@ -195,11 +199,10 @@ public final class TaskPartition implements AutoCloseable {
 
   /**
    * The dispatcher's word to go back (before the readings done again): applied unless this
-   * task went back for the same reason already (the resampler's broadcast came first).
+   * task applied the same rewind already (the resampler's broadcast came first).
    */
   public void rewind(RewindMessage r) {
-    if (applied == null || applied.abortedStep() != r.abortedStep()
-        || applied.toStep() != r.toStep()) {
+    if (applied == null || applied.id() != r.id()) {
       restore(r);
     }
   }
@@ -231,6 +234,14 @@ public final class TaskPartition implements AutoCloseable {
       TaskCheckpoint part = SlamKryo.decode(kryo, bytes, TaskCheckpoint.class);
       part.values().values().forEach(v -> values.put(v.index(), v));
       part.maps().forEach(m -> maps.put(m.particleIndex(), m));
+    }
+    // what the store holds is exactly what this task restores; and patch ids this task (or its
+    // earlier self, before a restart) handed out before the checkpoint are never handed out again
+    checkpointed.clear();
+    for (MapTransferMessage m : maps.values()) {
+      for (long id : m.allPatchIds()) {
+        updater.patchIds().skipPast(id);
+      }
     }
     indices = initialPartition(config.particles(), live.length, position(live, taskId));
     particles = new Particle[indices.length];

@@ -18,6 +18,7 @@ import java.util.concurrent.atomic.AtomicLong;
 import org.junit.jupiter.api.AfterAll;
 import org.junit.jupiter.api.Test;
 import org.junit.jupiter.params.ParameterizedTest;
+import org.junit.jupiter.params.provider.CsvSource;
 import org.junit.jupiter.params.provider.ValueSource;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.filter.Particle;
@@ -33,6 +34,7 @@ import org.stormslam.core.wire.ScanFrame;
 import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.messages.ReadingMessage;
 import org.stormslam.topology.messages.ReadyMessage;
+import org.stormslam.topology.messages.RejoinMessage;
 import org.stormslam.topology.messages.RewindMessage;
 import org.stormslam.topology.messages.TaskStepReport;
 import org.stormslam.topology.testing.TestConfigs;
@@ -81,6 +83,31 @@ class StepProtocolEqualsSerialTest {
         "one rewind, counted by the resampler and by the dispatcher: " + run.counted);
     assertEquals(silentFrom < 5 ? null : 2L, run.counted.get("restored"),
         "the two live tasks restored their share from the checkpoint");
+  }
+
+  @ParameterizedTest(name = "{0} restarted at step {1}")
+  @CsvSource({"scanmatcher-1, 12", "resampler, 13", "dispatcher, 17", "dispatcher, 3"})
+  void aParticipantThatLosesItsStateCostsARewindNotTheResult(String who, long atStep)
+      throws Exception {
+    // as when its worker JVM is killed and restarted: checkpoints after steps 4, 9, 14, …; a
+    // restarted task is given up, asks to rejoin and is taken in at the next checkpoint; a
+    // restarted resampler leaves the step past its deadline, and every task goes back; a
+    // restarted dispatcher resumes from the store and sends every task back
+    Checkpoints checkpoints = Checkpoints.fromStormConf(
+        Map.of(Checkpoints.KEY_STORE, "memory", Checkpoints.KEY_INTERVAL, 5));
+    Run run = run(3, null, checkpoints, NONE, 0, Duration.ofMillis(700),
+        new Restart(who, atStep));
+    run.assertEqualsSerial();
+    for (int t = 0; t < 3; t++) {
+      assertTrue(run.tasks.get(t) != null && run.tasks.get(t).isLive(),
+          "task " + t + " takes part again at the end");
+    }
+    assertTrue(run.counted.getOrDefault("rewinds", 0L) > 0, "rewinds: " + run.counted);
+    switch (who) {
+      case "dispatcher" -> assertEquals(1L, run.counted.get("resumed"), "resumed once");
+      case "scanmatcher-1" -> assertEquals(1L, run.counted.get("rejoins"), "taken in once");
+      default -> assertEquals(null, run.counted.get("abandoned"), "no step abandoned");
+    }
   }
 
   @Test
@@ -158,7 +185,7 @@ class StepProtocolEqualsSerialTest {
       List<Particle> expected = serial.particles();
       int held = 0;
       for (TaskPartition t : tasks) {
-        if (t.taskId == silent) {
+        if (t == null || t.taskId == silent) {
           continue;
         }
         for (int k = 0; k < t.indices.length; k++) {
@@ -179,11 +206,29 @@ class StepProtocolEqualsSerialTest {
    */
   private static Run run(int p, FaultPlan plan, Checkpoints checkpoints, int silent,
       long silentFrom) throws Exception {
-    return run(p, plan, checkpoints, silent, silentFrom, TIMEOUT);
+    return run(p, plan, checkpoints, silent, silentFrom, TIMEOUT, null);
   }
 
   private static Run run(int p, FaultPlan plan, Checkpoints checkpoints, int silent,
       long silentFrom, Duration timeout) throws Exception {
+    return run(p, plan, checkpoints, silent, silentFrom, timeout, null);
+  }
+
+  /**
+   * A participant that loses its state of the session at step {@code atStep}, as one whose
+   * worker was restarted: {@code dispatcher}, {@code resampler} or {@code scanmatcher-T}.
+   */
+  private record Restart(String participant, long atStep) {}
+
+  /** The participants of a run; a restarted one is replaced. */
+  private static final class Participants {
+    DispatchSession dispatcher;
+    ResamplerSession resampler;
+    Restart restart;
+  }
+
+  private static Run run(int p, FaultPlan plan, Checkpoints checkpoints, int silent,
+      long silentFrom, Duration timeout, Restart restart) throws Exception {
     SlamConfig config = TestConfigs.acesExcerpt();
     List<LaserReading> readings = LogReaders.read(TestData.shipped("aces_300.clf"));
     Run run = new Run(readings, config);
@@ -205,13 +250,15 @@ class StepProtocolEqualsSerialTest {
         return f;
       };
     }
-    ResamplerSession resampler =
+    Participants at = new Participants();
+    at.restart = restart;
+    at.resampler =
         ResamplerSession.open(session, p, config, openers[0], timeout, events, checkpoints);
     for (int t = 0; t < p; t++) {
-      run.tasks.add(TaskPartition.open(session, t, p, config,
-          new ParticleUpdater(config, new PatchIds(t + 1)), openers[t + 1], timeout, events, checkpoints));
+      run.tasks.add(openTask(session, t, p, config, openers, timeout, events, checkpoints));
     }
-    DispatchSession dispatcher = new DispatchSession(session, false, config, timeout, events, checkpoints);
+    at.dispatcher =
+        new DispatchSession(session, false, config, timeout, p, events, checkpoints);
     // what the dispatcher sends every task, in order: readings, and rewinds before readings
     // done again
     List<Object> toTasks = new ArrayList<>();
@@ -236,39 +283,100 @@ class StepProtocolEqualsSerialTest {
     };
     try {
       for (int i = 0; i < readings.size(); i++) {
-        dispatcher.scan(new ScanFrame(session, i, readings.get(i)));
-        dispatcher.drain(out);
+        ScanFrame frame = new ScanFrame(session, i, readings.get(i));
+        at.dispatcher.scan(frame);
+        at.dispatcher.drain(out);
         while (!toTasks.isEmpty()) {
           Object next = toTasks.remove(0);
           if (next instanceof RewindMessage r) {
-            for (TaskPartition t : run.tasks) {
-              if (t.taskId != silent) {
-                t.rewind(r);
-                resampler.rewind(r); // each task forwards it; the resampler applies it once
+            for (int t = 0; t < p; t++) {
+              if (t == silent) {
+                continue;
               }
+              if (run.tasks.get(t) == null) {
+                // a restarted task takes the session up again from the rewind's checkpoint
+                run.tasks.set(t, openTask(session, t, p, config, openers, timeout, events,
+                    checkpoints));
+              }
+              run.tasks.get(t).rewind(r);
+              if (at.resampler == null) {
+                at.resampler = ResamplerSession.open(session, p, config, openers[0], timeout,
+                    events, checkpoints);
+              }
+              at.resampler.rewind(r); // each task forwards it; the resampler applies it once
             }
             continue;
           }
           ReadingMessage m = (ReadingMessage) next;
-          List<TaskPartition> answering = new ArrayList<>(run.tasks);
-          if (m.step() >= silentFrom) {
-            answering.removeIf(t -> t.taskId == silent);
+          List<TaskPartition> answering = new ArrayList<>();
+          for (int t = 0; t < p; t++) {
+            TaskPartition task = run.tasks.get(t);
+            if (task != null && restartsNow(at, "scanmatcher-" + t, m.step())) {
+              task.close();
+              run.tasks.set(t, null);
+              task = null;
+            }
+            if (t == silent && m.step() >= silentFrom) {
+              continue; // says nothing at all
+            }
+            if (task == null || !task.isLive()) {
+              // outside the session: the bolt asks to be taken in again
+              at.dispatcher.rejoin(new RejoinMessage(session, "scanmatcher-" + t));
+            } else {
+              answering.add(task);
+            }
           }
-          step(m, answering, resampler, dispatcher, timeout);
-          dispatcher.drain(out);
+          if (at.resampler != null && restartsNow(at, "resampler", m.step())) {
+            at.resampler.close();
+            at.resampler = null;
+          }
+          boolean dispatcherRestarts = restartsNow(at, "dispatcher", m.step());
+          step(m, answering, at, dispatcherRestarts, timeout, out);
+          if (dispatcherRestarts) {
+            // the scans it had are lost with it; the gateway sends its unanswered one again
+            at.dispatcher = DispatchSession.resume(session, false, config, timeout, p, events,
+                checkpoints);
+            at.dispatcher.scan(frame);
+          }
+          at.dispatcher.drain(out);
         }
       }
     } finally {
-      resampler.end();
-      run.tasks.forEach(TaskPartition::close);
+      if (at.resampler == null) {
+        at.resampler = ResamplerSession.open(session, p, config, openers[0], timeout, events,
+            checkpoints);
+      }
+      at.resampler.end();
+      run.tasks.stream().filter(t -> t != null).forEach(TaskPartition::close);
     }
     assertFalse(InMemoryParticleTransport.exists(session), "the session's queues are gone");
     return run;
   }
 
-  /** One step as the topology runs it: updates, the resampler's decision, the migration. */
-  private static void step(ReadingMessage m, List<TaskPartition> tasks, ResamplerSession resampler,
-      DispatchSession dispatcher, Duration timeout) throws Exception {
+  private static boolean restartsNow(Participants at, String participant, long step) {
+    if (at.restart != null && at.restart.participant().equals(participant)
+        && step >= at.restart.atStep()) {
+      at.restart = null;
+      return true;
+    }
+    return false;
+  }
+
+  private static TaskPartition openTask(String session, int t, int p, SlamConfig config,
+      ParticleTransport.Opener[] openers, Duration timeout, StepEvents events,
+      Checkpoints checkpoints) throws Exception {
+    return TaskPartition.open(session, t, p, config,
+        new ParticleUpdater(config, new PatchIds(t + 1)), openers[t + 1], timeout, events,
+        checkpoints);
+  }
+
+  /**
+   * One step as the topology runs it: updates, the resampler's decision, the migration; the
+   * dispatcher hears of it (unless it is restarting: then the step's messages are lost), and
+   * a step that cannot complete (no resampler) passes its deadline.
+   */
+  private static void step(ReadingMessage m, List<TaskPartition> tasks, Participants at,
+      boolean dispatcherRestarts, Duration timeout, DispatchSession.Out out) throws Exception {
     List<TaskStepReport> reports = new ArrayList<>();
     for (TaskPartition t : tasks) {
       if (t.expects(m)) {
@@ -277,14 +385,15 @@ class StepProtocolEqualsSerialTest {
     }
     ResamplerSession.StepEnd end = null;
     for (TaskStepReport r : reports) {
-      Optional<ResamplerSession.Completed> c = resampler.offer(r);
+      Optional<ResamplerSession.Completed> c =
+          at.resampler == null ? Optional.empty() : at.resampler.offer(r);
       if (c.isPresent()) {
         end = c.get();
       }
     }
-    if (end == null) {
+    if (end == null && at.resampler != null) {
       // a task is silent: the step timeout passes
-      end = resampler.checkTimeout(System.nanoTime() + 2 * timeout.toNanos()).orElseThrow();
+      end = at.resampler.checkTimeout(System.nanoTime() + 2 * timeout.toNanos()).orElseThrow();
     }
     List<Future<ReadyMessage>> ready = new ArrayList<>();
     for (TaskPartition t : tasks) {
@@ -292,10 +401,16 @@ class StepProtocolEqualsSerialTest {
         ready.add(TASK_THREADS.submit(() -> t.migrate(m.step())));
       }
     }
+    if (dispatcherRestarts) {
+      for (Future<ReadyMessage> f : ready) {
+        f.get();
+      }
+      return;
+    }
     if (end instanceof ResamplerSession.Completed done) {
-      dispatcher.outcome(done.outcome());
-    } else {
-      dispatcher.rewind(((ResamplerSession.Rewound) end).rewind());
+      at.dispatcher.outcome(done.outcome());
+    } else if (end instanceof ResamplerSession.Rewound r) {
+      at.dispatcher.rewind(r.rewind());
     }
     for (Future<ReadyMessage> f : ready) {
       ReadyMessage r = f.get();
@@ -303,7 +418,10 @@ class StepProtocolEqualsSerialTest {
         assertFalse(r.completed(), "task " + r.taskId() + " went back instead of step "
             + m.step());
       }
-      dispatcher.ready(r);
+      at.dispatcher.ready(r);
+    }
+    if (end == null) {
+      at.dispatcher.checkTimeout(System.nanoTime() + 4 * timeout.toNanos(), out);
     }
   }
 }

@@ -1,0 +1,70 @@
+package org.stormslam.topology.step;
+
+import com.esotericsoftware.kryo.Kryo;
+import com.esotericsoftware.kryo.io.Input;
+import com.esotericsoftware.kryo.io.Output;
+import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.filter.UpdateGate;
+import org.stormslam.core.geometry.Pose2D;
+import org.stormslam.core.sensor.LaserParams;
+import org.stormslam.topology.kryo.SlamKryo;
+
+/**
+ * The dispatcher's state after a checkpoint step (or at the start): what a rewind to that
+ * checkpoint goes back to, and what the dispatcher keeps in the store with the checkpoint so
+ * that a restarted one goes on from it.
+ *
+ * @param answeredThrough the highest scan sequence answered
+ * @param laser the session's laser (its first scan's), or null before the first scan
+ */
+record DispatchSnapshot(UpdateGate gate, int nextReadingIndex, long step,
+    Pose2D previousOdometry, Pose2D lastBest, Pose2D lastBestOdometry, double[] lastCovariance,
+    long lastStep, long answeredThrough, LaserParams laser) {
+
+  byte[] encode(Kryo kryo) {
+    Output out = new Output(512, SlamKryo.MAX_MESSAGE_BYTES);
+    UpdateGate.State g = gate.state();
+    kryo.writeObjectOrNull(out, g.lastOdometry(), Pose2D.class);
+    out.writeDouble(g.lastProcessedStamp());
+    out.writeDouble(g.linear());
+    out.writeDouble(g.angular());
+    out.writeBoolean(g.started());
+    out.writeDouble(g.varX());
+    out.writeDouble(g.varY());
+    out.writeDouble(g.varTheta());
+    kryo.writeObject(out, g.noise());
+    out.writeVarInt(nextReadingIndex, true);
+    out.writeVarLong(step, true);
+    kryo.writeObjectOrNull(out, previousOdometry, Pose2D.class);
+    kryo.writeObjectOrNull(out, lastBest, Pose2D.class);
+    kryo.writeObjectOrNull(out, lastBestOdometry, Pose2D.class);
+    out.writeBoolean(lastCovariance != null);
+    if (lastCovariance != null) {
+      out.writeVarInt(lastCovariance.length, true);
+      out.writeDoubles(lastCovariance, 0, lastCovariance.length);
+    }
+    out.writeVarLong(lastStep, true);
+    out.writeVarLong(answeredThrough + 1, true);
+    kryo.writeObjectOrNull(out, laser, LaserParams.class);
+    return out.toBytes();
+  }
+
+  static DispatchSnapshot decode(Kryo kryo, byte[] bytes, SlamConfig config) {
+    Input in = new Input(bytes);
+    UpdateGate gate = UpdateGate.restore(config, new UpdateGate.State(
+        kryo.readObjectOrNull(in, Pose2D.class), in.readDouble(), in.readDouble(),
+        in.readDouble(), in.readBoolean(), in.readDouble(), in.readDouble(), in.readDouble(),
+        kryo.readObject(in, Pose2D.class)));
+    int nextReadingIndex = in.readVarInt(true);
+    long step = in.readVarLong(true);
+    Pose2D previousOdometry = kryo.readObjectOrNull(in, Pose2D.class);
+    Pose2D lastBest = kryo.readObjectOrNull(in, Pose2D.class);
+    Pose2D lastBestOdometry = kryo.readObjectOrNull(in, Pose2D.class);
+    double[] covariance = in.readBoolean() ? in.readDoubles(in.readVarInt(true)) : null;
+    long lastStep = in.readVarLong(true);
+    long answeredThrough = in.readVarLong(true) - 1;
+    LaserParams laser = kryo.readObjectOrNull(in, LaserParams.class);
+    return new DispatchSnapshot(gate, nextReadingIndex, step, previousOdometry, lastBest,
+        lastBestOdometry, covariance, lastStep, answeredThrough, laser);
+  }
+}
