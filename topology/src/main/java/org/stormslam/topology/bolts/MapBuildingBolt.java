@@ -67,7 +67,7 @@ public final class MapBuildingBolt extends BaseRichBolt {
     this.counters = new Counters(context, "mapbuilder", "stale", "maps", "incomplete",
         "registered", "restored");
     this.checkpoints = Checkpoints.fromStormConf(conf);
-    this.restartFault = RestartFault.of(conf, "mapbuilder");
+    this.restartFault = RestartFault.of(conf, RejoinMessage.MAP_BUILDER);
   }
 
   private static final class Session {
@@ -154,7 +154,7 @@ public final class MapBuildingBolt extends BaseRichBolt {
     counters.inc("restored");
     LOG.warn("session {}: taken up again from its log of {} scans; asking for the whole path",
         id, session.odometry.size());
-    collector.emit(Streams.REJOINS, new Values(new RejoinMessage(id, "mapbuilder")));
+    collector.emit(Streams.REJOINS, new Values(new RejoinMessage(id, RejoinMessage.MAP_BUILDER)));
   }
 
   private void odometry(String id, int index, long sequence, double stamp, Pose2D odometry) {

@@ -8,9 +8,9 @@ import java.util.Map;
  * {@code scanmatcher-T}) lose its state of the session once, when it first sees step S or a
  * later one — as a worker JVM that was killed and restarted would, but in one JVM (LocalCluster).
  */
-final class RestartFault {
+public final class RestartFault {
 
-  static final String KEY = "stormslam.fault.restart";
+  public static final String KEY = "stormslam.fault.restart";
 
   private long at;
 

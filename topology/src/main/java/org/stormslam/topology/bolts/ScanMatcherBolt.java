@@ -136,6 +136,9 @@ public final class ScanMatcherBolt extends BaseRichBolt {
       return;
     }
     partition.rewind(r);
+    if (!partition.isLive()) {
+      rejoinAsked = null; // a rewind without this task: ask again
+    }
     collector.emit(Streams.REWINDS, new Values(r));
   }
 
@@ -155,7 +158,7 @@ public final class ScanMatcherBolt extends BaseRichBolt {
   }
 
   private String participant() {
-    return "scanmatcher-" + taskId;
+    return RejoinMessage.scanMatcher(taskId);
   }
 
   private boolean join(String session) {

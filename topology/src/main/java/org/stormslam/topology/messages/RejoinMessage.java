@@ -9,6 +9,14 @@ package org.stormslam.topology.messages;
  */
 public record RejoinMessage(String session, String participant) {
 
+  /** The map builder's name as a participant. */
+  public static final String MAP_BUILDER = "mapbuilder";
+
+  /** ScanMatcher task {@code t}'s name as a participant. */
+  public static String scanMatcher(int t) {
+    return "scanmatcher-" + t;
+  }
+
   public RejoinMessage {
     MessageChecks.session(session);
     MessageChecks.session(participant); // the same short, safe alphabet

@@ -317,7 +317,12 @@ public final class DispatchSession {
     outcome = null;
     ready.clear();
     rewinding = null;
-    rejoining.clear();
+    // whoever this rewind takes in has rejoined; the map builder has, by any (the resampler sends
+    // the whole best path after going back)
+    for (int t : r.liveTasks()) {
+      rejoining.remove(RejoinMessage.scanMatcher(t));
+    }
+    rejoining.remove(RejoinMessage.MAP_BUILDER);
   }
 
   /** Finishes the step in flight when it is complete, then takes waiting scans. */

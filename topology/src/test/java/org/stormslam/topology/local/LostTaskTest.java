@@ -13,6 +13,8 @@ import org.apache.storm.Config;
 import org.junit.jupiter.api.AfterAll;
 import org.junit.jupiter.api.BeforeAll;
 import org.junit.jupiter.api.Test;
+import org.junit.jupiter.params.ParameterizedTest;
+import org.junit.jupiter.params.provider.ValueSource;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.input.LogReaders;
@@ -20,6 +22,7 @@ import org.stormslam.core.map.OccupancyMap;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;
 import org.stormslam.core.wire.PoseReply;
+import org.stormslam.topology.bolts.RestartFault;
 import org.stormslam.topology.bolts.ScanMatcherBolt;
 import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.settings.TopologySettings;
@@ -96,6 +99,25 @@ class LostTaskTest {
         assertEquals(2, SerialReference.timing(r, "live_tasks"), "live tasks at " + r.step());
       }
     }
+  }
+
+  /**
+   * A worker JVM killed and restarted takes the state of its participants with it: the one
+   * holding a ScanMatcher task, or the one holding the dispatcher, the resampler, the map builder
+   * and a task. (In one JVM the bolts forget their state, as restarted ones start without it.)
+   */
+  @ParameterizedTest(name = "{0}")
+  @ValueSource(strings = {"scanmatcher-1:12",
+      "dispatcher:17,resampler:17,mapbuilder:17,scanmatcher-0:17"})
+  void aRestartedWorkerCostsARewindNotTheResult(String restarts) throws Exception {
+    Replies replies = run("restarted-" + restarts.length(), Map.of(Checkpoints.KEY_STORE,
+        "memory", Checkpoints.KEY_INTERVAL, 5, RestartFault.KEY, restarts));
+    SerialReference.run(CONFIG, READINGS).assertSameAs(replies);
+    PoseReply last = replies.poses().get(READINGS.size() - 1L);
+    long liveAtEnd = replies.poses().values().stream()
+        .filter(r -> !r.timings().isEmpty() && r.step() > 30)
+        .mapToLong(r -> (long) SerialReference.timing(r, "live_tasks")).min().orElse(0);
+    assertEquals(3, liveAtEnd, "all three tasks take part again (last step " + last.step() + ")");
   }
 
   @Test

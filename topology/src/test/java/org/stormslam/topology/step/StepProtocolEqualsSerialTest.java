@@ -311,7 +311,7 @@ class StepProtocolEqualsSerialTest {
           List<TaskPartition> answering = new ArrayList<>();
           for (int t = 0; t < p; t++) {
             TaskPartition task = run.tasks.get(t);
-            if (task != null && restartsNow(at, "scanmatcher-" + t, m.step())) {
+            if (task != null && restartsNow(at, RejoinMessage.scanMatcher(t), m.step())) {
               task.close();
               run.tasks.set(t, null);
               task = null;
@@ -321,7 +321,7 @@ class StepProtocolEqualsSerialTest {
             }
             if (task == null || !task.isLive()) {
               // outside the session: the bolt asks to be taken in again
-              at.dispatcher.rejoin(new RejoinMessage(session, "scanmatcher-" + t));
+              at.dispatcher.rejoin(new RejoinMessage(session, RejoinMessage.scanMatcher(t)));
             } else {
               answering.add(task);
             }

@@ -28,7 +28,8 @@ import org.stormslam.core.wire.WireMessage;
 
 /**
  * The gateway's side of docs/gateway-protocol.md in Java, for the topology's tests: registers
- * the session in ZooKeeper, sends scans losslessly with a window, collects the replies, and
+ * the session in ZooKeeper, sends scans losslessly with a window (sending the unanswered ones
+ * again after {@link #RESEND_AFTER} without a reply, as the gateway does), collects the replies, and
  * assembles the maps that come as changes, acknowledging each map (so the topology's tests check
  * the final map of the changes path against the serial core). (The real gateway is Python; the
  * end-to-end test drives that one.)
@@ -37,6 +38,9 @@ public final class WireGateway {
 
   /** Everything the topology answered. */
   public record Replies(Map<Long, PoseReply> poses, MapReply map, TrajectoryReply trajectory) {}
+
+  /** Lossless: how long without a reply before the unanswered scans are sent again. */
+  public static final Duration RESEND_AFTER = Duration.ofSeconds(4);
 
   private WireGateway() {}
 
@@ -80,6 +84,7 @@ public final class WireGateway {
       int sent = 0;
       long lastStep = -1;
       long deadline = System.nanoTime() + timeout.toNanos();
+      long lastReply = System.nanoTime();
       while (!poses.containsKey(readings.size() - 1L) || map == null || map.step() < lastStep
           || trajectory == null || trajectory.step() < lastStep) {
         if (sent < readings.size() && (!lossless || sent - answered - 1 < window)) {
@@ -91,13 +96,24 @@ public final class WireGateway {
           sent++;
           continue;
         }
-        byte[] bytes = inbox.poll(Math.max(1, deadline - System.nanoTime()), TimeUnit.NANOSECONDS);
+        long wait = Math.min(deadline, lastReply + RESEND_AFTER.toNanos()) - System.nanoTime();
+        byte[] bytes = inbox.poll(Math.max(1, wait), TimeUnit.NANOSECONDS);
+        if (bytes == null && lossless && System.nanoTime() < deadline) {
+          // a lost worker took scans with it: the cloud discards those it has already
+          for (long q = answered + 1; q < sent; q++) {
+            channel.basicPublish("", scans, null,
+                WireCodec.encode(new ScanFrame(session, q, readings.get((int) q))));
+          }
+          lastReply = System.nanoTime();
+          continue;
+        }
         if (bytes == null) {
           throw new AssertionError("no reply within " + timeout + ": " + (answered + 1) + " of "
               + readings.size() + " scans answered, map " + (map == null ? "none" : map.step())
               + ", trajectory " + (trajectory == null ? "none" : trajectory.step())
               + ", last step " + lastStep);
         }
+        lastReply = System.nanoTime();
         WireMessage m = WireCodec.decode(bytes);
         if (m instanceof PoseReply p) {
           poses.put(p.sequence(), p);
