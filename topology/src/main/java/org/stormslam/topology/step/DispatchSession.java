@@ -92,6 +92,9 @@ public final class DispatchSession {
   /** The step last given up at its deadline, and how often. */
   private long deadlineStep = -1;
   private int deadlineRewinds;
+  /** Since the first rewind of a recovery (0: none under way), and the scans taken again. */
+  private long recoveringSince;
+  private int replayed;
   /** The highest sequence answered: scans taken again after a rewind are not answered twice. */
   private long answeredThrough = -1;
   /** The rewind under way: waiting for every live task to have gone back. */
@@ -301,6 +304,10 @@ public final class DispatchSession {
     LOG.warn("session {}: step {} given up, back to checkpoint {}: {} scans taken again",
         session, step, snapshot.step() - 1, takenSinceSnapshot.size());
     events.count("rewinds");
+    if (recoveringSince == 0) {
+      recoveringSince = System.nanoTime();
+    }
+    replayed += takenSinceSnapshot.size();
     gate = snapshot.gate().copy();
     nextReadingIndex = snapshot.nextReadingIndex();
     step = snapshot.step();
@@ -423,6 +430,13 @@ public final class DispatchSession {
     double computeMax = value(outcome.timings(), "compute_max_ms");
     double resampleMs = value(outcome.timings(), "resample_ms");
     timings.add(new Timing("io_ms", Math.max(0, totalMs - computeMax - resampleMs)));
+    if (recoveringSince != 0 && current.sequence() > answeredThrough) {
+      // the first new step after a recovery: how long it took, how much was done again
+      timings.add(new Timing("recovery_ms", (System.nanoTime() - recoveringSince) / 1e6));
+      timings.add(new Timing("replayed", replayed));
+      recoveringSince = 0;
+      replayed = 0;
+    }
     long done = step;
     PoseReply reply = new PoseReply(session, step, current.sequence(), outcome.bestPose(),
         outcome.covariance(), timings);

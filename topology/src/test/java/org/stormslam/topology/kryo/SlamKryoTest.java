@@ -36,6 +36,7 @@ import org.stormslam.topology.messages.MapTransferMessage;
 import org.stormslam.topology.messages.ParticleValuesMessage;
 import org.stormslam.topology.messages.ReadingMessage;
 import org.stormslam.topology.messages.ReadyMessage;
+import org.stormslam.topology.messages.RejoinMessage;
 import org.stormslam.topology.messages.RewindMessage;
 import org.stormslam.topology.messages.StepOutcome;
 import org.stormslam.topology.messages.TaskCheckpoint;
@@ -216,9 +217,14 @@ class SlamKryoTest {
 
     RewindMessage rewind = new RewindMessage("s-1", 18, -1, new int[] {0, 2});
     RewindMessage rewindBack = roundTrip(rewind, RewindMessage.class);
-    assertEquals(List.of(18L, -1L), List.of(rewindBack.abortedStep(), rewindBack.toStep()));
+    assertEquals(List.of(rewind.id(), 18L, -1L),
+        List.of(rewindBack.id(), rewindBack.abortedStep(), rewindBack.toStep()));
     assertArrayEquals(rewind.liveTasks(), rewindBack.liveTasks());
     covered.add(RewindMessage.class);
+
+    RejoinMessage rejoin = new RejoinMessage("s-1", RejoinMessage.scanMatcher(2));
+    assertEquals(rejoin, roundTrip(rejoin, RejoinMessage.class));
+    covered.add(RejoinMessage.class);
 
     TaskCheckpoint part = new TaskCheckpoint(
         new ParticleValuesMessage("s-1", 19, 2, List.of(rooted)),

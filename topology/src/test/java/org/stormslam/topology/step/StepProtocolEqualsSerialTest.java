@@ -103,6 +103,9 @@ class StepProtocolEqualsSerialTest {
           "task " + t + " takes part again at the end");
     }
     assertTrue(run.counted.getOrDefault("rewinds", 0L) > 0, "rewinds: " + run.counted);
+    assertTrue(run.answers.values().stream().anyMatch(r -> r.timings().stream()
+        .anyMatch(t -> t.name().equals("recovery_ms"))), "the first new step says how long the"
+        + " recovery took");
     switch (who) {
       case "dispatcher" -> assertEquals(1L, run.counted.get("resumed"), "resumed once");
       case "scanmatcher-1" -> assertEquals(1L, run.counted.get("rejoins"), "taken in once");
