@@ -34,8 +34,10 @@ import org.stormslam.topology.messages.StepOutcome;
  * The dispatcher's side of one session: validates its scans, applies the update gate, starts a
  * step for each processed reading and finishes it when every live task is ready and the
  * resampler has reported; only then does it take the next scan. Scans that arrive meanwhile
- * wait in order (lossless) or, in real-time mode, only the latest waits and the others are
- * dropped (counted).
+ * wait in order (lossless) or, in real-time mode, go through the gate at once: those it
+ * rejects are answered at once, of those it selects only the newest waits (the older ones are
+ * dropped, counted, their motion noise added to the newest's) — so that under overload the
+ * filter processes as many of the readings the gate selects as the tasks can.
  *
  * <p>Every scan it takes in lossless mode is answered with a pose reply: processed ones with
  * the step's best pose and timing trace, gated ones with the last best pose composed with the
@@ -102,6 +104,8 @@ public final class DispatchSession {
   private long rewindingSince;
   private final Set<Integer> rewound = new HashSet<>();
   private final Deque<ScanFrame> pending = new ArrayDeque<>();
+  /** Real time: the newest gate-selected scan waiting for the step in flight, or null. */
+  private Selected waiting;
   private LaserParams laser;
   private long lastSequence = -1;
   private int nextReadingIndex;
@@ -207,10 +211,6 @@ public final class DispatchSession {
       return;
     }
     lastSequence = frame.sequence();
-    if (realtime && busy() && !pending.isEmpty()) {
-      pending.clear();
-      events.count("dropped");
-    }
     pending.add(frame);
   }
 
@@ -320,6 +320,7 @@ public final class DispatchSession {
       pending.addFirst(takenSinceSnapshot.get(k));
     }
     takenSinceSnapshot.clear();
+    waiting = null; // among the scans taken again
     current = null;
     outcome = null;
     ready.clear();
@@ -355,8 +356,39 @@ public final class DispatchSession {
       }
     }
     goBackIfDecided(out);
-    while (!busy() && !pending.isEmpty()) {
-      take(pending.poll(), out);
+    while (!busy() && (waiting != null || !pending.isEmpty())) {
+      if (waiting != null) {
+        Selected w = waiting;
+        waiting = null;
+        dispatch(w, out);
+      } else {
+        take(pending.poll(), out);
+      }
+    }
+    while (realtime && busy() && lastBest != null && !pending.isEmpty()) {
+      Selected s = gate(pending.poll(), out);
+      if (s != null && waiting != null) {
+        events.count("dropped");
+        s = s.after(waiting);
+      }
+      waiting = s == null ? waiting : s;
+    }
+  }
+
+  /**
+   * A gate-selected scan and the motion noise of the particles' move to it.
+   */
+  private record Selected(ScanFrame frame, int index, Pose2D noise) {
+
+    /**
+     * This one with a dropped earlier one's noise added: the particles move from the last
+     * processed reading to this one at once, with the variances of both legs summed (as the
+     * gate sums them over the readings it rejects).
+     */
+    Selected after(Selected dropped) {
+      return new Selected(frame, index, new Pose2D(
+          Math.hypot(noise.x(), dropped.noise().x()), Math.hypot(noise.y(), dropped.noise().y()),
+          Math.hypot(noise.theta(), dropped.noise().theta())));
     }
   }
 
@@ -388,6 +420,17 @@ public final class DispatchSession {
   }
 
   private void take(ScanFrame frame, Out out) {
+    Selected s = gate(frame, out);
+    if (s != null) {
+      dispatch(s, out);
+    }
+  }
+
+  /**
+   * Takes {@code frame} through the update gate: a rejected scan is answered (with the last best
+   * pose composed with the odometry since) and null returned; a selected one is returned.
+   */
+  private Selected gate(ScanFrame frame, Out out) {
     int index = nextReadingIndex++;
     LaserReading reading = frame.reading();
     boolean processed = gate.accept(reading);
@@ -405,13 +448,19 @@ public final class DispatchSession {
       Pose2D since = reading.odometry().ominus(lastBestOdometry);
       answer(new PoseReply(session, lastStep, frame.sequence(), lastBest.oplus(since),
           lastCovariance, List.of()), out);
-      return;
+      return null;
     }
+    return new Selected(frame, index, gate.motionNoise());
+  }
+
+  /** Starts the step of a gate-selected scan. */
+  private void dispatch(Selected s, Out out) {
     events.count("processed");
+    LaserReading reading = s.frame().reading();
     Pose2D previous = previousOdometry == null ? reading.odometry() : previousOdometry;
-    current = frame;
+    current = s.frame();
     dispatchedAt = System.nanoTime();
-    out.reading(new ReadingMessage(session, step, index, reading, previous, gate.motionNoise()));
+    out.reading(new ReadingMessage(session, step, s.index(), reading, previous, s.noise()));
   }
 
   private void finishStep(Out out) {

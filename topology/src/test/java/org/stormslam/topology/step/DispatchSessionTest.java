@@ -1,0 +1,119 @@
+package org.stormslam.topology.step;
+
+import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertTrue;
+
+import java.time.Duration;
+import java.util.ArrayList;
+import java.util.List;
+import java.util.Map;
+import java.util.concurrent.ConcurrentHashMap;
+import org.junit.jupiter.api.Test;
+import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.filter.UpdateGate;
+import org.stormslam.core.geometry.Pose2D;
+import org.stormslam.core.input.LogReaders;
+import org.stormslam.core.sensor.LaserReading;
+import org.stormslam.core.testing.TestData;
+import org.stormslam.core.wire.PoseReply;
+import org.stormslam.core.wire.ScanFrame;
+import org.stormslam.topology.messages.ReadingMessage;
+import org.stormslam.topology.messages.ReadyMessage;
+import org.stormslam.topology.messages.RewindMessage;
+import org.stormslam.topology.messages.StepOutcome;
+import org.stormslam.topology.testing.TestConfigs;
+
+class DispatchSessionTest {
+
+  private static final String SESSION = "dispatch-session-test";
+
+  /** What the dispatcher sent. */
+  private static final class Sent implements DispatchSession.Out {
+    final List<ReadingMessage> readings = new ArrayList<>();
+    final List<PoseReply> answers = new ArrayList<>();
+
+    @Override
+    public void odometry(String session, int readingIndex, long sequence, LaserReading r) {}
+
+    @Override
+    public void reading(ReadingMessage m) {
+      readings.add(m);
+    }
+
+    @Override
+    public void answer(PoseReply reply) {
+      answers.add(reply);
+    }
+
+    @Override
+    public void rewind(RewindMessage r) {}
+  }
+
+  @Test
+  void inRealTimeABurstIsGatedAtOnceAndOnlyTheNewestSelectedScanWaits() throws Exception {
+    SlamConfig config = TestConfigs.acesExcerpt();
+    List<LaserReading> readings = LogReaders.read(TestData.shipped("aces_300.clf"));
+    Map<String, Long> counted = new ConcurrentHashMap<>();
+    DispatchSession d = new DispatchSession(SESSION, true, config, Duration.ofSeconds(10), 1,
+        e -> counted.merge(e, 1L, Long::sum), null);
+    Sent sent = new Sent();
+    // which scans a lossless run processes: the gate on every scan, in order
+    UpdateGate gate = new UpdateGate(config);
+    List<Integer> selected = new ArrayList<>();
+    for (int i = 0; i < readings.size(); i++) {
+      if (gate.accept(readings.get(i))) {
+        selected.add(i);
+      }
+    }
+    assertTrue(selected.size() > 20, "the excerpt selects " + selected.size());
+    int burst = selected.get(3);
+    d.scan(new ScanFrame(SESSION, 0, readings.get(0)));
+    d.drain(sent);
+    completeStep(d, sent, 0);
+    d.scan(new ScanFrame(SESSION, 1, readings.get(1)));
+    d.drain(sent);
+    assertEquals(1, sent.readings.size(), "step 0 done, scan 1 answered: nothing in flight");
+    // the step of the next selected scan is in flight while the rest of the burst arrives
+    for (int i = 2; i <= burst; i++) {
+      d.scan(new ScanFrame(SESSION, i, readings.get(i)));
+      d.drain(sent);
+    }
+    assertEquals(2, sent.readings.size(), "one step in flight");
+    assertEquals(selected.get(1), sent.readings.get(1).readingIndex());
+    // every scan the gate rejects was answered at once, the step's own scan is not yet
+    long answeredRejected = sent.answers.stream().filter(a -> a.timings().isEmpty()).count();
+    assertEquals(burst + 1 - 4, answeredRejected,
+        "every scan but the four selected ones (step 0's, the one in flight, the dropped and the"
+        + " waiting one): " + selected);
+    assertEquals(1L, counted.get("dropped"), "selected scan " + selected.get(2)
+        + " was dropped for the newer " + selected.get(3));
+    completeStep(d, sent, 1);
+    assertEquals(3, sent.readings.size(), "the newest selected scan is taken next");
+    ReadingMessage next = sent.readings.get(2);
+    assertEquals(burst, next.readingIndex());
+    assertEquals(selected.get(1), readings.indexOf(readings.stream()
+        .filter(r -> r.odometry().equals(next.previousOdometry())).findFirst().orElseThrow()),
+        "the particles move from the last processed reading");
+    Pose2D alone = noiseOf(config, readings, selected.get(2), burst);
+    assertTrue(next.motionNoise().x() > alone.x() && next.motionNoise().theta() > alone.theta(),
+        "the dropped leg's noise is added: " + next.motionNoise() + " vs " + alone);
+  }
+
+  /** The gate's motion noise for {@code to}, had {@code from} been processed. */
+  private static Pose2D noiseOf(SlamConfig config, List<LaserReading> readings, int from,
+      int to) {
+    UpdateGate g = new UpdateGate(config);
+    g.accept(readings.get(from));
+    for (int i = from + 1; i <= to; i++) {
+      g.accept(readings.get(i));
+    }
+    return g.motionNoise();
+  }
+
+  private static void completeStep(DispatchSession d, Sent sent, long step) {
+    d.outcome(new StepOutcome(SESSION, step, new Pose2D(step, 0, 0), new double[9], List.of(),
+        new int[] {0}));
+    d.ready(new ReadyMessage(SESSION, step, 0, 1, 0, true));
+    d.drain(sent);
+  }
+}
