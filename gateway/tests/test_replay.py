@@ -93,6 +93,25 @@ def test_realtime_keeps_the_recording_pace(broker_url, cloud_factory):
     assert result.answered == 12
 
 
+def test_realtime_at_a_speed_keeps_that_multiple_of_the_pace(broker_url, cloud_factory):
+    session = f"t-rt4-{time.time_ns()}"
+    cloud_factory(session=session)
+    readings = READINGS[:40]
+    span = readings[-1].stamp - readings[0].stamp
+    start = time.monotonic()
+    result = replay(readings, options(broker_url, session, rate="realtime", speed=4.0))
+    took = time.monotonic() - start
+    # not before the pace allows (the upper side depends on the machine: not asserted)
+    assert took >= span / 4
+    assert result.answered == 40
+
+
+def test_a_speed_that_is_not_positive_is_refused(broker_url):
+    for speed in (0.0, -2.0, float("nan"), float("inf")):
+        with pytest.raises(GatewayError, match="--speed"):
+            replay(READINGS[:2], options(broker_url, "t-speed", rate="realtime", speed=speed))
+
+
 def test_cloud_that_stops_answering_ends_the_run_with_what_was_answered(broker_url, cloud_factory):
     session = f"t-stop-{time.time_ns()}"
     cloud_factory(session=session, stop_after=5)

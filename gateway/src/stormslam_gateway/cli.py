@@ -108,7 +108,8 @@ def _watchers(args, total: int, source: str) -> list:
 
 
 def _options(args, url: str, session: str, watchers: list) -> ReplayOptions:
-    return ReplayOptions(broker_url=url, session=session, zk=args.zk, rate=args.rate, window=args.window,
+    return ReplayOptions(broker_url=url, session=session, zk=args.zk, rate=args.rate,
+                         speed=getattr(args, "speed", 1.0), window=args.window,
                          timeout=args.timeout, linger=args.linger,
                          progress=not args.no_progress and sys.stderr.isatty(), whole_maps=args.whole_maps,
                          watchers=tuple(watchers))
@@ -244,6 +245,8 @@ def parser() -> argparse.ArgumentParser:
     r = sub.add_parser("replay", help="stream an input to the cloud through a broker and write the results")
     _input_args(r)
     r.add_argument("--rate", choices=RATES, default="lossless")
+    r.add_argument("--speed", type=float, default=1.0, metavar="X",
+                   help="realtime: replay X times as fast as recorded (default 1)")
     _session_args(r)
     r.set_defaults(run=cmd_replay)
     z = sub.add_parser("live", help="map a running ROS 2 system bridged with zenoh-bridge-ros2dds")

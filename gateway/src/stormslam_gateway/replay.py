@@ -2,7 +2,7 @@
 
 Rates: "lossless" keeps at most `window` scans unanswered (a pose reply for sequence s answers
 every scan up to s) and fails with a clear error when no reply comes for `timeout` seconds;
-"realtime" sends at the recording's pace and the cloud drops what it cannot keep up with;
+"realtime" sends at the recording's pace (or `speed` times it) and the cloud drops what it cannot keep up with;
 "max" sends as fast as the broker confirms. Replies that do not decode, belong to another
 session or answer nothing outstanding are ignored and counted. Map replies are assembled
 (maps.MapAssembler) and acknowledged, so the cloud sends the next map as its changes. After the last pose the replay
@@ -38,6 +38,7 @@ class ReplayOptions:
     session: str
     zk: str | None = None
     rate: str = "lossless"
+    speed: float = 1.0  # realtime: times as fast as recorded
     window: int = 2
     timeout: float = 30.0  # longest wait for a reply before giving up
     connect_timeout: float = 5.0
@@ -210,6 +211,8 @@ def _run(readings: list[LaserReading], options: ReplayOptions, drive) -> ReplayR
         raise GatewayError(f"unknown rate {options.rate!r} (choose {', '.join(RATES)})")
     if options.window < 1:
         raise GatewayError("--window must be at least 1")
+    if not options.speed > 0 or options.speed == float("inf"):
+        raise GatewayError("--speed must be a positive number")
     sq, rq = scan_queue(options.session), reply_queue(options.session)
     broker = Broker(options.broker_url, sq, rq, options.connect_timeout,
                     None if options.whole_maps else ack_queue(options.session))
@@ -244,7 +247,7 @@ def _stream(s: _Session) -> None:
             while s.in_flight() >= opt.window:
                 s.wait_for_reply(f"waiting to send scan {i}")
         elif opt.rate == "realtime":
-            due = t0_wall + (s.readings[i].stamp - t0_rec)
+            due = t0_wall + (s.readings[i].stamp - t0_rec) / opt.speed
             while (left := due - time.monotonic()) > 0:
                 s.absorb(min(left, 0.05))
         s.send(i)

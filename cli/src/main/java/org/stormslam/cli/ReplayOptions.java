@@ -14,6 +14,10 @@ public final class ReplayOptions {
       description = "lossless | realtime | max (default: ${DEFAULT-VALUE})")
   String rate;
 
+  @Option(names = "--speed", paramLabel = "X", defaultValue = "1",
+      description = "realtime: replay X times as fast as recorded (default: ${DEFAULT-VALUE})")
+  double speed;
+
   @Option(names = "--window", paramLabel = "N", defaultValue = "8",
       description = "lossless: scans in flight at most (default: ${DEFAULT-VALUE}); gated scans"
           + " are answered at once, so a few in flight keep the topology busy")
@@ -52,9 +56,15 @@ public final class ReplayOptions {
     return window;
   }
 
-  /** The gateway's own options for these: the live outputs and how maps travel. */
+  /** The gateway's own options for these: the pace, the live outputs and how maps travel. */
   List<String> gatewayFlags() {
+    if (!(speed > 0) || Double.isInfinite(speed)) {
+      throw new UsageException("--speed " + speed + ": must be a positive number");
+    }
     List<String> flags = new ArrayList<>();
+    if (speed != 1) {
+      flags.addAll(List.of("--speed", Double.toString(speed)));
+    }
     if (wholeMaps) {
       flags.add("--whole-maps");
     }
