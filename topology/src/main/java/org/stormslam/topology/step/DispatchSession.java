@@ -1,8 +1,10 @@
 package org.stormslam.topology.step;
 
+import com.esotericsoftware.kryo.Kryo;
 import java.time.Duration;
 import java.util.ArrayDeque;
 import java.util.ArrayList;
+import java.util.Collections;
 import java.util.Deque;
 import java.util.HashMap;
 import java.util.HashSet;
@@ -10,7 +12,6 @@ import java.util.List;
 import java.util.Map;
 import java.util.Set;
 import java.util.TreeSet;
-import com.esotericsoftware.kryo.Kryo;
 import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
 import org.stormslam.core.config.SlamConfig;
@@ -97,8 +98,14 @@ public final class DispatchSession {
   /** Since the first rewind of a recovery (0: none under way), and the scans taken again. */
   private long recoveringSince;
   private int replayed;
-  /** The highest sequence answered: scans taken again after a rewind are not answered twice. */
-  private long answeredThrough = -1;
+  /**
+   * The highest sequence taken, and those taken but not answered yet (the step in flight, the
+   * waiting one in real time, and the aborted ones of a rewind): a scan taken again after a rewind
+   * is not answered twice. (In real time, scans the gate rejects are answered while an earlier
+   * selected one waits: answers are not in sequence order.)
+   */
+  private long highestTaken = -1;
+  private final Set<Long> unanswered = new HashSet<>();
   /** The rewind under way: waiting for every live task to have gone back. */
   private RewindMessage rewinding;
   private long rewindingSince;
@@ -159,8 +166,10 @@ public final class DispatchSession {
           checkpoints.store().get(session, Checkpoints.dispatcherKey(last)), config);
     }
     d.laser = d.snapshot.laser();
-    d.answeredThrough = d.snapshot.answeredThrough();
-    d.lastSequence = d.answeredThrough;
+    // the scans taken since the checkpoint are answered again (the gateway ignores an answer
+    // it has): the restarted dispatcher does not know which answers reached it
+    d.highestTaken = d.snapshot.answeredThrough();
+    d.lastSequence = d.highestTaken;
     for (TakenScan s : checkpoints.scansFrom(session, d.snapshot.nextReadingIndex())) {
       d.takenSinceSnapshot.add(new ScanFrame(session, s.sequence(), s.reading()));
       d.lastSequence = Math.max(d.lastSequence, s.sequence());
@@ -178,7 +187,8 @@ public final class DispatchSession {
 
   private void takeSnapshot() {
     snapshot = new DispatchSnapshot(gate.copy(), nextReadingIndex, step, previousOdometry,
-        lastBest, lastBestOdometry, lastCovariance, lastStep, answeredThrough, laser);
+        lastBest, lastBestOdometry, lastCovariance, lastStep,
+        unanswered.isEmpty() ? highestTaken : Collections.min(unanswered) - 1, laser);
     takenSinceSnapshot.clear();
   }
 
@@ -369,6 +379,7 @@ public final class DispatchSession {
       Selected s = gate(pending.poll(), out);
       if (s != null && waiting != null) {
         events.count("dropped");
+        unanswered.remove(waiting.frame().sequence()); // never to be answered
         s = s.after(waiting);
       }
       waiting = s == null ? waiting : s;
@@ -431,6 +442,10 @@ public final class DispatchSession {
    * pose composed with the odometry since) and null returned; a selected one is returned.
    */
   private Selected gate(ScanFrame frame, Out out) {
+    if (frame.sequence() > highestTaken) {
+      highestTaken = frame.sequence();
+      unanswered.add(frame.sequence());
+    }
     int index = nextReadingIndex++;
     LaserReading reading = frame.reading();
     boolean processed = gate.accept(reading);
@@ -479,7 +494,7 @@ public final class DispatchSession {
     double computeMax = value(outcome.timings(), "compute_max_ms");
     double resampleMs = value(outcome.timings(), "resample_ms");
     timings.add(new Timing("io_ms", Math.max(0, totalMs - computeMax - resampleMs)));
-    if (recoveringSince != 0 && current.sequence() > answeredThrough) {
+    if (recoveringSince != 0 && !answered(current.sequence())) {
       // the first new step after a recovery: how long it took, how much was done again
       timings.add(new Timing("recovery_ms", (System.nanoTime() - recoveringSince) / 1e6));
       timings.add(new Timing("replayed", replayed));
@@ -545,9 +560,13 @@ public final class DispatchSession {
     ready.clear();
   }
 
+  private boolean answered(long sequence) {
+    return sequence <= highestTaken && !unanswered.contains(sequence);
+  }
+
   private void answer(PoseReply reply, Out out) {
-    if (reply.sequence() > answeredThrough) {
-      answeredThrough = reply.sequence();
+    if (!answered(reply.sequence())) {
+      unanswered.remove(reply.sequence());
       out.answer(reply);
     }
   }

@@ -14,7 +14,7 @@ import org.stormslam.topology.kryo.SlamKryo;
  * checkpoint goes back to, and what the dispatcher keeps in the store with the checkpoint so
  * that a restarted one goes on from it.
  *
- * @param answeredThrough the highest scan sequence answered
+ * @param answeredThrough every scan up to this sequence is answered
  * @param laser the session's laser (its first scan's), or null before the first scan
  */
 record DispatchSnapshot(UpdateGate gate, int nextReadingIndex, long step,

@@ -97,6 +97,11 @@ class DispatchSessionTest {
     Pose2D alone = noiseOf(config, readings, selected.get(2), burst);
     assertTrue(next.motionNoise().x() > alone.x() && next.motionNoise().theta() > alone.theta(),
         "the dropped leg's noise is added: " + next.motionNoise() + " vs " + alone);
+    // its answer comes when its step ends, although later scans were answered before it
+    completeStep(d, sent, 2);
+    PoseReply last = sent.answers.get(sent.answers.size() - 1);
+    assertEquals(List.of((long) burst, 2L), List.of(last.sequence(), last.step()));
+    assertEquals(new Pose2D(2, 0, 0), last.pose());
   }
 
   /** The gate's motion noise for {@code to}, had {@code from} been processed. */
