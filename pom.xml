@@ -38,6 +38,7 @@
     <!-- the version storm-client 2.8.3 brings -->
     <jackson-databind.version>2.20.0</jackson-databind.version>
     <curator.version>5.9.0</curator.version>
+    <jedis.version>7.4.1</jedis.version>
   </properties>
 
   <dependencyManagement>
@@ -128,6 +129,11 @@
         <groupId>org.apache.storm</groupId>
         <artifactId>storm-server</artifactId>
         <version>${storm.version}</version>
+      </dependency>
+      <dependency>
+        <groupId>redis.clients</groupId>
+        <artifactId>jedis</artifactId>
+        <version>${jedis.version}</version>
       </dependency>
       <dependency>
         <groupId>org.apache.curator</groupId>

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Verifies the shaded topology jar (topology/target/topology-*-storm.jar, docs/cluster.md):
-# what must be inside, what must not, and that com.rabbitmq, Jackson and SnakeYAML are relocated
-# in the entries and in the bytecode of our classes that use them. Exits 1 naming every problem.
+# what must be inside, what must not, and that com.rabbitmq, Jackson, SnakeYAML and Jedis (with
+# its pool) are relocated in the entries and in the bytecode of our classes that use them. Exits
+# 1 naming every problem.
 #   tools/check-storm-jar.sh [JAR]
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -29,6 +30,8 @@ must_have=(
   org/apache/zookeeper/ClientCnxnSocketNIO.class
   org/apache/jute/Record.class
   io/netty/handler/ssl/SslContext.class
+  "$SHADED/redis/clients/jedis/RedisClient.class"
+  "$SHADED/org/apache/commons/pool2/impl/GenericObjectPool.class"
 )
 for e in "${must_have[@]}"; do
   grep -qxF "$e" <<<"$entries" || problems+=("missing $e")
@@ -39,6 +42,7 @@ done
 must_not_prefix=(
   org/apache/storm/ com/esotericsoftware/ org/objenesis/
   com/rabbitmq/ com/fasterxml/ org/yaml/ META-INF/versions/
+  redis/ org/apache/commons/pool2/ org/json/ com/google/gson/
   org/apache/qpid/ tools/jackson/ org/bouncycastle/ com/github/benmanes/
   org/apache/curator/test/ org/junit/ org/opentest4j/ org/apiguardian/
   org/slf4j/ org/apache/logging/ org/apache/log4j/ ch/qos/
@@ -58,13 +62,15 @@ command -v javap >/dev/null || { echo "check-storm-jar: needs javap (a JDK)" >&2
 mapfile -t ours < <(grep -E '^org/stormslam/(topology|core)/.*\.class$' <<<"$entries" |
   sed 's/\.class$//; s#/#.#g')
 pool="$(javap -v -cp "$JAR" "${ours[@]}" 2>&1)" || { problems+=("javap failed: ${pool:0:300}"); pool=""; }
-for pkg in com/rabbitmq com/fasterxml/jackson org/yaml/snakeyaml; do
+for pkg in com/rabbitmq com/fasterxml/jackson org/yaml/snakeyaml redis/clients org/apache/commons/pool2; do
   # a reference is the package name not preceded by the shaded prefix (or any other path)
   n="$(grep -cE "(^|[^/A-Za-z0-9_\$])L?${pkg}/" <<<"$pool" || true)"
   [[ "$n" == 0 ]] || problems+=("$n unrelocated references to $pkg in our classes")
 done
-grep -qF "$SHADED/com/rabbitmq/client/" <<<"$pool" ||
-  problems+=("none of our classes refers to $SHADED/com/rabbitmq (relocation did not apply?)")
+for pkg in com/rabbitmq/client redis/clients/jedis; do
+  grep -qF "$SHADED/$pkg/" <<<"$pool" ||
+    problems+=("none of our classes refers to $SHADED/$pkg (relocation did not apply?)")
+done
 
 if ((${#problems[@]})); then
   echo "check-storm-jar: FAIL $JAR" >&2

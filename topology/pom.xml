@@ -61,6 +61,11 @@
       <artifactId>jackson-databind</artifactId>
     </dependency>
     <dependency>
+      <!-- the checkpoint store that outlives a worker (RedisCheckpointStore) -->
+      <groupId>redis.clients</groupId>
+      <artifactId>jedis</artifactId>
+    </dependency>
+    <dependency>
       <groupId>org.apache.curator</groupId>
       <artifactId>curator-framework</artifactId>
     </dependency>
@@ -178,6 +183,12 @@
                   <include>io.netty:netty-transport</include>
                   <include>io.netty:netty-codec</include>
                   <include>io.netty:netty-transport-native-unix-common</include>
+                  <!-- the Redis checkpoint store: Jedis and what it loads -->
+                  <include>redis.clients:jedis</include>
+                  <include>redis.clients.authentication:redis-authx-core</include>
+                  <include>org.apache.commons:commons-pool2</include>
+                  <include>org.json:json</include>
+                  <include>com.google.code.gson:gson</include>
                 </includes>
               </artifactSet>
               <relocations>
@@ -198,6 +209,23 @@
                        reads the config with its own -->
                   <pattern>org.yaml.snakeyaml</pattern>
                   <shadedPattern>org.stormslam.shaded.org.yaml.snakeyaml</shadedPattern>
+                </relocation>
+                <relocation>
+                  <!-- Jedis and its pool, JSON and Gson: never meet a cluster's extlib/ copies -->
+                  <pattern>redis.clients</pattern>
+                  <shadedPattern>org.stormslam.shaded.redis.clients</shadedPattern>
+                </relocation>
+                <relocation>
+                  <pattern>org.apache.commons.pool2</pattern>
+                  <shadedPattern>org.stormslam.shaded.org.apache.commons.pool2</shadedPattern>
+                </relocation>
+                <relocation>
+                  <pattern>org.json</pattern>
+                  <shadedPattern>org.stormslam.shaded.org.json</shadedPattern>
+                </relocation>
+                <relocation>
+                  <pattern>com.google.gson</pattern>
+                  <shadedPattern>org.stormslam.shaded.com.google.gson</shadedPattern>
                 </relocation>
               </relocations>
               <filters>

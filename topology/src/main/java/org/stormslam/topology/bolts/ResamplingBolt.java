@@ -49,7 +49,7 @@ public final class ResamplingBolt extends BaseRichBolt {
     this.taskCount = context.getComponentTasks(Components.SCAN_MATCHER).size();
     this.transports = ParticleTransports.opener(conf, settings.amqpUrl(), -1);
     this.counters = new Counters(context, "resampler", "stale", "invalid", "resamplings",
-        "broker_errors", "tasks_lost", "rewinds");
+        "broker_errors", "tasks_lost", "rewinds", "checkpoint_errors");
     this.checkpoints = Checkpoints.fromStormConf(conf);
   }
 

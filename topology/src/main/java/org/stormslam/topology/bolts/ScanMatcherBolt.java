@@ -59,7 +59,7 @@ public final class ScanMatcherBolt extends BaseRichBolt {
     this.transports = ParticleTransports.opener(conf, settings.amqpUrl(), taskId);
     this.checkpoints = Checkpoints.fromStormConf(conf);
     this.counters = new Counters(context, "scanmatcher." + taskId,
-        "stale", "undecodable", "timeouts", "substituted", "restored");
+        "stale", "undecodable", "timeouts", "substituted", "restored", "checkpoint_errors");
     this.silentFromStep = Long.MAX_VALUE;
     if (conf.get(SILENT_TASK) instanceof String f && f.startsWith(taskId + ":")) {
       silentFromStep = Long.parseLong(f.substring(f.indexOf(':') + 1));

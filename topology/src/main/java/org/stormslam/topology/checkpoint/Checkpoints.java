@@ -2,23 +2,40 @@ package org.stormslam.topology.checkpoint;
 
 import com.esotericsoftware.kryo.Kryo;
 import java.nio.ByteBuffer;
+import java.time.Duration;
 import java.util.HashSet;
 import java.util.Map;
 import java.util.Set;
+import org.slf4j.Logger;
+import org.slf4j.LoggerFactory;
 import org.stormslam.topology.kryo.SlamKryo;
 import org.stormslam.topology.messages.MapTransferMessage;
 import org.stormslam.topology.messages.TaskCheckpoint;
+import org.stormslam.topology.settings.TopologySettings;
 
 /**
  * The checkpoints of a topology, from its Storm configuration: {@code stormslam.checkpoint.store}
- * = {@code memory} (the JVM's store: local mode) or {@code none} (no checkpoints: a lost task's
- * particles are dropped, as without recovery), and {@code stormslam.checkpoint.interval} = K,
- * a checkpoint after every K-th step. Also the store's key names, so every participant agrees.
+ * = {@code memory} (the JVM's store: local mode), {@code redis} (a Redis server, {@code
+ * stormslam.checkpoint.redis.url}: a cluster, whose workers may die) or {@code none} (no
+ * checkpoints: a lost task's particles are dropped, as without recovery), and {@code
+ * stormslam.checkpoint.interval} = K, a checkpoint after every K-th step. Also the store's key
+ * names, so every participant agrees, and what a participant does when the store fails: it logs
+ * once, counts, and goes on without that checkpoint ({@link #attempt}).
  */
 public final class Checkpoints {
 
+  private static final Logger LOG = LoggerFactory.getLogger(Checkpoints.class);
+
   public static final String KEY_STORE = "stormslam.checkpoint.store";
   public static final String KEY_INTERVAL = "stormslam.checkpoint.interval";
+  /**
+   * {@code redis://[[USER]:PASSWORD@]HOST[:PORT][/DB]}, or {@code env:NAME}: read from that
+   * variable in each worker (a password then stays out of the topology's configuration).
+   */
+  public static final String KEY_REDIS_URL = "stormslam.checkpoint.redis.url";
+  public static final String DEFAULT_REDIS_URL = "redis://127.0.0.1:6379/0";
+  /** The Redis URL in each worker's environment (a cluster's supervisors are started with it). */
+  public static final String REDIS_FROM_WORKER_ENVIRONMENT = "env:STORMSLAM_REDIS_URL";
   public static final int DEFAULT_INTERVAL = 25;
   /** The step "before step 0": rewinding to it starts the session over. */
   public static final long START = -1;
@@ -29,6 +46,8 @@ public final class Checkpoints {
   private final int interval;
   /** For reading task parts when a checkpoint completes (one thread: the dispatcher's). */
   private Kryo kryo;
+  /** Whether the last store call of this participant failed: an outage is logged once. */
+  private volatile boolean failing;
 
   private Checkpoints(CheckpointStore store, int interval) {
     this.store = store;
@@ -45,9 +64,20 @@ public final class Checkpoints {
     return switch (String.valueOf(kind)) {
       case "none" -> null;
       case "memory" -> new Checkpoints(InMemoryCheckpointStore.JVM, interval);
+      case "redis" -> new Checkpoints(RedisCheckpointStore.of(
+          TopologySettings.resolve(String.valueOf(conf.getOrDefault(KEY_REDIS_URL,
+              DEFAULT_REDIS_URL)), "Redis URL"),
+          // a store call never outlasts a step phase
+          Duration.ofMillis(((Number) conf.getOrDefault(TopologySettings.KEY_STEP_TIMEOUT_MS,
+              TopologySettings.DEFAULT_STEP_TIMEOUT.toMillis())).longValue())), interval);
       default -> throw new IllegalArgumentException(KEY_STORE + ": unknown store '" + kind
-          + "' (memory or none)");
+          + "' (memory, redis or none)");
     };
+  }
+
+  /** A topology's checkpoints in {@code store} (tests: a store of their own). */
+  public static Checkpoints of(CheckpointStore store, int interval) {
+    return new Checkpoints(store, interval);
   }
 
   public CheckpointStore store() {
@@ -72,13 +102,52 @@ public final class Checkpoints {
   }
 
   /**
-   * Checkpoint {@code step} is complete: every part of it is written. What only older
-   * checkpoints needed goes: their parts, and the patches no particle of this one holds (a
-   * patch id never comes back once no particle holds it).
+   * Runs one store operation of participant {@code who} for {@code session}: true when it
+   * succeeded; false when the store failed, which is logged (the first failure of a run of
+   * them, and the recovery after) and leaves the checkpoint incomplete. The caller counts
+   * {@code checkpoint_errors}.
+   */
+  public boolean attempt(String who, String session, Runnable operation) {
+    try {
+      operation.run();
+      if (failing) {
+        failing = false;
+        LOG.info("session {}: {}: the checkpoint store answers again", session, who);
+      }
+      return true;
+    } catch (CheckpointException e) {
+      if (!failing) {
+        failing = true;
+        LOG.error("session {}: {}: no checkpoint while the store fails: {}", session, who,
+            e.getMessage());
+      }
+      return false;
+    }
+  }
+
+  /**
+   * Marks checkpoint {@code step} complete when every part of it is written: the part of each
+   * of {@code liveTasks} and the resampler's. What only older checkpoints needed goes: their
+   * parts, and the patches no particle of this one holds (a patch id never comes back once no
+   * particle holds it).
    *
    * @return the bytes the store holds for the session now
+   * @throws CheckpointException when a part is missing (its writer failed; the last complete
+   *     checkpoint stays what it was) or the store fails
    */
-  public long complete(String session, long step) {
+  public long complete(String session, long step, int[] liveTasks) {
+    Set<String> keys = store.keys(session);
+    Set<String> parts = new HashSet<>();
+    parts.add(resamplerKey(step));
+    for (int t : liveTasks) {
+      parts.add(taskKey(step, t));
+    }
+    for (String part : parts) {
+      if (!keys.contains(part)) {
+        throw new CheckpointException("checkpoint " + step + " is incomplete: " + part
+            + " was not written");
+      }
+    }
     store.put(session, COMPLETE, ByteBuffer.allocate(8).putLong(step).array());
     if (kryo == null) {
       kryo = SlamKryo.create();
@@ -86,7 +155,7 @@ public final class Checkpoints {
     Set<String> keep = new HashSet<>();
     keep.add(COMPLETE);
     keep.add(resamplerKey(step));
-    for (String key : store.keys(session)) {
+    for (String key : keys) {
       if (key.startsWith("task." + step + ".")) {
         keep.add(key);
         TaskCheckpoint part = SlamKryo.decode(kryo, store.get(session, key), TaskCheckpoint.class);
@@ -97,7 +166,7 @@ public final class Checkpoints {
         }
       }
     }
-    for (String key : store.keys(session)) {
+    for (String key : keys) {
       if (!keep.contains(key)) {
         store.delete(session, key);
       }

@@ -95,7 +95,7 @@ public record TopologySettings(
     map.forEach((k, v) -> values.put(String.valueOf(k), v));
     SlamConfig slam = SlamConfigLoader.apply(SlamConfig.defaults(), values, KEY_SLAM);
     return new TopologySettings(
-        resolve(required(conf, KEY_AMQP_URL)),
+        resolve(required(conf, KEY_AMQP_URL), "broker URL"),
         (String) conf.get(KEY_ZK_CONNECT),
         (String) conf.get(KEY_SESSION),
         ((Number) Objects.requireNonNull(conf.get(KEY_SCAN_MATCHERS), KEY_SCAN_MATCHERS)).intValue(),
@@ -104,15 +104,18 @@ public record TopologySettings(
             DEFAULT_STEP_TIMEOUT.toMillis())).longValue()));
   }
 
-  /** An {@code env:NAME} URL is looked up in this process's environment. */
-  private static String resolve(String url) {
+  /**
+   * An {@code env:NAME} URL is looked up in this process's environment; any other is returned
+   * as it is. {@code what} names the URL in the error.
+   */
+  public static String resolve(String url, String what) {
     if (!url.startsWith("env:")) {
       return url;
     }
     String name = url.substring(4);
     String value = System.getenv(name);
     if (value == null || value.isBlank()) {
-      throw new IllegalStateException("the broker URL is to come from environment variable "
+      throw new IllegalStateException("the " + what + " is to come from environment variable "
           + name + ", which this worker does not have (set it where the supervisors start)");
     }
     return value;

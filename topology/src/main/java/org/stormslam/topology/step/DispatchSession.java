@@ -331,12 +331,18 @@ public final class DispatchSession {
     double resampleMs = value(outcome.timings(), "resample_ms");
     timings.add(new Timing("io_ms", Math.max(0, totalMs - computeMax - resampleMs)));
     if (checkpoints != null && checkpoints.isCheckpoint(step)) {
-      // every task wrote its part before its ready, the resampler before its outcome
+      // every task wrote its part before its ready, the resampler before its outcome — unless
+      // the store failed them: then the checkpoint is not complete, and the snapshot stays
       long c0 = System.nanoTime();
-      long stored = checkpoints.complete(session, step);
-      timings.add(new Timing("checkpoint_ms", (System.nanoTime() - c0) / 1e6));
-      timings.add(new Timing("checkpoint_bytes", stored));
-      checkpointed = true;
+      long[] stored = new long[1];
+      checkpointed = checkpoints.attempt("dispatcher", session,
+          () -> stored[0] = checkpoints.complete(session, step, outcome.liveTasks()));
+      if (checkpointed) {
+        timings.add(new Timing("checkpoint_ms", (System.nanoTime() - c0) / 1e6));
+        timings.add(new Timing("checkpoint_bytes", stored[0]));
+      } else {
+        events.count("checkpoint_errors");
+      }
     }
     completeStep(new PoseReply(session, step, current.sequence(), outcome.bestPose(),
         outcome.covariance(), timings), out);

@@ -133,7 +133,10 @@ public final class ResamplerSession implements AutoCloseable {
     lost.forEach(t -> events.count("tasks_lost"));
     live.removeAll(lost);
     if (checkpoints != null) {
-      return Optional.of(rewind(lost));
+      Optional<Rewound> rewound = rewind(lost);
+      if (rewound.isPresent()) {
+        return Optional.of(rewound.get());
+      }
     }
     LOG.warn("session {}: step {}: ScanMatcher tasks {} did not report within {}: their"
         + " particles are dropped and the step resamples from the {} live tasks", id, step, lost,
@@ -141,13 +144,18 @@ public final class ResamplerSession implements AutoCloseable {
     return complete(true).map(c -> c);
   }
 
-  private Rewound rewind(List<Integer> lost) {
-    long to = checkpoints.lastComplete(id);
-    RewindMessage r = new RewindMessage(id, step, to,
+  /** Back to the last complete checkpoint; empty when the store cannot say which it is. */
+  private Optional<Rewound> rewind(List<Integer> lost) {
+    long[] to = new long[1];
+    if (!checkpoints.attempt("resampler", id, () -> to[0] = checkpoints.lastComplete(id))) {
+      events.count("checkpoint_errors");
+      return Optional.empty();
+    }
+    RewindMessage r = new RewindMessage(id, step, to[0],
         live.stream().mapToInt(Integer::intValue).toArray());
     LOG.warn("session {}: step {}: ScanMatcher tasks {} did not report within {}: back to "
         + "checkpoint {}, the {} live tasks take their particles and redo the steps since", id,
-        step, lost, timeout, to, live.size());
+        step, lost, timeout, to[0], live.size());
     goBack(r);
     try {
       transport.broadcastAssignment(SlamKryo.encode(kryo, r));
@@ -157,7 +165,7 @@ public final class ResamplerSession implements AutoCloseable {
       events.count("broker_errors");
       LOG.error("session {}: rewind not delivered: {}", id, e.getMessage());
     }
-    return new Rewound(r);
+    return Optional.of(new Rewound(r));
   }
 
   /**
@@ -176,9 +184,10 @@ public final class ResamplerSession implements AutoCloseable {
     events.count("rewinds");
     if (r.toStep() == Checkpoints.START) {
       tree = new TrajectoryTree();
-    } else {
-      byte[] state = checkpoints.store().get(id, Checkpoints.resamplerKey(r.toStep()));
-      tree = TrajectoryTree.read(new Input(state));
+    } else if (!checkpoints.attempt("resampler", id, () -> tree = TrajectoryTree.read(new Input(
+        checkpoints.store().get(id, Checkpoints.resamplerKey(r.toStep())))))) {
+      // the store failed under the rewind: the tree stays as it is (the result will differ)
+      events.count("checkpoint_errors");
     }
     live.clear();
     for (int t : r.liveTasks()) {
@@ -247,7 +256,12 @@ public final class ResamplerSession implements AutoCloseable {
     if (checkpoints != null && checkpoints.isCheckpoint(step)) {
       Output out = new Output(4096, SlamKryo.MAX_MESSAGE_BYTES);
       tree.write(out);
-      checkpoints.store().put(id, Checkpoints.resamplerKey(step), out.toBytes());
+      long at = step;
+      if (!checkpoints.attempt("resampler", id,
+          () -> checkpoints.store().put(id, Checkpoints.resamplerKey(at), out.toBytes()))) {
+        // without this part the dispatcher does not mark the checkpoint complete
+        events.count("checkpoint_errors");
+      }
     }
     double resampleMs = (System.nanoTime() - t0) / 1e6;
     List<Timing> timings = costs.timings(taskCount, resampleMs, d,
@@ -279,8 +293,10 @@ public final class ResamplerSession implements AutoCloseable {
   /** The session is over: its queues and checkpoints go. */
   public void end() {
     transport.deleteSession();
-    if (checkpoints != null) {
-      checkpoints.store().deleteSession(id);
+    if (checkpoints != null && !checkpoints.attempt("resampler", id,
+        () -> checkpoints.store().deleteSession(id))) {
+      // Redis expires the session's keys (RedisCheckpointStore.SESSION_TTL)
+      events.count("checkpoint_errors");
     }
     close();
   }

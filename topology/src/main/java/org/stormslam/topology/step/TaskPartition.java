@@ -156,8 +156,10 @@ public final class TaskPartition implements AutoCloseable {
     headOnly();
     if (r.rewind() != null) {
       restore(r.rewind());
-    } else if (checkpoints != null && checkpoints.isCheckpoint(step)) {
-      checkpoint(step);
+    } else if (checkpoints != null && checkpoints.isCheckpoint(step)
+        && !checkpoints.attempt("task " + taskId, session, () -> checkpoint(step))) {
+      // without this part the dispatcher does not mark the checkpoint complete
+      events.count("checkpoint_errors");
     }
     return new ReadyMessage(session, step, taskId, (System.nanoTime() - t0) / 1e6, r.bytesSent(),
         r.completed());
@@ -166,7 +168,8 @@ public final class TaskPartition implements AutoCloseable {
   /**
    * Writes this task's partition after step {@code step}: the particles' values and the ids of
    * their maps' patches, and every patch not yet in the store. Exporting freezes the patches, so
-   * what the store holds under an id never changes (a later write copies the patch first).
+   * what the store holds under an id never changes (a later write copies the patch first). The
+   * part is written last: it is there only when its patches are.
    */
   private void checkpoint(long step) {
     CheckpointStore store = checkpoints.store();
@@ -180,8 +183,9 @@ public final class TaskPartition implements AutoCloseable {
         PlacedPatch pp = patches.get(i);
         ids[i] = pp.patch().id();
         held.add(ids[i]);
-        if (checkpointed.add(ids[i])) {
+        if (!checkpointed.contains(ids[i])) {
           store.put(session, Checkpoints.patchKey(ids[i]), SlamKryo.encode(kryo, pp));
+          checkpointed.add(ids[i]);
         }
       }
       values.add(particles[k].value(indices[k]));
@@ -220,6 +224,15 @@ public final class TaskPartition implements AutoCloseable {
       particles = new Particle[0];
       return;
     }
+    if (!checkpoints.attempt("task " + taskId, session, () -> load(r))) {
+      // the store failed under the rewind: this task keeps what it holds (the run's result
+      // will differ from serial), rather than crash its worker
+      events.count("checkpoint_errors");
+    }
+  }
+
+  /** This task's share of the particles of checkpoint {@code r.toStep()}, from the store. */
+  private void load(RewindMessage r) {
     CheckpointStore store = checkpoints.store();
     Map<Integer, ParticleValue> values = new HashMap<>();
     Map<Integer, MapTransferMessage> maps = new HashMap<>();
@@ -232,21 +245,21 @@ public final class TaskPartition implements AutoCloseable {
       part.values().values().forEach(v -> values.put(v.index(), v));
       part.maps().forEach(m -> maps.put(m.particleIndex(), m));
     }
-    indices = initialPartition(config.particles(), live.length, position(live, taskId));
-    particles = new Particle[indices.length];
+    int[] share = initialPartition(config.particles(), live.length, position(live, taskId));
+    Particle[] restored = new Particle[share.length];
     Map<Long, PlacedPatch> patches = new HashMap<>();
-    for (int k = 0; k < indices.length; k++) {
-      MapTransferMessage m = maps.get(indices[k]);
+    for (int k = 0; k < share.length; k++) {
+      MapTransferMessage m = maps.get(share[k]);
       for (long id : m.allPatchIds()) {
-        patches.computeIfAbsent(id, i -> {
-          // decoded patches are frozen: the particles sharing one copy it before writing
-          checkpointed.add(i);
-          return SlamKryo.decode(kryo, store.get(session, Checkpoints.patchKey(i)),
-              PlacedPatch.class);
-        });
+        patches.computeIfAbsent(id, i -> SlamKryo.decode(kryo,
+            store.get(session, Checkpoints.patchKey(i)), PlacedPatch.class));
       }
-      particles[k] = rebuild(values.get(indices[k]), m, patches);
+      restored[k] = rebuild(values.get(share[k]), m, patches);
     }
+    // decoded patches are frozen: the particles sharing one copy it before writing
+    checkpointed.addAll(patches.keySet());
+    indices = share;
+    particles = restored;
     events.count("restored");
   }
 

@@ -1,0 +1,200 @@
+package org.stormslam.topology.checkpoint;
+
+import java.net.URI;
+import java.net.URISyntaxException;
+import java.nio.charset.StandardCharsets;
+import java.time.Duration;
+import java.util.HashSet;
+import java.util.List;
+import java.util.Map;
+import java.util.Set;
+import java.util.concurrent.ConcurrentHashMap;
+import java.util.function.Function;
+import org.apache.commons.pool2.impl.GenericObjectPoolConfig;
+import redis.clients.jedis.Connection;
+import redis.clients.jedis.DefaultJedisClientConfig;
+import redis.clients.jedis.RedisClient;
+import redis.clients.jedis.exceptions.JedisException;
+
+/**
+ * A {@link CheckpointStore} in a Redis server: outlives every worker JVM, so a restarted worker
+ * finds its session's checkpoints. A session is two Redis keys, {@code stormslam:{S}:parts} (a
+ * hash: checkpoint key → bytes) and {@code stormslam:{S}:bytes} (the sum of the values'
+ * lengths, kept by the same script that writes or deletes a value, so {@link #bytes} is one
+ * GET); both expire {@link #SESSION_TTL} after the session's last write, so the checkpoints of a
+ * topology that died are not kept for ever. Every call is bounded by the timeout (connect,
+ * read, and the wait for a pooled connection); a failure is a {@link CheckpointException}
+ * naming host:port.
+ */
+public final class RedisCheckpointStore implements CheckpointStore {
+
+  /** How long the checkpoints of a session outlive its last write. */
+  public static final Duration SESSION_TTL = Duration.ofDays(1);
+
+  /** Connections per store: the bolts of one worker (tasks, resampler, dispatcher). */
+  private static final int POOL_SIZE = 8;
+
+  // KEYS: parts, bytes; ARGV: field, value, ttl ms. HSTRLEN is 0 for a new field.
+  private static final byte[] PUT = utf8("""
+      local old = redis.call('HSTRLEN', KEYS[1], ARGV[1])
+      redis.call('HSET', KEYS[1], ARGV[1], ARGV[2])
+      redis.call('INCRBY', KEYS[2], string.len(ARGV[2]) - old)
+      redis.call('PEXPIRE', KEYS[1], ARGV[3])
+      redis.call('PEXPIRE', KEYS[2], ARGV[3])
+      return 0""");
+  // KEYS: parts, bytes; ARGV: field
+  private static final byte[] DELETE = utf8("""
+      local old = redis.call('HSTRLEN', KEYS[1], ARGV[1])
+      if redis.call('HDEL', KEYS[1], ARGV[1]) == 1 then
+        redis.call('DECRBY', KEYS[2], old)
+      end
+      return 0""");
+
+  /** One store per URL and timeout in a JVM: every bolt of a worker shares its pool. */
+  private static final Map<String, RedisCheckpointStore> SHARED = new ConcurrentHashMap<>();
+
+  private final RedisClient client;
+  private final String where;
+
+  private RedisCheckpointStore(URI uri, Duration timeout) {
+    this.where = uri.getHost() + ":" + port(uri);
+    int ms = (int) Math.min(Integer.MAX_VALUE, timeout.toMillis());
+    DefaultJedisClientConfig.Builder config = DefaultJedisClientConfig.builder()
+        .connectionTimeoutMillis(ms).socketTimeoutMillis(ms).database(database(uri))
+        .clientName("stormslam-checkpoints");
+    String userInfo = uri.getUserInfo();
+    if (userInfo != null) {
+      // redis://:PASSWORD@… (the default user) or redis://USER:PASSWORD@… (an ACL user)
+      int colon = userInfo.indexOf(':');
+      String user = colon < 0 ? "" : userInfo.substring(0, colon);
+      config.password(colon < 0 ? userInfo : userInfo.substring(colon + 1));
+      if (!user.isEmpty()) {
+        config.user(user);
+      }
+    }
+    GenericObjectPoolConfig<Connection> pool = new GenericObjectPoolConfig<>();
+    pool.setMaxTotal(POOL_SIZE);
+    pool.setMaxWait(timeout);
+    pool.setJmxEnabled(false);
+    this.client = RedisClient.builder().hostAndPort(uri.getHost(), port(uri))
+        .clientConfig(config.build()).poolConfig(pool).build();
+  }
+
+  /**
+   * The store of {@code url} ({@code redis://[[USER]:PASSWORD@]HOST[:PORT][/DB]}), every call
+   * bounded by {@code timeout}; shared by every caller of this JVM with the same arguments.
+   *
+   * @throws IllegalArgumentException when the URL is not such a URL (the message without it:
+   *     it may carry a password)
+   */
+  public static RedisCheckpointStore of(String url, Duration timeout) {
+    URI uri = parse(url);
+    return SHARED.computeIfAbsent(url + " " + timeout.toMillis(),
+        k -> new RedisCheckpointStore(uri, timeout));
+  }
+
+  /** host:port, for messages. */
+  public String where() {
+    return where;
+  }
+
+  @Override
+  public void put(String session, String key, byte[] value) {
+    call("put " + key, r -> r.eval(PUT, List.of(parts(session), size(session)),
+        List.of(utf8(key), value, utf8(Long.toString(SESSION_TTL.toMillis())))));
+  }
+
+  @Override
+  public byte[] get(String session, String key) {
+    return call("get " + key, r -> r.hget(parts(session), utf8(key)));
+  }
+
+  @Override
+  public boolean has(String session, String key) {
+    return call("has " + key, r -> r.hexists(parts(session), utf8(key)));
+  }
+
+  @Override
+  public void delete(String session, String key) {
+    call("delete " + key, r -> r.eval(DELETE, List.of(parts(session), size(session)),
+        List.of(utf8(key))));
+  }
+
+  @Override
+  public Set<String> keys(String session) {
+    Set<byte[]> fields = call("keys", r -> r.hkeys(parts(session)));
+    Set<String> keys = new HashSet<>();
+    for (byte[] f : fields) {
+      keys.add(new String(f, StandardCharsets.UTF_8));
+    }
+    return keys;
+  }
+
+  @Override
+  public long bytes(String session) {
+    byte[] n = call("bytes", r -> r.get(size(session)));
+    return n == null ? 0 : Long.parseLong(new String(n, StandardCharsets.US_ASCII));
+  }
+
+  @Override
+  public void deleteSession(String session) {
+    call("delete session", r -> r.del(parts(session), size(session)));
+  }
+
+  private <T> T call(String what, Function<RedisClient, T> command) {
+    try {
+      return command.apply(client);
+    } catch (JedisException e) {
+      throw new CheckpointException("checkpoint store redis " + where + ": " + what
+          + " failed: " + e.getMessage(), e);
+    }
+  }
+
+  // the hash tag {session} keeps a session's keys on one node of a Redis Cluster
+  private static byte[] parts(String session) {
+    return utf8("stormslam:{" + session + "}:parts");
+  }
+
+  private static byte[] size(String session) {
+    return utf8("stormslam:{" + session + "}:bytes");
+  }
+
+  private static byte[] utf8(String s) {
+    return s.getBytes(StandardCharsets.UTF_8);
+  }
+
+  private static URI parse(String url) {
+    URI uri;
+    try {
+      uri = new URI(url);
+    } catch (URISyntaxException e) {
+      throw new IllegalArgumentException("the Redis URL is not a URL (redis://HOST:PORT/DB)");
+    }
+    if (!"redis".equals(uri.getScheme()) || uri.getHost() == null) {
+      throw new IllegalArgumentException("the Redis URL must be redis://[:PASSWORD@]HOST[:PORT]"
+          + "[/DB], not " + uri.getScheme() + "://…");
+    }
+    database(uri);
+    return uri;
+  }
+
+  private static int port(URI uri) {
+    return uri.getPort() < 0 ? 6379 : uri.getPort();
+  }
+
+  private static int database(URI uri) {
+    String path = uri.getPath() == null ? "" : uri.getPath().replaceFirst("^/", "");
+    if (path.isEmpty()) {
+      return 0;
+    }
+    try {
+      int db = Integer.parseInt(path);
+      if (db >= 0) {
+        return db;
+      }
+    } catch (NumberFormatException e) {
+      // the message below
+    }
+    throw new IllegalArgumentException("the Redis URL's database must be a number ≥ 0: /" + path);
+  }
+}
