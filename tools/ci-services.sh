@@ -1,16 +1,20 @@
 #!/usr/bin/env bash
-# Installs (Debian packages, only if missing) and starts RabbitMQ and ZooKeeper on the loopback
-# interface for the tests that need real servers, and waits until both answer; installs
+# Installs (Debian packages, only if missing) and starts RabbitMQ, ZooKeeper and Redis on the
+# loopback interface for the tests that need real servers, and waits until each answers; installs
 # docker-compose (to validate docker-compose.yml) and socat (the cluster's forwarders). Already running
 # servers are left as they are. Idempotent; every wait is bounded.
 #   RabbitMQ  127.0.0.1:${RABBIT_PORT:-5672}, node ${RABBIT_NODE:-rabbit@localhost}, guest/guest
 #   ZooKeeper 127.0.0.1:${ZK_PORT:-2181}, data in ${ZK_DIR:-/tmp/stormslam-zk-$ZK_PORT}
+#   Redis     127.0.0.1:${REDIS_PORT:-6379}, no persistence (checkpoints live as long as a run),
+#             log in ${REDIS_DIR:-/tmp/stormslam-redis-$REDIS_PORT}
 set -euo pipefail
 RABBIT_PORT="${RABBIT_PORT:-5672}"
 RABBIT_NODE="${RABBIT_NODE:-rabbit@localhost}"
 ZK_PORT="${ZK_PORT:-2181}"
 ZK_DIR="${ZK_DIR:-/tmp/stormslam-zk-$ZK_PORT}"
 ZK_HOME=/usr/share/zookeeper
+REDIS_PORT="${REDIS_PORT:-6379}"
+REDIS_DIR="${REDIS_DIR:-/tmp/stormslam-redis-$REDIS_PORT}"
 
 say() { echo "ci-services: $*" >&2; }
 port_open() { (exec 3<>"/dev/tcp/127.0.0.1/$1") 2>/dev/null; }
@@ -18,6 +22,7 @@ port_open() { (exec 3<>"/dev/tcp/127.0.0.1/$1") 2>/dev/null; }
 missing=()
 command -v rabbitmq-server >/dev/null || missing+=(rabbitmq-server)
 [[ -x "$ZK_HOME/bin/zkServer.sh" ]] || missing+=(zookeeper)
+command -v redis-server >/dev/null || missing+=(redis-server)
 # tools without their recommendations (docker-compose's would bring a Docker engine):
 # docker-compose validates docker-compose.yml (tools/check-compose.sh); socat and iproute2
 # make the cluster's simulated hosts (tools/cluster/hosts.sh)
@@ -71,4 +76,20 @@ CFG
   for _ in $(seq 30); do zk_ready && break; sleep 1; done
   zk_ready || { say "ZooKeeper did not answer within 30 s (log: $ZK_DIR/logs)"; exit 1; }
 fi
-say "RabbitMQ and ZooKeeper ready"
+
+# --- Redis (the checkpoint store of a cluster)
+redis_ready() { [[ "$(timeout 2 redis-cli -h 127.0.0.1 -p "$REDIS_PORT" ping 2>/dev/null)" == PONG ]]; }
+if redis_ready; then
+  say "Redis already answering on 127.0.0.1:$REDIS_PORT"
+else
+  say "starting Redis on 127.0.0.1:$REDIS_PORT"
+  mkdir -p "$REDIS_DIR"
+  # the Debian package's service is not used: this one binds to loopback only, keeps nothing on
+  # disk, and runs until the machine stops (or redis-cli -p PORT shutdown nosave)
+  timeout 30 redis-server --bind 127.0.0.1 --port "$REDIS_PORT" --protected-mode yes \
+    --save '' --appendonly no --daemonize yes --dir "$REDIS_DIR" \
+    --logfile "$REDIS_DIR/redis.log" --pidfile "$REDIS_DIR/redis.pid"
+  for _ in $(seq 30); do redis_ready && break; sleep 1; done
+  redis_ready || { say "Redis did not answer within 30 s (log: $REDIS_DIR/redis.log)"; exit 1; }
+fi
+say "RabbitMQ, ZooKeeper and Redis ready"

@@ -31,10 +31,12 @@ import org.stormslam.core.testing.TestData;
 import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.ScanFrame;
 import org.stormslam.topology.checkpoint.Checkpoints;
+import org.stormslam.topology.checkpoint.RedisCheckpointStore;
 import org.stormslam.topology.messages.ReadingMessage;
 import org.stormslam.topology.messages.ReadyMessage;
 import org.stormslam.topology.messages.RewindMessage;
 import org.stormslam.topology.messages.TaskStepReport;
+import org.stormslam.topology.testing.LocalRedis;
 import org.stormslam.topology.testing.TestConfigs;
 import org.stormslam.topology.transport.FaultInjectingTransport;
 import org.stormslam.topology.transport.FaultPlan;
@@ -94,6 +96,31 @@ class StepProtocolEqualsSerialTest {
     run.assertEqualsSerial();
     assertTrue(run.faults()[0] > 0, "messages were dropped");
     assertTrue(run.counted.getOrDefault("rewinds", 0L) > 0, "rewinds: " + run.counted);
+  }
+
+  @Test
+  void aCheckpointStoreThatFailsCostsTheCheckpointsNotTheRun() throws Exception {
+    // a Redis store where nothing listens: every part fails, so no checkpoint is complete
+    Checkpoints checkpoints = Checkpoints.of(RedisCheckpointStore.of(
+        "redis://127.0.0.1:" + LocalRedis.deadPort() + "/0", Duration.ofSeconds(1)), 5);
+    Run run = run(3, null, checkpoints, NONE, 0);
+    run.assertEqualsSerial();
+    assertTrue(run.counted.getOrDefault("checkpoint_errors", 0L) >= 3 * 5,
+        "each task, the resampler and the dispatcher counted each checkpoint: " + run.counted);
+    assertTrue(run.answers.values().stream().flatMap(a -> a.timings().stream())
+        .noneMatch(t -> t.name().equals("checkpoint_bytes")), "no checkpoint completed");
+  }
+
+  @Test
+  void aTaskLostWhileTheCheckpointStoreFailsHasItsParticlesDropped() throws Exception {
+    // the last complete checkpoint cannot be read: the resampler goes on without the task,
+    // as without checkpoints, and every scan is still answered
+    Checkpoints checkpoints = Checkpoints.of(RedisCheckpointStore.of(
+        "redis://127.0.0.1:" + LocalRedis.deadPort() + "/0", Duration.ofSeconds(1)), 5);
+    Run run = run(3, null, checkpoints, 2, 8);
+    assertEquals(run.readings.size(), run.answers.size(), "every scan answered");
+    assertEquals(1L, run.counted.get("tasks_lost"));
+    assertFalse(run.counted.containsKey("rewinds"), "no rewind: " + run.counted);
   }
 
   @Test
