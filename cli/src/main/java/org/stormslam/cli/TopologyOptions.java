@@ -1,7 +1,12 @@
 package org.stormslam.cli;
 
+import java.net.URI;
 import java.time.Duration;
+import java.util.HashMap;
+import java.util.Map;
 import org.stormslam.core.config.SlamConfig;
+import org.stormslam.topology.checkpoint.Checkpoints;
+import org.stormslam.topology.checkpoint.RedisCheckpointStore;
 import org.stormslam.topology.settings.TopologySettings;
 import picocli.CommandLine.Option;
 
@@ -12,7 +17,9 @@ import picocli.CommandLine.Option;
  * <p>{@code --parallelism} defaults to 2 everywhere: the paper's smallest distributed run, what
  * the demo and the README's figures use, and what the two cores of a small machine can give
  * (1 would be the serial filter with the topology's overhead). {@code --step-timeout} is whole
- * seconds, default {@link TopologySettings#DEFAULT_STEP_TIMEOUT}.
+ * seconds, default {@link TopologySettings#DEFAULT_STEP_TIMEOUT}. The checkpoint store's default
+ * is the command's: {@code memory} in local mode (one JVM), {@code redis} on a cluster (a store
+ * that outlives the workers).
  */
 public final class TopologyOptions {
 
@@ -29,6 +36,24 @@ public final class TopologyOptions {
           + " where gateways register)")
   String zk;
 
+  @Option(names = "--checkpoint-interval", paramLabel = "K",
+      defaultValue = "" + Checkpoints.DEFAULT_INTERVAL,
+      description = "checkpoint the filter after every K-th step: a task that stops answering"
+          + " then costs a rewind, not the result; 0: no checkpoints (its particles are"
+          + " dropped) (default: ${DEFAULT-VALUE})")
+  int checkpointInterval;
+
+  @Option(names = "--checkpoint-store", paramLabel = "memory|redis|none",
+      description = "where checkpoints are kept (default: memory in local mode, redis on a"
+          + " cluster)")
+  String checkpointStore;
+
+  @Option(names = "--checkpoint-redis", paramLabel = "URL",
+      description = "the Redis of --checkpoint-store redis, redis://[:PASSWORD@]HOST:PORT/DB"
+          + " (default: $STORMSLAM_REDIS_URL, else " + Checkpoints.DEFAULT_REDIS_URL
+          + "; on a cluster each worker's $STORMSLAM_REDIS_URL, and no password here)")
+  String checkpointRedis;
+
   public int parallelism() {
     return parallelism;
   }
@@ -39,6 +64,55 @@ public final class TopologyOptions {
 
   public String zk() {
     return zk;
+  }
+
+  /**
+   * The topology's checkpoint configuration ({@link Checkpoints} keys), checked: local mode
+   * ({@code cluster} false) defaults to the JVM's store and reads the Redis URL here; a cluster
+   * defaults to Redis and leaves the URL to each worker's {@code STORMSLAM_REDIS_URL} unless
+   * one without a password is given (Nimbus stores and logs the configuration).
+   */
+  public Map<String, Object> checkpointConf(boolean cluster) {
+    if (checkpointInterval < 0) {
+      throw new UsageException("--checkpoint-interval " + checkpointInterval + ": 0 or more");
+    }
+    String store = checkpointStore != null ? checkpointStore : cluster ? "redis" : "memory";
+    if (!store.equals("memory") && !store.equals("redis") && !store.equals("none")) {
+      throw new UsageException("--checkpoint-store " + store + ": memory, redis or none");
+    }
+    Map<String, Object> conf = new HashMap<>();
+    if (checkpointInterval == 0 || store.equals("none")) {
+      conf.put(Checkpoints.KEY_STORE, "none");
+      return conf;
+    }
+    conf.put(Checkpoints.KEY_STORE, store);
+    conf.put(Checkpoints.KEY_INTERVAL, checkpointInterval);
+    if (store.equals("redis")) {
+      conf.put(Checkpoints.KEY_REDIS_URL, redisUrl(cluster));
+    }
+    return conf;
+  }
+
+  private String redisUrl(boolean cluster) {
+    String url = checkpointRedis;
+    if (url == null) {
+      String env = System.getenv("STORMSLAM_REDIS_URL");
+      url = cluster ? Checkpoints.REDIS_FROM_WORKER_ENVIRONMENT
+          : env != null && !env.isBlank() ? env : Checkpoints.DEFAULT_REDIS_URL;
+    }
+    if (url.startsWith("env:")) {
+      return url;
+    }
+    try {
+      RedisCheckpointStore.checkUrl(url);
+    } catch (IllegalArgumentException e) {
+      throw new UsageException("--checkpoint-redis: " + e.getMessage());
+    }
+    if (cluster && URI.create(url).getUserInfo() != null) {
+      throw new UsageException("--checkpoint-redis: no password on a cluster (Nimbus would"
+          + " keep it): start the supervisors with STORMSLAM_REDIS_URL instead");
+    }
+    return url;
   }
 
   /** The settings of a topology with these options (validated: an IllegalArgumentException). */

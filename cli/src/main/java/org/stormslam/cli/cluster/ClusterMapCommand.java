@@ -2,6 +2,7 @@ package org.stormslam.cli.cluster;
 
 import java.io.PrintWriter;
 import java.util.Locale;
+import java.util.Map;
 import java.util.concurrent.Callable;
 import org.stormslam.cli.CommandLines;
 import org.stormslam.cli.ConfigOptions;
@@ -70,13 +71,14 @@ public final class ClusterMapCommand implements Callable<Integer> {
       throw new UsageException("--zk: the cluster's ZooKeeper (tools/cluster.sh passes it)");
     }
     SlamConfig config = configOptions.effective();
+    Map<String, Object> checkpoints = topologyOptions.checkpointConf(true);
     GatewayReplay gateway = GatewayReplay.prepare(files, replayOptions, err);
     // the workers read the broker URL from their own environment (see SubmitTopology)
     TopologySettings settings = topologyOptions.settings(
         TopologySettings.BROKER_FROM_WORKER_ENVIRONMENT, zk, gateway.session(), config);
     long t0 = System.nanoTime();
     String name = "stormslam-" + gateway.session();
-    if (SubmitTopology.submit(name, settings, workers) != 0) {
+    if (SubmitTopology.submit(name, settings, workers, checkpoints) != 0) {
       return 1;
     }
     int code;

@@ -1,5 +1,6 @@
 package org.stormslam.cli.cluster;
 
+import java.util.Map;
 import java.util.concurrent.Callable;
 import org.apache.storm.Config;
 import org.apache.storm.StormSubmitter;
@@ -10,6 +11,7 @@ import org.apache.storm.utils.NimbusClient;
 import org.apache.storm.utils.Utils;
 import org.stormslam.cli.ConfigOptions;
 import org.stormslam.cli.TopologyOptions;
+import org.stormslam.cli.UsageException;
 import org.stormslam.core.config.ConfigException;
 import org.stormslam.topology.SlamTopology;
 import org.stormslam.topology.settings.TopologySettings;
@@ -67,15 +69,17 @@ public final class SubmitTopology implements Callable<Integer> {
       return fail(2, "--workers must be ≥ 1: " + workers);
     }
     TopologySettings settings;
+    Map<String, Object> checkpoints;
     try {
+      checkpoints = topologyOptions.checkpointConf(true);
       // the workers read the URL from their own environment: the credentials stay out of the
       // topology configuration, which Nimbus stores and logs
       settings = topologyOptions.settings(TopologySettings.BROKER_FROM_WORKER_ENVIRONMENT,
           topologyOptions.zk(), session, configOptions.effective());
-    } catch (ConfigException | IllegalArgumentException e) {
+    } catch (ConfigException | IllegalArgumentException | UsageException e) {
       return fail(2, e.getMessage());
     }
-    int code = submit(name, settings, workers);
+    int code = submit(name, settings, workers, checkpoints);
     if (code == 0) {
       System.out.printf("submitted %s: %d ScanMatcher task(s) on %d worker(s), %d particles, %s%n",
           name, settings.scanMatchers(), workers, settings.slam().particles(),
@@ -104,10 +108,13 @@ public final class SubmitTopology implements Callable<Integer> {
 
   /**
    * Submits the topology of {@code settings} as {@code name} on {@code workers} worker
-   * processes to the configured Nimbus: 0 submitted, 1 refused (the reason on stderr).
+   * processes to the configured Nimbus, with the checkpoint configuration {@code checkpoints}
+   * ({@link TopologyOptions#checkpointConf}): 0 submitted, 1 refused (the reason on stderr).
    */
-  static int submit(String name, TopologySettings settings, int workers) {
+  static int submit(String name, TopologySettings settings, int workers,
+      Map<String, Object> checkpoints) {
     Config conf = SlamTopology.config(settings);
+    conf.putAll(checkpoints);
     conf.setNumWorkers(workers);
     try {
       if (!nameAvailable(name)) {

@@ -10,14 +10,11 @@ import org.stormslam.cli.GatewayReplay;
 import org.stormslam.cli.ReplayOptions;
 import org.stormslam.cli.RunFiles;
 import org.stormslam.cli.TopologyOptions;
-import org.stormslam.cli.UsageException;
 import org.stormslam.core.config.SlamConfig;
-import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.local.LocalStack;
 import org.stormslam.topology.settings.TopologySettings;
 import picocli.CommandLine.Command;
 import picocli.CommandLine.Mixin;
-import picocli.CommandLine.Option;
 
 /**
  * {@code stormslam map INPUT}: the local runner. Starts the embedded default (ZooKeeper,
@@ -38,13 +35,6 @@ public final class LocalMapCommand implements Callable<Integer> {
 
   @Mixin ReplayOptions replayOptions;
 
-  @Option(names = "--checkpoint-interval", paramLabel = "K",
-      defaultValue = "" + Checkpoints.DEFAULT_INTERVAL,
-      description = "checkpoint the filter after every K-th step, in memory: a task that stops"
-          + " answering then costs a rewind, not the result; 0: no checkpoints (its particles"
-          + " are dropped) (default: ${DEFAULT-VALUE})")
-  int checkpointInterval;
-
   @Override
   public Integer call() throws Exception {
     PrintWriter err = new PrintWriter(System.err, true);
@@ -53,9 +43,7 @@ public final class LocalMapCommand implements Callable<Integer> {
     // (the settings' checks: parallelism against particles, the timeout; any valid session)
     topologyOptions.settings(TopologySettings.BROKER_FROM_WORKER_ENVIRONMENT, null, "check",
         config);
-    if (checkpointInterval < 0) {
-      throw new UsageException("--checkpoint-interval " + checkpointInterval + ": 0 or more");
-    }
+    Map<String, Object> checkpoints = topologyOptions.checkpointConf(false);
     GatewayReplay gateway = GatewayReplay.prepare(files, replayOptions, err);
     String broker = replayOptions.broker();
     long t0 = System.nanoTime();
@@ -67,9 +55,7 @@ public final class LocalMapCommand implements Callable<Integer> {
       TopologySettings settings =
           topologyOptions.settings(stack.amqpUrl(), stack.zkConnect(), null, config);
       String topology = "stormslam-" + gateway.session();
-      stack.submit(topology, settings, checkpointInterval == 0
-          ? Map.of(Checkpoints.KEY_STORE, "none")
-          : Map.of(Checkpoints.KEY_STORE, "memory", Checkpoints.KEY_INTERVAL, checkpointInterval));
+      stack.submit(topology, settings, checkpoints);
       err.printf(Locale.ROOT, "stormslam: topology %s with %d ScanMatcher tasks, %d particles;"
           + " replaying %s (%s)%n", topology, parallelism, config.particles(), files.input(),
           replayOptions.rate());

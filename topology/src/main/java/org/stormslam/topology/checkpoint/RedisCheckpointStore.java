@@ -163,6 +163,16 @@ public final class RedisCheckpointStore implements CheckpointStore {
     return s.getBytes(StandardCharsets.UTF_8);
   }
 
+  /**
+   * Checks that {@code url} is a Redis URL this store takes.
+   *
+   * @throws IllegalArgumentException naming what is wrong, without the URL (it may carry a
+   *     password)
+   */
+  public static void checkUrl(String url) {
+    parse(url);
+  }
+
   private static URI parse(String url) {
     URI uri;
     try {

@@ -23,6 +23,7 @@ import org.stormslam.core.wire.PoseReply;
 import org.stormslam.topology.bolts.ScanMatcherBolt;
 import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.settings.TopologySettings;
+import org.stormslam.topology.testing.LocalRedis;
 import org.stormslam.topology.testing.SerialReference;
 import org.stormslam.topology.testing.TestConfigs;
 import org.stormslam.topology.testing.WireGateway.Replies;
@@ -35,7 +36,8 @@ import org.stormslam.topology.transport.ParticleTransports;
  * the two live tasks share the particles and redo the steps since, and the run ends exactly as
  * the serial core's. Without, the silent task's particles are dropped, the survivors resampled
  * back to N over the two live tasks, and every later step completes with them — no scan
- * unanswered, no step abandoned, and the trajectory stays near the serial core's.
+ * unanswered, no step abandoned, and the trajectory stays near the serial core's. The
+ * recovery is run on both stores: the JVM's and Redis (a cluster's).
  */
 class LostTaskTest {
 
@@ -96,6 +98,25 @@ class LostTaskTest {
         assertEquals(2, SerialReference.timing(r, "live_tasks"), "live tasks at " + r.step());
       }
     }
+  }
+
+  @Test
+  void withCheckpointsInRedisTheRunEndsAsIfNothingHadHappened() throws Exception {
+    // the store of a cluster: the tasks' parts, the patches and the resampler's tree go
+    // through a real redis-server and come back for the rewind
+    String url = LocalRedis.url();
+    Replies replies;
+    try {
+      replies = runWithSilentTask("recovered-task-redis", Map.of(Checkpoints.KEY_STORE,
+          "redis", Checkpoints.KEY_REDIS_URL, url, Checkpoints.KEY_INTERVAL, 5));
+    } finally {
+      // the topology may be killed before the session's end reaches the resampler
+      LocalRedis.deleteSessions("recovered-task-redis-");
+    }
+    SerialReference.run(CONFIG, READINGS).assertSameAs(replies);
+    assertTrue(replies.poses().values().stream()
+        .anyMatch(r -> r.timings().stream().anyMatch(t -> t.name().equals("checkpoint_bytes"))),
+        "checkpoints completed in Redis");
   }
 
   @Test

@@ -8,6 +8,7 @@ import java.net.InetAddress;
 import java.net.InetSocketAddress;
 import java.net.ServerSocket;
 import java.net.Socket;
+import redis.clients.jedis.RedisClient;
 
 /**
  * The Redis server of the tests: 127.0.0.1:${REDIS_PORT:-6379}, as {@code tools/ci-services.sh}
@@ -32,6 +33,15 @@ public final class LocalRedis {
       assumeTrue(false, "no Redis on 127.0.0.1:" + PORT);
     }
     return "redis://127.0.0.1:" + PORT + "/0";
+  }
+
+  /** Removes the checkpoints of every session whose id starts with {@code prefix}. */
+  public static void deleteSessions(String prefix) {
+    try (RedisClient redis = RedisClient.create("127.0.0.1", PORT)) {
+      for (String key : redis.keys("stormslam:{" + prefix + "*")) {
+        redis.del(key);
+      }
+    }
   }
 
   /** A loopback port where nothing listens (it was free a moment ago). */
