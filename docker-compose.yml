@@ -2,14 +2,14 @@
 #
 #   cp .env.example .env && $EDITOR .env        # credentials: .env is never committed
 #   mvn -B -DskipTests package         # the shaded jar the submit service uploads, and its client jar
-#   docker-compose up -d --scale supervisor=3   # ZooKeeper, RabbitMQ, Nimbus, 3 supervisors, UI
+#   docker-compose up -d --scale supervisor=3   # ZooKeeper, RabbitMQ, Redis, Nimbus, 3 supervisors, UI
 #   docker-compose run --rm submit              # submit the topology (one shot)
 #   docker-compose run --rm gateway replay /data/aces_300.clf --zk zookeeper:2181 --out /out/run
 #
 # Images are public and pinned: storm matches <storm.version> of pom.xml (2.8.3), zookeeper the
-# 3.9 line Storm 2.8.3 ships. Published ports bind to 127.0.0.1 only (the UI, the broker for a
-# gateway on this machine); Nimbus, the supervisors and their worker slots stay on the compose
-# network. tools/check-compose.sh validates this file and checks it against the scripts.
+# 3.9 line Storm 2.8.3 ships, redis the 7.0 line Debian ships (tools/ci-services.sh). Published
+# ports bind to 127.0.0.1 only (the UI, the broker for a gateway on this machine); Nimbus, the
+# supervisors, their worker slots and Redis stay on the compose network. tools/check-compose.sh validates this file and checks it against the scripts.
 
 # every storm command names ZooKeeper and Nimbus by their service names
 x-storm: &storm
@@ -21,6 +21,10 @@ x-storm: &storm
 # the submit service (SubmitTopology checks it) and the gateway
 x-broker: &broker
   STORMSLAM_BROKER_URL: amqp://${RABBITMQ_USER:?set RABBITMQ_USER in .env}:${RABBITMQ_PASSWORD:?set RABBITMQ_PASSWORD in .env}@rabbitmq:5672/%2F
+
+# the checkpoint store (map --cluster's and SubmitTopology's default): each worker reads its URL
+x-redis: &redis
+  STORMSLAM_REDIS_URL: redis://:${REDIS_PASSWORD:?set REDIS_PASSWORD in .env}@redis:6379/0
 
 services:
   zookeeper:
@@ -38,6 +42,15 @@ services:
     ports:
       - "127.0.0.1:5672:5672"
 
+  redis:
+    image: redis:7.0.15
+    restart: unless-stopped
+    # checkpoints live as long as a run: nothing on disk; a password, as the network is shared
+    command: >-
+      sh -c 'exec redis-server --save "" --appendonly no --requirepass "$$REDIS_PASSWORD"'
+    environment:
+      REDIS_PASSWORD: ${REDIS_PASSWORD:?set REDIS_PASSWORD in .env}
+
   nimbus:
     <<: *storm
     # every Storm daemon advertises its container's address, as tools/cluster.sh's hosts do
@@ -47,8 +60,9 @@ services:
 
   supervisor:
     <<: *storm
-    depends_on: [zookeeper, nimbus, rabbitmq]
-    environment: *broker
+    depends_on: [zookeeper, nimbus, rabbitmq, redis]
+    environment:
+      <<: [*broker, *redis]
     command: >-
       sh -c 'exec storm supervisor -c "storm.zookeeper.servers=[zookeeper]" -c "nimbus.seeds=[nimbus]" -c storm.local.hostname="$$(hostname -i)"
       -c supervisor.thrift.port=6628 -c "supervisor.slots.ports=[6700, 6701]"'

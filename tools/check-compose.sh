@@ -21,11 +21,11 @@ compose --env-file .env.example config -q 2>/tmp/check-compose.$$ ||
 rm -f /tmp/check-compose.$$
 # without the env file's credentials the file must not resolve
 if compose --env-file /dev/null config -q >/dev/null 2>&1; then
-  problem "docker-compose.yml resolves without RABBITMQ_USER/RABBITMQ_PASSWORD: credentials must come from .env"
+  problem "docker-compose.yml resolves without RABBITMQ_USER/RABBITMQ_PASSWORD/REDIS_PASSWORD: credentials must come from .env"
 fi
 git ls-files --error-unmatch .env >/dev/null 2>&1 && problem ".env is committed: only .env.example belongs in the repository"
 grep -qx '/.env' .gitignore || problem ".gitignore does not keep .env out"
-grep -Eq '^\s*[A-Z_]*PASS[A-Z_]*:\s*[^$[:space:]]|amqps?://[^$:/]+:[^$@]+@' docker-compose.yml &&
+grep -Eq '^\s*[A-Z_]*PASS[A-Z_]*:\s*[^$[:space:]]|amqps?://[^$:/]+:[^$@]+@|rediss?://[^$@/]*:[^$@]+@' docker-compose.yml &&
   problem "docker-compose.yml holds a literal password (take it from .env)"
 
 config="$(compose --env-file .env.example config 2>/dev/null || true)"
@@ -37,11 +37,13 @@ while read -r image; do
   [[ "$image" == "storm:$storm_version" ]] || problem "image $image, but pom.xml builds against Storm $storm_version"
 done < <(grep -o 'image: storm:.*' <<<"$config" | sed 's/image: //')
 grep -q "image: storm:$storm_version" <<<"$config" || problem "no storm:$storm_version image"
-for service in zookeeper rabbitmq nimbus supervisor ui submit gateway; do
+for service in zookeeper rabbitmq redis nimbus supervisor ui submit gateway; do
   grep -q "^  $service:" <<<"$config" || problem "no $service service"
 done
-grep -Eq 'image: (zookeeper|rabbitmq):[0-9]+\.[0-9]+\.[0-9]+$' <<<"$config" ||
-  problem "zookeeper and rabbitmq images must be pinned to a full version"
+for image in zookeeper rabbitmq redis; do
+  grep -Eq "image: $image:[0-9]+\.[0-9]+\.[0-9]+\$" <<<"$config" ||
+    problem "the $image image must be pinned to a full version"
+done
 
 # the shaded jar and the entry point
 jar="topology-$project_version-storm.jar"
@@ -70,6 +72,12 @@ for service in supervisor submit gateway; do
   awk -v s="  $service:" '$0 == s { on = 1; next } /^  [a-z]/ { on = 0 } on' <<<"$config" |
     grep -q "$env_name: amqp://" || problem "$service gets no $env_name"
 done
+
+# the supervisors' workers find the checkpoint store as Checkpoints reads it
+redis_env="$(sed -n 's/.*REDIS_FROM_WORKER_ENVIRONMENT = "env:\([A-Z_]*\)".*/\1/p' topology/src/main/java/org/stormslam/topology/checkpoint/Checkpoints.java)"
+[[ -n "$redis_env" ]] || problem "Checkpoints names no worker variable for the Redis URL"
+awk '$0 == "  supervisor:" { on = 1; next } /^  [a-z]/ { on = 0 } on' <<<"$config" |
+  grep -q "$redis_env: redis://" || problem "the supervisor gets no $redis_env"
 
 if ((${#problems[@]})); then
   printf 'check-compose: %s\n' "${problems[@]}" >&2

@@ -9,7 +9,8 @@
 #                                            start (or confirm) the cluster (K = 2; RATE caps
 #                                            each supervisor's link, e.g. 1gbit; --loopback: no
 #                                            namespaces); needs STORMSLAM_BROKER_URL (the
-#                                            workers inherit it)
+#                                            workers inherit it) and takes the checkpoints'
+#                                            STORMSLAM_REDIS_URL (redis://127.0.0.1:6379/0)
 #   tools/cluster.sh map INPUT [--parallelism P] [--workers W] [map's options...]
 #                                            map INPUT through the running cluster (submit,
 #                                            replay, outputs, kill): ./stormslam map --cluster
@@ -44,6 +45,9 @@ SUBMIT_GLOB="$ROOT/cli/target/cli-*-submit.jar"
 say() { printf 'cluster: %s\n' "$*" >&2; }
 die() { say "$*"; exit 1; }
 port_open() { (exec 3<>"/dev/tcp/$1/$2") 2>/dev/null; } # ADDRESS PORT
+redis_answers() { # URL: a TCP connection to its host:port
+  [[ "$1" =~ ^redis://([^@/]*@)?([^:/@]+)(:([0-9]+))? ]] && port_open "${BASH_REMATCH[2]}" "${BASH_REMATCH[4]:-6379}"
+}
 zk_ready() { # HOST:PORT
   [[ "$(timeout 2 bash -c "exec 3<>/dev/tcp/${1%:*}/${1##*:}; echo srvr >&3; cat <&3" 2>/dev/null)" == *"Zookeeper version"* ]]
 }
@@ -287,6 +291,17 @@ worker_broker_url() { # URL
   fi
 }
 
+# The Redis URL the workers get (checkpoints: STORMSLAM_REDIS_URL, default the loopback
+# Redis), reached through the bridge like the broker.
+worker_redis_url() { # URL
+  if [[ "$1" =~ ^(redis://([^@/]*@)?)([^:/@]+)(:([0-9]+))?(/.*)?$ ]]; then
+    local scheme_user="${BASH_REMATCH[1]}" host="${BASH_REMATCH[3]}" port="${BASH_REMATCH[5]:-6379}"
+    echo "$scheme_user$(net_reach redis "$host:$port")${BASH_REMATCH[6]}"
+  else
+    die "STORMSLAM_REDIS_URL is not a redis://[:PASSWORD@]HOST:PORT/DB URL"
+  fi
+}
+
 cmd_up() {
   local zk="" k=2 rate="" mode=netns
   while (($#)); do
@@ -341,11 +356,15 @@ cmd_up() {
   echo "${zk:-$STORM_ZK}" >"$RUN/zk.origin"
   [[ -n "$zk" ]] || start_zookeeper
   start_daemon nimbus nimbus "$HOME_DIR" "$LOGS" 512m org.apache.storm.daemon.nimbus.Nimbus
-  local url sup
+  local url redis sup
   url="$(worker_broker_url "$STORMSLAM_BROKER_URL")"
+  redis="${STORMSLAM_REDIS_URL:-redis://127.0.0.1:6379/0}"
+  redis_answers "$redis" ||
+    say "no Redis answers at ${redis##*@}: map --cluster runs without checkpoints (tools/ci-services.sh starts one)"
+  redis="$(worker_redis_url "$redis")"
   for sup in $(supervisors); do
-    STORMSLAM_BROKER_URL="$url" start_daemon "supervisor-$sup" "$sup" "$(host_home "$sup")" \
-      "$LOGS/$sup" 256m org.apache.storm.daemon.supervisor.Supervisor
+    STORMSLAM_BROKER_URL="$url" STORMSLAM_REDIS_URL="$redis" start_daemon "supervisor-$sup" \
+      "$sup" "$(host_home "$sup")" "$LOGS/$sup" 256m org.apache.storm.daemon.supervisor.Supervisor
   done
   await_port nimbus "$(host_address nimbus)" "$NIMBUS_PORT" 60 "$LOGS/nimbus.log"
   for sup in $(supervisors); do

@@ -6,7 +6,7 @@
 #
 # Nothing here touches an interface or address it did not make: the bridge and the veth pairs
 # carry only CLUSTER_SUBNET (a private /24), namespaces get no default route, and the
-# loopback-only services of the host (RabbitMQ, ZooKeeper) are reached through forwarders that
+# loopback-only services of the host (RabbitMQ, ZooKeeper, Redis) are reached through forwarders that
 # listen on the bridge's own address and connect to 127.0.0.1 (so RabbitMQ still sees a
 # loopback client, which its guest account requires).
 #
@@ -121,7 +121,7 @@ net_reach() { # NAME HOST:PORT
 # Removes the forwarders, the namespaces and the bridge this file made.
 net_down() {
   local pid name ns
-  for name in broker zookeeper gateway-zookeeper; do
+  for name in broker redis zookeeper gateway-zookeeper; do
     if pid="$(alive_pid "forward-$name")"; then kill "$pid" 2>/dev/null || true; fi
     rm -f "$RUN/forward-$name.pid"
   done
