@@ -23,9 +23,12 @@
 #
 # The timings come from the logs, to the log's millisecond: detected = the supervisor's slot
 # leaving its running state after the kill (to relaunch the worker), restarted = the new
-# worker JVM's "Launching worker" line; recovered = the run's extra time over a fault-free
-# cluster run of the same input (an estimate: only when the faulty run answered every scan);
-# readings lost = run.json's sent − answered.
+# worker JVM's "Launching worker" line, and the resampler's "did not report within" (a silent
+# task after the step timeout); recovered = the dispatcher's "given up, back to checkpoint"
+# (the steps since are redone from there), else the run's extra time over a fault-free cluster
+# run of the same input (an estimate; only when the faulty run ended by itself);
+# readings lost = the input's readings that run.json does not count as answered; the tasks live at the end
+# from timings.csv.
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -111,6 +114,7 @@ cmd_worker_kill() {
   [[ "$at" =~ ^[0-9]+$ ]] || die "--at must be whole seconds: $at"
   [[ "$which" =~ ^(scanmatcher|dispatcher|any)$ ]] || die "--which: scanmatcher, dispatcher or any, not $which"
   [[ -e "$input" ]] || die "$input: no such file"
+  out="$(realpath -m "$out")"
   mkdir -p "$out"
   rm -rf "$out/fault" "$out/serial" "$out/baseline"
 
@@ -137,7 +141,9 @@ cmd_worker_kill() {
   victim="$(pick_worker "$topology" "$which")" ||
     die "no $which worker JVM of $topology (is the replay over already? try a smaller --at)"
   read -r pid log what <<<"$victim"
+  local sid
   port="$(jvm_prop "$pid" worker.port)"
+  sid="$(jvm_prop "$pid" storm.id)"
   what="$(tr ' ' '\n' <<<"$what" | sed '/^$/d' | paste -sd, -)"
   kill -9 "$pid"
   t_kill="$(now)"
@@ -161,16 +167,29 @@ cmd_worker_kill() {
 
   local rc=0
   wait "$map_pid" || rc=$?
+  # the topology's own word, in any of its workers' logs: the resampler giving the silent task
+  # up after the step timeout, the dispatcher going back to the last complete checkpoint
+  local since topo_detected="" rewound=""
+  since="$(date -d "@$t_kill" '+%Y-%m-%d %H:%M:%S.%3N')"
+  first_after() { # PATTERN: the first line of the topology's worker logs after the kill
+    cat "$(dirname "$(dirname "$sup_log")")"/sup*/workers-artifacts/"$sid"/*/worker.log 2>/dev/null |
+      awk -v t="$since" -v p="$1" 'substr($0, 1, 23) >= t && index($0, p)' | sort | head -1
+  }
+  line="$(first_after "did not report within")"
+  [[ -z "$line" ]] || topo_detected="; the resampler after $(secs "$t_kill" "$(log_epoch "$line")") s"
+  line="$(first_after "given up, back to checkpoint")"
+  [[ -z "$line" ]] ||
+    rewound="$(secs "$t_kill" "$(log_epoch "$line")") s: $(sed 's/.*given up, //' <<<"$line")"
   say "map --cluster exited $rc"
   say "map --serial --seed $seed (log $out/serial.log)"
   "$STORMSLAM" map "$input" --serial --seed "$seed" --no-progress --out "$out/serial" \
     >"$out/serial.log" 2>&1 || die "the serial run failed: see $out/serial.log"
 
-  local sent answered lost result recovered="not recovered" f diff=()
-  sent="$(json "$out/fault/run.json" sent)"
+  local total answered lost result recovered="not recovered" f diff=()
+  total="$(sed -n 's/.*: replaying \([0-9]*\) readings.*/\1/p' "$out/fault.log" | head -1)"
   answered="$(json "$out/fault/run.json" answered)"
-  if [[ -n "$sent" && -n "$answered" && "$sent" != None ]]; then
-    lost="$((sent - answered)) of $sent"
+  if [[ -n "$total" && "$answered" =~ ^[0-9]+$ ]]; then
+    lost="$((total - answered)) of $total"
   else
     lost="all (no run.json)"
   fi
@@ -184,16 +203,22 @@ cmd_worker_kill() {
   else
     result="differs: ${diff[*]}$([[ "$(json "$out/fault/run.json" partial)" == True ]] && echo ' (partial run)')"
   fi
-  if [[ "$rc" == 0 && "$sent" == "$answered" ]]; then
+  local live
+  live="$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "live_tasks") c = i; next }
+    c && $c != "" { v = $c } END { if (v != "") printf "%d", v }' "$out/fault/timings.csv" 2>/dev/null || true)"
+  [[ -z "$live" ]] || result+="; $live of 2 tasks live at the end"
+  if [[ -n "$rewound" ]]; then
+    recovered="$rewound"
+  elif [[ "$rc" == 0 ]]; then
     say "a fault-free cluster run for the recovery estimate (log $out/baseline.log)"
     if "$STORMSLAM" map "$input" --cluster --parallelism 2 --workers 2 --seed "$seed" \
         --no-progress --out "$out/baseline" >"$out/baseline.log" 2>&1; then
       recovered="~$(secs "$(json "$out/baseline/run.json" elapsed_s)" "$(json "$out/fault/run.json" elapsed_s)") s (extra run time; estimated)"
     fi
   fi
-  printf '| worker SIGKILL (%s) | kill -9 of the worker JVM holding %s, %s s into the replay | %s (supervisor), JVM restarted after %s | %s | %s | %s |\n' \
-    "$which" "$what" "$(secs "$t_replay" "$t_kill")" "$detected" "$restarted" "$recovered" \
-    "$lost" "$result"
+  printf '| worker SIGKILL (%s) | kill -9 of the worker JVM holding %s, %s s into the replay | the supervisor after %s (JVM restarted after %s)%s | %s | %s | %s |\n' \
+    "$which" "$what" "$(secs "$t_replay" "$t_kill")" "$detected" "$restarted" "$topo_detected" \
+    "$recovered" "$lost" "$result"
   ((${#diff[@]} == 0))
 }
 
