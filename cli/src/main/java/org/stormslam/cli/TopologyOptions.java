@@ -1,10 +1,12 @@
 package org.stormslam.cli;
 
+import java.io.PrintWriter;
 import java.net.URI;
 import java.time.Duration;
 import java.util.HashMap;
 import java.util.Map;
 import org.stormslam.core.config.SlamConfig;
+import org.stormslam.topology.checkpoint.CheckpointException;
 import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.checkpoint.RedisCheckpointStore;
 import org.stormslam.topology.settings.TopologySettings;
@@ -76,7 +78,7 @@ public final class TopologyOptions {
     if (checkpointInterval < 0) {
       throw new UsageException("--checkpoint-interval " + checkpointInterval + ": 0 or more");
     }
-    String store = checkpointStore != null ? checkpointStore : cluster ? "redis" : "memory";
+    String store = store(cluster);
     if (!store.equals("memory") && !store.equals("redis") && !store.equals("none")) {
       throw new UsageException("--checkpoint-store " + store + ": memory, redis or none");
     }
@@ -91,6 +93,10 @@ public final class TopologyOptions {
       conf.put(Checkpoints.KEY_REDIS_URL, redisUrl(cluster));
     }
     return conf;
+  }
+
+  private String store(boolean cluster) {
+    return checkpointStore != null ? checkpointStore : cluster ? "redis" : "memory";
   }
 
   private String redisUrl(boolean cluster) {
@@ -113,6 +119,28 @@ public final class TopologyOptions {
           + " keep it): start the supervisors with STORMSLAM_REDIS_URL instead");
     }
     return url;
+  }
+
+  /**
+   * Removes the checkpoints of {@code session} from Redis, when they are kept there, once its
+   * topology is killed (which may come before the session's end reaches the resampler, whose
+   * job it is). This process reaches Redis at {@code --checkpoint-redis}, else
+   * {@code $STORMSLAM_REDIS_URL}, else the default. A failure is one line on {@code err}: the
+   * checkpoints expire anyway.
+   */
+  public void removeCheckpoints(String session, boolean cluster, PrintWriter err) {
+    if (!store(cluster).equals("redis") || checkpointInterval == 0) {
+      return;
+    }
+    String env = System.getenv("STORMSLAM_REDIS_URL");
+    String url = checkpointRedis != null ? checkpointRedis
+        : env != null && !env.isBlank() ? env : Checkpoints.DEFAULT_REDIS_URL;
+    try {
+      RedisCheckpointStore.of(url, Duration.ofSeconds(stepTimeoutSeconds)).deleteSession(session);
+    } catch (CheckpointException | IllegalArgumentException e) {
+      err.println("stormslam: the session's checkpoints stay until they expire ("
+          + RedisCheckpointStore.SESSION_TTL.toHours() + " h): " + e.getMessage());
+    }
   }
 
   /** The settings of a topology with these options (validated: an IllegalArgumentException). */

@@ -96,6 +96,7 @@ public final class ClusterMapCommand implements Callable<Integer> {
           topologyOptions.stepTimeoutSeconds());
     } finally {
       ClusterControl.run("kill", name, "--wait", "0", "--timeout", "30");
+      topologyOptions.removeCheckpoints(gateway.session(), true, err);
     }
     if (code != 0) {
       err.println("stormslam: the gateway replay failed (exit " + code + ")");

@@ -1,5 +1,7 @@
 package org.stormslam.topology.checkpoint;
 
+import java.util.Collection;
+import java.util.Map;
 import java.util.Set;
 
 /**
@@ -13,12 +15,22 @@ public interface CheckpointStore {
 
   void put(String session, String key, byte[] value);
 
+  /** Every entry of {@code values}, as {@link #put} each (a store may send them at once). */
+  default void putAll(String session, Map<String, byte[]> values) {
+    values.forEach((k, v) -> put(session, k, v));
+  }
+
   /** The value, or null when there is none. */
   byte[] get(String session, String key);
 
   boolean has(String session, String key);
 
   void delete(String session, String key);
+
+  /** Every one of {@code keys}, as {@link #delete} each (a store may send them at once). */
+  default void deleteAll(String session, Collection<String> keys) {
+    keys.forEach(k -> delete(session, k));
+  }
 
   /** Every key of the session. */
   Set<String> keys(String session);

@@ -3,7 +3,9 @@ package org.stormslam.topology.checkpoint;
 import com.esotericsoftware.kryo.Kryo;
 import java.nio.ByteBuffer;
 import java.time.Duration;
+import java.util.ArrayList;
 import java.util.HashSet;
+import java.util.List;
 import java.util.Map;
 import java.util.Set;
 import org.slf4j.Logger;
@@ -166,11 +168,13 @@ public final class Checkpoints {
         }
       }
     }
+    List<String> drop = new ArrayList<>();
     for (String key : keys) {
       if (!keep.contains(key)) {
-        store.delete(session, key);
+        drop.add(key);
       }
     }
+    store.deleteAll(session, drop);
     return store.bytes(session);
   }
 

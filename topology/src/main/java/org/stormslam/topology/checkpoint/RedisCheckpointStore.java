@@ -4,6 +4,8 @@ import java.net.URI;
 import java.net.URISyntaxException;
 import java.nio.charset.StandardCharsets;
 import java.time.Duration;
+import java.util.ArrayList;
+import java.util.Collection;
 import java.util.HashSet;
 import java.util.List;
 import java.util.Map;
@@ -34,21 +36,31 @@ public final class RedisCheckpointStore implements CheckpointStore {
   /** Connections per store: the bolts of one worker (tasks, resampler, dispatcher). */
   private static final int POOL_SIZE = 8;
 
-  // KEYS: parts, bytes; ARGV: field, value, ttl ms. HSTRLEN is 0 for a new field.
+  // KEYS: parts, bytes; ARGV: ttl ms, then field, value pairs. HSTRLEN is 0 for a new field.
   private static final byte[] PUT = utf8("""
-      local old = redis.call('HSTRLEN', KEYS[1], ARGV[1])
-      redis.call('HSET', KEYS[1], ARGV[1], ARGV[2])
-      redis.call('INCRBY', KEYS[2], string.len(ARGV[2]) - old)
-      redis.call('PEXPIRE', KEYS[1], ARGV[3])
-      redis.call('PEXPIRE', KEYS[2], ARGV[3])
-      return 0""");
-  // KEYS: parts, bytes; ARGV: field
-  private static final byte[] DELETE = utf8("""
-      local old = redis.call('HSTRLEN', KEYS[1], ARGV[1])
-      if redis.call('HDEL', KEYS[1], ARGV[1]) == 1 then
-        redis.call('DECRBY', KEYS[2], old)
+      local grown = 0
+      for i = 2, #ARGV, 2 do
+        grown = grown + string.len(ARGV[i + 1]) - redis.call('HSTRLEN', KEYS[1], ARGV[i])
+        redis.call('HSET', KEYS[1], ARGV[i], ARGV[i + 1])
       end
+      redis.call('INCRBY', KEYS[2], grown)
+      redis.call('PEXPIRE', KEYS[1], ARGV[1])
+      redis.call('PEXPIRE', KEYS[2], ARGV[1])
       return 0""");
+  // KEYS: parts, bytes; ARGV: fields
+  private static final byte[] DELETE = utf8("""
+      local shrunk = 0
+      for i = 1, #ARGV do
+        local old = redis.call('HSTRLEN', KEYS[1], ARGV[i])
+        if redis.call('HDEL', KEYS[1], ARGV[i]) == 1 then
+          shrunk = shrunk + old
+        end
+      end
+      redis.call('DECRBY', KEYS[2], shrunk)
+      return 0""");
+  /** Entries or bytes per script call, so that no call holds the server for long. */
+  private static final int BATCH_ENTRIES = 512;
+  private static final long BATCH_BYTES = 16L << 20;
 
   /** One store per URL and timeout in a JVM: every bolt of a worker shares its pool. */
   private static final Map<String, RedisCheckpointStore> SHARED = new ConcurrentHashMap<>();
@@ -100,8 +112,31 @@ public final class RedisCheckpointStore implements CheckpointStore {
 
   @Override
   public void put(String session, String key, byte[] value) {
-    call("put " + key, r -> r.eval(PUT, List.of(parts(session), size(session)),
-        List.of(utf8(key), value, utf8(Long.toString(SESSION_TTL.toMillis())))));
+    putAll(session, Map.of(key, value));
+  }
+
+  /** In one script call per batch: each batch is written whole or not at all. */
+  @Override
+  public void putAll(String session, Map<String, byte[]> values) {
+    List<byte[]> args = new ArrayList<>();
+    args.add(utf8(Long.toString(SESSION_TTL.toMillis())));
+    long bytes = 0;
+    for (Map.Entry<String, byte[]> e : values.entrySet()) {
+      args.add(utf8(e.getKey()));
+      args.add(e.getValue());
+      bytes += e.getValue().length;
+      if (args.size() > 2 * BATCH_ENTRIES || bytes > BATCH_BYTES) {
+        List<byte[]> batch = List.copyOf(args);
+        call("put " + (batch.size() / 2) + " keys",
+            r -> r.eval(PUT, List.of(parts(session), size(session)), batch));
+        args.subList(1, args.size()).clear();
+        bytes = 0;
+      }
+    }
+    if (args.size() > 1) {
+      call("put " + (args.size() / 2) + " keys",
+          r -> r.eval(PUT, List.of(parts(session), size(session)), args));
+    }
   }
 
   @Override
@@ -116,8 +151,25 @@ public final class RedisCheckpointStore implements CheckpointStore {
 
   @Override
   public void delete(String session, String key) {
-    call("delete " + key, r -> r.eval(DELETE, List.of(parts(session), size(session)),
-        List.of(utf8(key))));
+    deleteAll(session, List.of(key));
+  }
+
+  @Override
+  public void deleteAll(String session, Collection<String> keys) {
+    List<byte[]> fields = new ArrayList<>();
+    for (String k : keys) {
+      fields.add(utf8(k));
+      if (fields.size() == BATCH_ENTRIES) {
+        List<byte[]> batch = List.copyOf(fields);
+        call("delete " + batch.size() + " keys",
+            r -> r.eval(DELETE, List.of(parts(session), size(session)), batch));
+        fields.clear();
+      }
+    }
+    if (!fields.isEmpty()) {
+      call("delete " + fields.size() + " keys",
+          r -> r.eval(DELETE, List.of(parts(session), size(session)), fields));
+    }
   }
 
   @Override

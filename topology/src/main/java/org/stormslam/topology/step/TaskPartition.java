@@ -5,6 +5,7 @@ import java.time.Duration;
 import java.util.ArrayList;
 import java.util.HashMap;
 import java.util.HashSet;
+import java.util.LinkedHashMap;
 import java.util.List;
 import java.util.Map;
 import java.util.Set;
@@ -176,6 +177,7 @@ public final class TaskPartition implements AutoCloseable {
     List<ParticleValue> values = new ArrayList<>(particles.length);
     List<MapTransferMessage> maps = new ArrayList<>(particles.length);
     Set<Long> held = new HashSet<>();
+    Map<Long, PlacedPatch> fresh = new LinkedHashMap<>();
     for (int k = 0; k < particles.length; k++) {
       List<PlacedPatch> patches = particles[k].grid().export();
       long[] ids = new long[patches.size()];
@@ -184,13 +186,16 @@ public final class TaskPartition implements AutoCloseable {
         ids[i] = pp.patch().id();
         held.add(ids[i]);
         if (!checkpointed.contains(ids[i])) {
-          store.put(session, Checkpoints.patchKey(ids[i]), SlamKryo.encode(kryo, pp));
-          checkpointed.add(ids[i]);
+          fresh.putIfAbsent(ids[i], pp);
         }
       }
       values.add(particles[k].value(indices[k]));
       maps.add(new MapTransferMessage(session, step, taskId, indices[k], List.of(), ids));
     }
+    Map<String, byte[]> encoded = new LinkedHashMap<>();
+    fresh.forEach((id, pp) -> encoded.put(Checkpoints.patchKey(id), SlamKryo.encode(kryo, pp)));
+    store.putAll(session, encoded);
+    checkpointed.addAll(fresh.keySet());
     store.put(session, Checkpoints.taskKey(step, taskId), SlamKryo.encode(kryo,
         new TaskCheckpoint(new ParticleValuesMessage(session, step, taskId, values), maps)));
     // a patch no particle holds any more never comes back: the store drops it too

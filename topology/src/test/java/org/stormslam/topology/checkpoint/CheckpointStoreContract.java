@@ -8,7 +8,9 @@ import static org.junit.jupiter.api.Assertions.assertTrue;
 
 import java.util.ArrayList;
 import java.util.HashSet;
+import java.util.LinkedHashMap;
 import java.util.List;
+import java.util.Map;
 import java.util.Set;
 import java.util.SplittableRandom;
 import java.util.concurrent.ExecutorService;
@@ -94,6 +96,32 @@ abstract class CheckpointStoreContract {
     assertNull(store().get(s, "patch.1"));
     assertEquals(Set.of("patch.2"), store().keys(s));
     assertEquals(20, store().bytes(s));
+  }
+
+  @Test
+  void manyKeysPutAndDeletedAtOnceAreAsOneByOne() {
+    String s = newSession();
+    Map<String, byte[]> values = new LinkedHashMap<>();
+    for (int k = 0; k < 1200; k++) {
+      values.put("patch." + k, bytes(10 + k % 7, k));
+    }
+    store().put(s, "patch.0", bytes(99, 1)); // replaced by the batch
+    store().putAll(s, values);
+    assertEquals(values.keySet(), store().keys(s));
+    assertArrayEquals(bytes(10, 0), store().get(s, "patch.0"));
+    List<String> drop = new ArrayList<>();
+    long kept = 0;
+    for (int k = 0; k < 1200; k++) {
+      if (k % 3 == 0) {
+        kept += 10 + k % 7;
+      } else {
+        drop.add("patch." + k);
+      }
+    }
+    drop.add("patch.absent");
+    store().deleteAll(s, drop);
+    assertEquals(400, store().keys(s).size());
+    assertEquals(kept, store().bytes(s));
   }
 
   @Test
