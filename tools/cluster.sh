@@ -106,12 +106,13 @@ link_jars() { # PROFILE DIR
   done
 }
 
-# log4j2 layout that masks the password of any amqp:// URL, also JSON-escaped (amqp:\/\/): the
-# topology's configuration holds the broker URL, and the submitter, Nimbus and the workers log it
+# log4j2 layout that masks the password of any amqp:// or redis:// URL, also JSON-escaped
+# (amqp:\/\/): should a topology's configuration hold one, the submitter, Nimbus and the workers
+# log it
 layout() {
   cat <<'XML'
       <PatternLayout pattern="%d{yyyy-MM-dd HH:mm:ss.SSS} %-5p [%t] %c{1.} - %m%n">
-        <replace regex="(amqps?:(\\?/){2}[^:/@\s\\]*):[^@\s]*@" replacement="$1:***@"/>
+        <replace regex="((amqps?|redis):(\\?/){2}[^:/@\s\\]*):[^@\s]*@" replacement="$1:***@"/>
       </PatternLayout>
 XML
 }
