@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The fault table (README "Recovery from faults"): injects one fault into a run as a user would
+# The fault table (README "The fault table"): injects one fault into a run as a user would
 # meet it, compares the outputs with the fault-free serial run's byte for byte, and prints one
 # row: fault | how injected | detected after | recovered after | readings lost | result vs
 # fault-free. Exit 0 only when the outputs are identical.
