@@ -17,6 +17,7 @@ import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.ScanFrame;
 import org.stormslam.core.wire.WireCodec;
 import org.stormslam.core.wire.WireFormatException;
+import org.stormslam.topology.checkpoint.CheckpointException;
 import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.ids.Components;
 import org.stormslam.topology.ids.Streams;
@@ -55,7 +56,7 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
     this.scanMatchers = context.getComponentTasks(Components.SCAN_MATCHER).size();
     this.counters = new Counters(context, "dispatcher",
         "rejected", "dropped", "gated", "processed", "stale", "abandoned", "rewinds", "resumed",
-        "rejoins");
+        "rejoins", "checkpoint_errors");
     this.checkpoints = Checkpoints.fromStormConf(conf);
     this.restartFault = RestartFault.of(conf, "dispatcher");
   }
@@ -108,11 +109,22 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
             session);
       }
       boolean realtime = !"lossless".equals(rate);
-      state = checkpoints != null && checkpoints.hasSession(session)
-          ? DispatchSession.resume(session, realtime, settings.slam(), settings.stepTimeout(),
-              scanMatchers, counters::inc, checkpoints)
-          : new DispatchSession(session, realtime, settings.slam(), settings.stepTimeout(),
-              scanMatchers, counters::inc, checkpoints);
+      if (checkpoints != null && checkpoints.hasSession(session)) {
+        try {
+          state = DispatchSession.resume(session, realtime, settings.slam(),
+              settings.stepTimeout(), scanMatchers, counters::inc, checkpoints);
+        } catch (CheckpointException e) {
+          // the gateway sends its unanswered scans again: the next one tries again
+          counters.inc("checkpoint_errors");
+          LOG.error("session {}: cannot resume from the checkpoint store: {}", session,
+              e.getMessage());
+          state = null;
+          return;
+        }
+      } else {
+        state = new DispatchSession(session, realtime, settings.slam(), settings.stepTimeout(),
+            scanMatchers, counters::inc, checkpoints);
+      }
     }
     state.scan(frame);
   }

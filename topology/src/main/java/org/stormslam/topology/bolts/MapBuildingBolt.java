@@ -134,8 +134,8 @@ public final class MapBuildingBolt extends BaseRichBolt {
       session = new Session(id, config);
       return true;
     }
-    if (checkpoints != null && checkpoints.hasSession(id)) {
-      restore(id);
+    if (checkpoints != null && checkpoints.hasSession(id)
+        && checkpoints.attempt("map builder", id, () -> restore(id))) {
       return true;
     }
     counters.inc("stale");
@@ -143,14 +143,15 @@ public final class MapBuildingBolt extends BaseRichBolt {
   }
 
   private void restore(String id) {
-    session = new Session(id, config);
+    Session restored = new Session(id, config);
     for (TakenScan s : checkpoints.scansFrom(id, 0)) {
-      session.odometry.add(new StampedPose(s.reading().stamp(), s.reading().odometry()));
-      session.sequences.add(s.sequence());
+      restored.odometry.add(new StampedPose(s.reading().stamp(), s.reading().odometry()));
+      restored.sequences.add(s.sequence());
       if (s.processed()) {
-        session.processed.put(s.index(), s.reading());
+        restored.processed.put(s.index(), s.reading());
       }
     }
+    session = restored;
     counters.inc("restored");
     LOG.warn("session {}: taken up again from its log of {} scans; asking for the whole path",
         id, session.odometry.size());

@@ -67,7 +67,8 @@ public final class ScanMatcherBolt extends BaseRichBolt {
     this.transports = ParticleTransports.opener(conf, settings.amqpUrl(), taskId);
     this.checkpoints = Checkpoints.fromStormConf(conf);
     this.counters = new Counters(context, "scanmatcher." + taskId,
-        "stale", "undecodable", "timeouts", "substituted", "restored", "rejoins");
+        "stale", "undecodable", "timeouts", "substituted", "restored", "rejoins",
+        "checkpoint_errors");
     this.restartFault = RestartFault.of(conf, participant());
     this.silentFromStep = Long.MAX_VALUE;
     if (conf.get(SILENT_TASK) instanceof String f && f.startsWith(taskId + ":")) {

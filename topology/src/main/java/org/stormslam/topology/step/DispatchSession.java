@@ -453,8 +453,12 @@ public final class DispatchSession {
       takenSinceSnapshot.add(frame);
       if (index > loggedThrough) {
         // before anything is sent of it: a restarted dispatcher takes it again
-        checkpoints.log(session, new TakenScan(index, frame.sequence(), processed, reading));
-        loggedThrough = index;
+        TakenScan taken = new TakenScan(index, frame.sequence(), processed, reading);
+        if (checkpoints.attempt("dispatcher", session, () -> checkpoints.log(session, taken))) {
+          loggedThrough = index;
+        } else {
+          events.count("checkpoint_errors");
+        }
       }
     }
     out.odometry(session, index, frame.sequence(), reading);
@@ -506,17 +510,32 @@ public final class DispatchSession {
         outcome.covariance(), timings);
     if (checkpoints != null && checkpoints.isCheckpoint(done)) {
       // every task wrote its part before its ready, the resampler before its outcome; this
-      // session's own part (its state after the step) last, then the mark
+      // session's own part (its state after the step) last, then the mark — unless the store
+      // failed a part: then the checkpoint is not complete, and the last snapshot stays
       long c0 = System.nanoTime();
+      int[] live = outcome.liveTasks();
+      DispatchSnapshot previous = snapshot;
+      List<ScanFrame> previousTaken = new ArrayList<>(takenSinceSnapshot);
       advance(reply);
       takeSnapshot();
-      checkpoints.store().put(session, Checkpoints.dispatcherKey(done), snapshot.encode(kryo));
-      long stored = checkpoints.complete(session, done);
-      timings.add(new Timing("checkpoint_ms", (System.nanoTime() - c0) / 1e6));
-      timings.add(new Timing("checkpoint_bytes", stored));
+      long[] stored = new long[1];
+      boolean complete = checkpoints.attempt("dispatcher", session, () -> {
+        checkpoints.store().put(session, Checkpoints.dispatcherKey(done), snapshot.encode(kryo));
+        stored[0] = checkpoints.complete(session, done, live);
+      });
+      if (complete) {
+        timings.add(new Timing("checkpoint_ms", (System.nanoTime() - c0) / 1e6));
+        timings.add(new Timing("checkpoint_bytes", stored[0]));
+      } else {
+        events.count("checkpoint_errors");
+        snapshot = previous;
+        takenSinceSnapshot.addAll(0, previousTaken);
+      }
       answer(new PoseReply(session, done, reply.sequence(), reply.pose(), reply.covariance(),
           timings), out);
-      takeInRejoining(done);
+      if (complete) {
+        takeInRejoining(done);
+      }
     } else {
       completeStep(reply, out);
     }

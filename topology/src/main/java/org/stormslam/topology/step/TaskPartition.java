@@ -5,6 +5,7 @@ import java.time.Duration;
 import java.util.ArrayList;
 import java.util.HashMap;
 import java.util.HashSet;
+import java.util.LinkedHashMap;
 import java.util.List;
 import java.util.Map;
 import java.util.Set;
@@ -160,8 +161,10 @@ public final class TaskPartition implements AutoCloseable {
     headOnly();
     if (r.rewind() != null) {
       restore(r.rewind());
-    } else if (checkpoints != null && checkpoints.isCheckpoint(step)) {
-      checkpoint(step);
+    } else if (checkpoints != null && checkpoints.isCheckpoint(step)
+        && !checkpoints.attempt("task " + taskId, session, () -> checkpoint(step))) {
+      // without this part the dispatcher does not mark the checkpoint complete
+      events.count("checkpoint_errors");
     }
     return new ReadyMessage(session, step, taskId, (System.nanoTime() - t0) / 1e6, r.bytesSent(),
         r.completed());
@@ -170,13 +173,15 @@ public final class TaskPartition implements AutoCloseable {
   /**
    * Writes this task's partition after step {@code step}: the particles' values and the ids of
    * their maps' patches, and every patch not yet in the store. Exporting freezes the patches, so
-   * what the store holds under an id never changes (a later write copies the patch first).
+   * what the store holds under an id never changes (a later write copies the patch first). The
+   * part is written last: it is there only when its patches are.
    */
   private void checkpoint(long step) {
     CheckpointStore store = checkpoints.store();
     List<ParticleValue> values = new ArrayList<>(particles.length);
     List<MapTransferMessage> maps = new ArrayList<>(particles.length);
     Set<Long> held = new HashSet<>();
+    Map<Long, PlacedPatch> fresh = new LinkedHashMap<>();
     for (int k = 0; k < particles.length; k++) {
       List<PlacedPatch> patches = particles[k].grid().export();
       long[] ids = new long[patches.size()];
@@ -184,13 +189,17 @@ public final class TaskPartition implements AutoCloseable {
         PlacedPatch pp = patches.get(i);
         ids[i] = pp.patch().id();
         held.add(ids[i]);
-        if (checkpointed.add(ids[i])) {
-          store.put(session, Checkpoints.patchKey(ids[i]), SlamKryo.encode(kryo, pp));
+        if (!checkpointed.contains(ids[i])) {
+          fresh.putIfAbsent(ids[i], pp);
         }
       }
       values.add(particles[k].value(indices[k]));
       maps.add(new MapTransferMessage(session, step, taskId, indices[k], List.of(), ids));
     }
+    Map<String, byte[]> encoded = new LinkedHashMap<>();
+    fresh.forEach((id, pp) -> encoded.put(Checkpoints.patchKey(id), SlamKryo.encode(kryo, pp)));
+    store.putAll(session, encoded);
+    checkpointed.addAll(fresh.keySet());
     store.put(session, Checkpoints.taskKey(step, taskId), SlamKryo.encode(kryo,
         new TaskCheckpoint(new ParticleValuesMessage(session, step, taskId, values), maps)));
     // a patch no particle holds any more never comes back: the store drops it too
@@ -223,6 +232,15 @@ public final class TaskPartition implements AutoCloseable {
       particles = new Particle[0];
       return;
     }
+    if (!checkpoints.attempt("task " + taskId, session, () -> load(r))) {
+      // the store failed under the rewind: this task keeps what it holds (the run's result
+      // will differ from serial), rather than crash its worker
+      events.count("checkpoint_errors");
+    }
+  }
+
+  /** This task's share of the particles of checkpoint {@code r.toStep()}, from the store. */
+  private void load(RewindMessage r) {
     CheckpointStore store = checkpoints.store();
     Map<Integer, ParticleValue> values = new HashMap<>();
     Map<Integer, MapTransferMessage> maps = new HashMap<>();
@@ -235,29 +253,30 @@ public final class TaskPartition implements AutoCloseable {
       part.values().values().forEach(v -> values.put(v.index(), v));
       part.maps().forEach(m -> maps.put(m.particleIndex(), m));
     }
-    // what the store holds is exactly what this task restores; and patch ids this task (or its
-    // earlier self, before a restart) handed out before the checkpoint are never handed out again
-    checkpointed.clear();
+    int[] share = initialPartition(config.particles(), live.length, position(live, taskId));
+    Particle[] restored = new Particle[share.length];
+    Map<Long, PlacedPatch> patches = new HashMap<>();
+    for (int k = 0; k < share.length; k++) {
+      MapTransferMessage m = maps.get(share[k]);
+      for (long id : m.allPatchIds()) {
+        patches.computeIfAbsent(id, i -> SlamKryo.decode(kryo,
+            store.get(session, Checkpoints.patchKey(i)), PlacedPatch.class));
+      }
+      restored[k] = rebuild(values.get(share[k]), m, patches);
+    }
+    // patch ids this task (or its earlier self, before a restart) handed out before the
+    // checkpoint are never handed out again
     for (MapTransferMessage m : maps.values()) {
       for (long id : m.allPatchIds()) {
         updater.patchIds().skipPast(id);
       }
     }
-    indices = initialPartition(config.particles(), live.length, position(live, taskId));
-    particles = new Particle[indices.length];
-    Map<Long, PlacedPatch> patches = new HashMap<>();
-    for (int k = 0; k < indices.length; k++) {
-      MapTransferMessage m = maps.get(indices[k]);
-      for (long id : m.allPatchIds()) {
-        patches.computeIfAbsent(id, i -> {
-          // decoded patches are frozen: the particles sharing one copy it before writing
-          checkpointed.add(i);
-          return SlamKryo.decode(kryo, store.get(session, Checkpoints.patchKey(i)),
-              PlacedPatch.class);
-        });
-      }
-      particles[k] = rebuild(values.get(indices[k]), m, patches);
-    }
+    // what the store holds is exactly what this task restored; decoded patches are frozen: the
+    // particles sharing one copy it before writing
+    checkpointed.clear();
+    checkpointed.addAll(patches.keySet());
+    indices = share;
+    particles = restored;
     events.count("restored");
   }
 
