@@ -19,7 +19,7 @@
 #                    [--no-wait]             submit the shaded topology jar (broker URL from
 #                                            STORMSLAM_BROKER_URL) and wait until it runs
 #   tools/cluster.sh build                   build (if stale) and check the shaded jar
-#   tools/cluster.sh status                  daemons, slots and topologies
+#   tools/cluster.sh status                  daemons, slots, topologies, the sessions' checkpoints
 #   tools/cluster.sh kill NAME               kill one topology
 #   tools/cluster.sh down                    kill every topology, stop the daemons
 #
@@ -471,6 +471,9 @@ cmd_status() {
     say "$(net_mode): $(for h in nimbus $(supervisors); do printf '%s %s  ' "$h" "$(host_address "$h")"; done)ZooKeeper $(cat "$RUN/zk.connect")"
     control slots
     control list
+    # the sessions' checkpoints (what a restarted worker restores from)
+    control sessions --redis "${STORMSLAM_REDIS_URL:-redis://127.0.0.1:6379/0}" \
+      || say "the checkpoint store does not answer"
   fi
 }
 

@@ -1,8 +1,11 @@
 package org.stormslam.cli.cluster;
 
+import java.time.Duration;
 import java.util.List;
 import java.util.Map;
+import java.util.Set;
 import java.util.concurrent.Callable;
+import java.util.stream.Collectors;
 import org.apache.storm.generated.ClusterSummary;
 import org.apache.storm.generated.ExecutorSummary;
 import org.apache.storm.generated.KillOptions;
@@ -14,6 +17,8 @@ import org.apache.storm.generated.TopologyInfo;
 import org.apache.storm.generated.TopologySummary;
 import org.apache.storm.utils.NimbusClient;
 import org.apache.storm.utils.Utils;
+import org.stormslam.topology.checkpoint.Checkpoints;
+import org.stormslam.topology.checkpoint.RedisCheckpointStore;
 import picocli.CommandLine;
 import picocli.CommandLine.Command;
 import picocli.CommandLine.Option;
@@ -29,7 +34,8 @@ import picocli.CommandLine.Parameters;
     mixinStandardHelpOptions = true,
     description = "List, kill and wait for topologies on a Storm cluster.",
     subcommands = {ClusterControl.ListCommand.class, ClusterControl.KillCommand.class,
-        ClusterControl.WaitActiveCommand.class, ClusterControl.SlotsCommand.class})
+        ClusterControl.WaitActiveCommand.class, ClusterControl.SlotsCommand.class,
+        ClusterControl.SessionsCommand.class})
 public final class ClusterControl {
 
   private static final long POLL_MS = 500;
@@ -176,6 +182,36 @@ public final class ClusterControl {
               String.format("Nimbus leader %s; %d supervisor(s), %d/%d slots used",
                   leader == null ? "none" : leader, c.get_supervisors_size(), used, total));
         }));
+    }
+  }
+
+  @Command(name = "sessions",
+      description = "the sessions in the checkpoint store: last complete checkpoint, the tasks"
+          + " it holds, scans logged, bytes")
+  static final class SessionsCommand implements Callable<Integer> {
+    @Option(names = "--redis", paramLabel = "URL", required = true,
+        description = "the checkpoint store (redis://[:PASSWORD@]HOST:PORT/DB)")
+    String redis;
+
+    @Override
+    public Integer call() {
+      Checkpoints checkpoints = Checkpoints.of(RedisCheckpointStore.of(redis,
+          Duration.ofSeconds(5)), Checkpoints.DEFAULT_INTERVAL);
+      Set<String> sessions = checkpoints.store().sessions();
+      if (sessions.isEmpty()) {
+        System.out.println("no sessions in the checkpoint store");
+        return 0;
+      }
+      System.out.printf("%-44s %10s %-10s %7s %9s%n", "SESSION", "CHECKPOINT", "TASKS",
+          "SCANS", "MB");
+      for (String session : sessions) {
+        Checkpoints.Status s = checkpoints.status(session);
+        System.out.printf("%-44s %10s %-10s %7d %9.1f%n", session,
+            s.lastComplete() == Checkpoints.START ? "none" : Long.toString(s.lastComplete()),
+            s.liveTasks().isEmpty() ? "-" : s.liveTasks().stream().map(String::valueOf)
+                .collect(Collectors.joining(",")), s.scansLogged(), s.bytes() / 1e6);
+      }
+      return 0;
     }
   }
 

@@ -40,4 +40,7 @@ public interface CheckpointStore {
 
   /** Removes the session's checkpoints (it ended). */
   void deleteSession(String session);
+
+  /** Every session the store holds something of. */
+  Set<String> sessions();
 }

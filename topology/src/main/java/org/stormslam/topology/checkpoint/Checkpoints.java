@@ -234,6 +234,32 @@ public final class Checkpoints {
     return store.bytes(session);
   }
 
+  /**
+   * What the store holds of a session, for an operator ({@code cluster status}).
+   *
+   * @param lastComplete the last complete checkpoint, or {@link #START}
+   * @param liveTasks the tasks whose parts it has (the live tasks at that checkpoint)
+   * @param scansLogged the dispatcher's log of the scans it took
+   */
+  public record Status(String session, long lastComplete, List<Integer> liveTasks,
+      int scansLogged, long bytes) {}
+
+  public Status status(String session) {
+    long last = lastComplete(session);
+    List<Integer> live = new ArrayList<>();
+    int scans = 0;
+    String parts = "task." + last + ".";
+    for (String key : store.keys(session)) {
+      if (key.startsWith(SCAN)) {
+        scans++;
+      } else if (key.startsWith(parts)) {
+        live.add(Integer.parseInt(key.substring(parts.length())));
+      }
+    }
+    live.sort(null);
+    return new Status(session, last, live, scans, store.bytes(session));
+  }
+
   /** The last complete checkpoint, or {@link #START} when there is none yet. */
   public long lastComplete(String session) {
     byte[] v = store.get(session, COMPLETE);

@@ -58,6 +58,11 @@ public final class InMemoryCheckpointStore implements CheckpointStore {
   }
 
   @Override
+  public Set<String> sessions() {
+    return Set.copyOf(sessions.keySet());
+  }
+
+  @Override
   public void deleteSession(String session) {
     sessions.remove(session);
     sizes.remove(session);

@@ -10,6 +10,7 @@ import java.util.HashSet;
 import java.util.List;
 import java.util.Map;
 import java.util.Set;
+import java.util.TreeSet;
 import java.util.concurrent.ConcurrentHashMap;
 import java.util.function.Function;
 import org.apache.commons.pool2.impl.GenericObjectPoolConfig;
@@ -17,6 +18,8 @@ import redis.clients.jedis.Connection;
 import redis.clients.jedis.DefaultJedisClientConfig;
 import redis.clients.jedis.RedisClient;
 import redis.clients.jedis.exceptions.JedisException;
+import redis.clients.jedis.params.ScanParams;
+import redis.clients.jedis.resps.ScanResult;
 
 /**
  * A {@link CheckpointStore} in a Redis server: outlives every worker JVM, so a restarted worker
@@ -193,6 +196,23 @@ public final class RedisCheckpointStore implements CheckpointStore {
     call("delete session", r -> r.del(parts(session), size(session)));
   }
 
+  @Override
+  public Set<String> sessions() {
+    return call("sessions", r -> {
+      Set<String> sessions = new TreeSet<>();
+      ScanParams match = new ScanParams().match(PREFIX + "*" + PARTS).count(500);
+      String cursor = ScanParams.SCAN_POINTER_START;
+      do {
+        ScanResult<String> page = r.scan(cursor, match);
+        for (String key : page.getResult()) {
+          sessions.add(key.substring(PREFIX.length(), key.length() - PARTS.length()));
+        }
+        cursor = page.getCursor();
+      } while (!cursor.equals(ScanParams.SCAN_POINTER_START));
+      return sessions;
+    });
+  }
+
   private <T> T call(String what, Function<RedisClient, T> command) {
     try {
       return command.apply(client);
@@ -203,8 +223,11 @@ public final class RedisCheckpointStore implements CheckpointStore {
   }
 
   // the hash tag {session} keeps a session's keys on one node of a Redis Cluster
+  private static final String PREFIX = "stormslam:{";
+  private static final String PARTS = "}:parts";
+
   private static byte[] parts(String session) {
-    return utf8("stormslam:{" + session + "}:parts");
+    return utf8(PREFIX + session + PARTS);
   }
 
   private static byte[] size(String session) {

@@ -147,6 +147,18 @@ abstract class CheckpointStoreContract {
   }
 
   @Test
+  void theSessionsAreThoseWithSomethingStored() {
+    String a = newSession();
+    String b = newSession();
+    store().put(a, "scan.0", bytes(10, 1));
+    store().put(b, "scan.0", bytes(10, 2));
+    assertTrue(store().sessions().containsAll(Set.of(a, b)), "listed: " + store().sessions());
+    store().deleteSession(a);
+    assertFalse(store().sessions().contains(a), "an ended session is not listed");
+    assertTrue(store().sessions().contains(b));
+  }
+
+  @Test
   void sessionsAreIsolated() {
     String a = newSession();
     String b = newSession();

@@ -11,6 +11,9 @@ import java.util.List;
 import java.util.Map;
 import org.junit.jupiter.api.AfterEach;
 import org.junit.jupiter.api.Test;
+import org.stormslam.core.input.LogReaders;
+import org.stormslam.core.sensor.LaserReading;
+import org.stormslam.core.testing.TestData;
 import org.stormslam.topology.kryo.SlamKryo;
 import org.stormslam.topology.messages.ParticleValuesMessage;
 import org.stormslam.topology.messages.TaskCheckpoint;
@@ -40,10 +43,15 @@ class CheckpointsTest {
     checkpoints.store().put(SESSION, Checkpoints.resamplerKey(step), new byte[] {1, 2, 3});
   }
 
+  private void writeDispatcher(long step) {
+    checkpoints.store().put(SESSION, Checkpoints.dispatcherKey(step), new byte[] {4, 5});
+  }
+
   @Test
   void aCheckpointWithAMissingTaskPartIsNotComplete() {
     writeTask(4, 0);
     writeResampler(4);
+    writeDispatcher(4);
     CheckpointException e = assertThrows(CheckpointException.class,
         () -> checkpoints.complete(SESSION, 4, new int[] {0, 1}));
     assertTrue(e.getMessage().contains("task.4.1"), e.getMessage());
@@ -54,6 +62,17 @@ class CheckpointsTest {
   void aCheckpointWithoutTheResamplersPartIsNotComplete() {
     writeTask(4, 0);
     writeTask(4, 1);
+    writeDispatcher(4);
+    assertThrows(CheckpointException.class,
+        () -> checkpoints.complete(SESSION, 4, new int[] {0, 1}));
+    assertEquals(Checkpoints.START, checkpoints.lastComplete(SESSION));
+  }
+
+  @Test
+  void aCheckpointWithoutTheDispatchersPartIsNotComplete() {
+    writeTask(4, 0);
+    writeTask(4, 1);
+    writeResampler(4);
     assertThrows(CheckpointException.class,
         () -> checkpoints.complete(SESSION, 4, new int[] {0, 1}));
     assertEquals(Checkpoints.START, checkpoints.lastComplete(SESSION));
@@ -64,10 +83,12 @@ class CheckpointsTest {
     writeTask(4, 0);
     writeTask(4, 1);
     writeResampler(4);
+    writeDispatcher(4);
     assertTrue(checkpoints.complete(SESSION, 4, new int[] {0, 1}) > 0);
     assertEquals(4, checkpoints.lastComplete(SESSION));
     writeTask(9, 0);
     writeResampler(9);
+    writeDispatcher(9);
     assertThrows(CheckpointException.class,
         () -> checkpoints.complete(SESSION, 9, new int[] {0, 1}));
     assertEquals(4, checkpoints.lastComplete(SESSION));
@@ -76,11 +97,30 @@ class CheckpointsTest {
   }
 
   @Test
+  void theStatusOfASessionIsItsLastCheckpointWithItsTasksAndTheLoggedScans() throws Exception {
+    writeTask(4, 0);
+    writeTask(4, 2);
+    writeResampler(4);
+    writeDispatcher(4);
+    checkpoints.complete(SESSION, 4, new int[] {0, 2});
+    LaserReading first = LogReaders.read(TestData.shipped("aces_300.clf")).get(0);
+    checkpoints.log(SESSION, new Checkpoints.TakenScan(0, 0, true, first));
+    assertEquals(first, checkpoints.scansFrom(SESSION, 0).get(0).reading());
+    Checkpoints.Status status = checkpoints.status(SESSION);
+    assertEquals(4, status.lastComplete());
+    assertEquals(List.of(0, 2), status.liveTasks());
+    assertEquals(1, status.scansLogged());
+    assertEquals(checkpoints.store().bytes(SESSION), status.bytes());
+    assertTrue(checkpoints.hasSession(SESSION), "the session has begun: scan 0 is logged");
+  }
+
+  @Test
   void aCompleteCheckpointNeedsOnlyTheLiveTasksParts() {
     // task 2 was lost before step 9: the live tasks 0 and 1 hold every particle
     writeTask(9, 0);
     writeTask(9, 1);
     writeResampler(9);
+    writeDispatcher(9);
     checkpoints.complete(SESSION, 9, new int[] {0, 1});
     assertEquals(9, checkpoints.lastComplete(SESSION));
   }
