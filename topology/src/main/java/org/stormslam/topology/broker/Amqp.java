@@ -4,20 +4,38 @@ import com.rabbitmq.client.Channel;
 import com.rabbitmq.client.Connection;
 import com.rabbitmq.client.ConnectionFactory;
 import com.rabbitmq.client.DeliverCallback;
+import com.rabbitmq.client.RecoveryDelayHandler;
+import com.rabbitmq.client.impl.DefaultExceptionHandler;
 import java.io.IOException;
 import java.time.Duration;
+import java.util.List;
 import java.util.concurrent.BlockingQueue;
 import java.util.concurrent.TimeUnit;
+import java.util.concurrent.TimeoutException;
 
-/** How every stormslam AMQP connection is made: bounded by one timeout, no silent recovery. */
+/**
+ * How every stormslam AMQP connection is made: every call bounded by one timeout; a connection
+ * the broker closed reconnects with bounded backoff ({@link BrokerOutages} logs and counts it).
+ */
 public final class Amqp {
+
+  /**
+   * Waits between reconnection attempts, the last repeated: a broker back after a restart is
+   * found within 2 s, and a broker that stays away costs one attempt every 2 s.
+   */
+  static final List<Long> RECONNECT_DELAYS_MS = List.of(250L, 500L, 1000L, 2000L);
 
   private Amqp() {}
 
   /**
    * A factory for {@code amqpUrl} where connecting, the handshake, channel calls and shutdown
    * are all bounded by {@code timeout}, the heartbeat is the timeout too (a lost broker is an
-   * error within it) and automatic recovery is off (it would hide the loss).
+   * error within it). A connection the broker closed or lost reconnects on its own, waiting
+   * {@link #RECONNECT_DELAYS_MS} between attempts, and declares again the exchanges, queues,
+   * bindings and consumers it had declared (a restarted broker has lost every non-durable one);
+   * meanwhile its calls fail at once, so a caller's step or publish fails within its own bound
+   * instead of waiting for the broker. Open connections with {@link #connect}, which has them
+   * reported to {@link BrokerOutages}.
    */
   public static ConnectionFactory factory(String amqpUrl, Duration timeout) {
     int millis = Math.toIntExact(timeout.toMillis());
@@ -33,9 +51,34 @@ public final class Amqp {
     factory.setChannelRpcTimeout(millis);
     factory.setShutdownTimeout(millis);
     factory.setRequestedHeartbeat(Math.max(1, millis / 1000));
-    factory.setAutomaticRecoveryEnabled(false);
-    factory.setTopologyRecoveryEnabled(false);
+    factory.setAutomaticRecoveryEnabled(true);
+    factory.setTopologyRecoveryEnabled(true);
+    factory.setRecoveryDelayHandler(
+        new RecoveryDelayHandler.ExponentialBackoffDelayHandler(RECONNECT_DELAYS_MS));
+    factory.setExceptionHandler(new DefaultExceptionHandler() {
+      @Override
+      public void handleUnexpectedConnectionDriverException(Connection conn, Throwable e) {
+        // a broker that went away: BrokerOutages says so once for all connections
+      }
+    });
     return factory;
+  }
+
+  /** A new connection named {@code name} whose outages {@link BrokerOutages} logs and counts. */
+  public static Connection connect(ConnectionFactory factory, String name)
+      throws IOException, TimeoutException {
+    Connection connection = factory.newConnection(name);
+    BrokerOutages.watch(connection, name);
+    return connection;
+  }
+
+  /**
+   * Closes {@code connection} at once, within the timeout, also while it is reconnecting (which
+   * then stops).
+   */
+  public static void close(Connection connection, Duration timeout) {
+    connection.abort(Math.toIntExact(timeout.toMillis()));
+    BrokerOutages.closed(connection);
   }
 
   public static String describe(Exception e) {
@@ -57,14 +100,14 @@ public final class Amqp {
     ConnectionFactory factory = factory(amqpUrl, timeout);
     Connection connection = null;
     try {
-      connection = factory.newConnection(connectionName);
+      connection = connect(factory, connectionName);
       Channel channel = connection.createChannel();
       if (onlyIfDeclared) {
         try {
           channel.queueDeclarePassive(queue);
         } catch (IOException absent) {
           // the broker closed the channel (404): nobody declared the queue
-          connection.abort((int) timeout.toMillis());
+          close(connection, timeout);
           return null;
         }
       } else {
@@ -74,7 +117,7 @@ public final class Amqp {
       return connection;
     } catch (Exception e) {
       if (connection != null) {
-        connection.abort((int) timeout.toMillis());
+        close(connection, timeout);
       }
       throw new TransportException("cannot consume " + queue + " at " + factory.getHost() + ":"
           + factory.getPort() + ": " + describe(e), e);

@@ -51,14 +51,13 @@ public final class QueueSource implements AutoCloseable {
     return connection == null ? null : new QueueSource(connection, timeout);
   }
 
+  /** Open, or reconnecting after the broker closed it (it then consumes again by itself). */
   public boolean isOpen() {
-    return connection.isOpen();
+    return connection.isOpen() || BrokerOutages.recovering(connection);
   }
 
   @Override
   public void close() {
-    if (connection.isOpen()) {
-      connection.abort((int) timeout.toMillis());
-    }
+    Amqp.close(connection, timeout);
   }
 }

@@ -42,14 +42,14 @@ public final class ReplyPublisher implements AutoCloseable {
     ConnectionFactory factory = Amqp.factory(amqpUrl, timeout);
     Connection connection = null;
     try {
-      connection = factory.newConnection("stormslam-replies-" + session);
+      connection = Amqp.connect(factory, "stormslam-replies-" + session);
       Channel channel = connection.createChannel();
       channel.queueDeclare(queue, false, false, false, null);
       return new ReplyPublisher(queue, timeout, connection,
           new ConfirmedPublisher(channel, timeout));
     } catch (Exception e) {
       if (connection != null) {
-        connection.abort((int) timeout.toMillis());
+        Amqp.close(connection, timeout);
       }
       throw new TransportException("cannot publish replies on " + queue + " at "
           + factory.getHost() + ":" + factory.getPort() + ": " + Amqp.describe(e), e);
@@ -61,10 +61,13 @@ public final class ReplyPublisher implements AutoCloseable {
     publisher.publish("", queue, WIRE, frame, "reply on " + queue);
   }
 
+  /** Whether the connection is up now (false while it reconnects after a broker restart). */
+  public boolean connected() {
+    return connection.isOpen();
+  }
+
   @Override
   public void close() {
-    if (connection.isOpen()) {
-      connection.abort((int) timeout.toMillis());
-    }
+    Amqp.close(connection, timeout);
   }
 }

@@ -14,6 +14,7 @@ import org.apache.storm.tuple.Fields;
 import org.apache.storm.tuple.Values;
 import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
+import org.stormslam.topology.broker.BrokerOutages;
 import org.stormslam.topology.broker.QueueSource;
 import org.stormslam.topology.broker.TransportException;
 import org.stormslam.topology.discovery.GatewayDirectory.Gateway;
@@ -63,6 +64,7 @@ public final class LaserScanSpout extends BaseRichSpout {
   public void open(Map<String, Object> conf, TopologyContext context,
       SpoutOutputCollector out) {
     this.collector = out;
+    BrokerOutages.report(context);
     this.settings = TopologySettings.fromStormConf(conf);
     this.endGraceNanos = ((Number) conf.getOrDefault(KEY_END_GRACE_MS, DEFAULT_END_GRACE_MS))
         .longValue() * 1_000_000L;

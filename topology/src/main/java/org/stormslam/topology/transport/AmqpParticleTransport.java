@@ -22,8 +22,10 @@ import org.stormslam.topology.messages.MessageChecks;
  * <p>Payloads are opaque bytes. Publishing waits for the broker's confirm, at most the timeout,
  * and a direct message that no queue takes is an error (mandatory flag). Consumers only hand
  * the bytes to a {@link BlockingQueue}: the broker's threads never touch particle state. Every
- * broker interaction is bounded by the timeout; no automatic recovery, so a lost broker is
- * reported instead of waited for. Only plain AMQP 0-9-1 declarations (no {@code x-} arguments):
+ * broker interaction is bounded by the timeout: while the broker is away publishing fails at
+ * once (the step then fails within its deadline and is redone), and the connection reconnects
+ * by itself and declares the exchange, the task queues and the subscriptions again ({@link
+ * Amqp#factory}). Only plain AMQP 0-9-1 declarations (no {@code x-} arguments):
  * the same code runs against RabbitMQ and the embedded Qpid broker.
  *
  * <p>Publishing is not thread-safe: one publishing thread per transport (a bolt's executor).
@@ -59,11 +61,10 @@ public final class AmqpParticleTransport implements ParticleTransport {
     if (taskCount < 1) {
       throw new IllegalArgumentException("need at least one task, got " + taskCount);
     }
-    int millis = Math.toIntExact(timeout.toMillis());
     ConnectionFactory factory = Amqp.factory(amqpUrl, timeout);
     Connection connection = null;
     try {
-      connection = factory.newConnection("stormslam-" + session);
+      connection = Amqp.connect(factory, "stormslam-" + session);
       Channel channel = connection.createChannel();
       channel.exchangeDeclare(assignExchange(session), BuiltinExchangeType.TOPIC, false);
       for (int t = 0; t < taskCount; t++) {
@@ -73,7 +74,7 @@ public final class AmqpParticleTransport implements ParticleTransport {
       return new AmqpParticleTransport(session, taskCount, timeout, connection, publisher);
     } catch (Exception e) {
       if (connection != null) {
-        connection.abort(millis);
+        Amqp.close(connection, timeout);
       }
       throw new TransportException(
           "cannot open the reassignment transport of session " + session + " at "
@@ -162,8 +163,6 @@ public final class AmqpParticleTransport implements ParticleTransport {
 
   @Override
   public void close() {
-    if (connection.isOpen()) {
-      connection.abort(Math.toIntExact(timeout.toMillis()));
-    }
+    Amqp.close(connection, timeout);
   }
 }
