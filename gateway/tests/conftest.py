@@ -2,11 +2,13 @@
 
 Replay tests need RabbitMQ on 127.0.0.1:5672 and ZooKeeper on 127.0.0.1:2181. Without them the
 tests are skipped, unless CI=true, where a missing server is a failure (tools/ci-services.sh
-starts both there).
+starts both there). Broker-restart tests get a RabbitMQ node of their own (`rabbit_node`,
+tools/faults/rabbit-node.sh on port 5675), never the shared one.
 """
 
 import os
 import socket
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -45,6 +47,39 @@ def broker_url() -> str:
 def zk_connect() -> str:
     _require(2181, "ZooKeeper")
     return ZK_CONNECT
+
+
+class RabbitNode:
+    """A private RabbitMQ node that a test may restart as an operator would."""
+
+    SCRIPT = REPO / "tools" / "faults" / "rabbit-node.sh"
+
+    def __init__(self, port: int):
+        self.port = port
+        self.url = f"amqp://guest:guest@127.0.0.1:{port}/%2F"  # test fixture: loopback, default guest
+
+    def run(self, command: str) -> int:
+        return subprocess.run([str(self.SCRIPT), command, str(self.port)], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL, timeout=120).returncode
+
+    def stop_app(self) -> None:
+        assert self.run("stop-app") == 0
+
+    def start_app(self) -> None:
+        assert self.run("start-app") == 0
+
+
+@pytest.fixture(scope="session")
+def rabbit_node():
+    node = RabbitNode(5675)
+    rc = node.run("start")
+    if rc != 0:
+        why = f"no private RabbitMQ node on port 5675 (rabbit-node.sh start: exit {rc})"
+        if os.environ.get("CI") == "true":
+            pytest.fail(why + "; CI=true: tools/ci-services.sh installs rabbitmq-server")
+        pytest.skip(why)
+    yield node
+    node.run("stop")
 
 
 @pytest.fixture

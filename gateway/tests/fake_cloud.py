@@ -9,7 +9,11 @@ stop answering after a number of scans (`stop_after`), be slow (`delay`), send n
 "foreign" = another session's, "unsent" = covering a scan not sent, each instead of the real
 one). With `changes=True` it reads the gateway's map acknowledgements and sends each map after
 the first acknowledged one as changes on the newest acknowledged map (one patch of the whole
-grid). The session is given, or discovered in ZooKeeper like the topology's spout does.
+grid). The session is given, or discovered in ZooKeeper like the topology's spout does. Like the
+topology's dispatcher it discards a scan it has taken already (a gateway's resend). With
+`reconnect=True` it survives a broker restart as the topology does: it connects again and declares
+its queues again, and publishes with confirms, sending a reply again that did not get through (as
+the topology's send bolts do); `lose_once` names sequences whose first arrival it ignores (lost on the way).
 """
 
 import json
@@ -20,6 +24,7 @@ import time
 
 import numpy as np
 import pika
+import pika.exceptions
 
 from stormslam_gateway import wire
 from stormslam_gateway.session import ZK_ROOT
@@ -34,13 +39,16 @@ def smoothed(odometry):
 class FakeCloud(threading.Thread):
     def __init__(self, broker_url, session=None, zk=None, map_every=10, drop=lambda seq: False,
                  malformed_every=0, stop_after=None, delay=0.0, trajectories=True,
-                 trajectory_fault=None, changes=False):
+                 trajectory_fault=None, changes=False, reconnect=False, lose_once=()):
         super().__init__(daemon=True)
         self.url, self.session, self.zk = broker_url, session, zk
         self.map_every, self.drop, self.malformed_every = map_every, drop, malformed_every
         self.stop_after, self.delay = stop_after, delay
         self.trajectories, self.trajectory_fault = trajectories, trajectory_fault
         self.changes, self.acked, self.changes_sent = changes, -1, 0
+        self.reconnect, self.lose_once = reconnect, set(lose_once)
+        self.duplicates = self.reconnects = 0
+        self.unsent: list[tuple[str, bytes]] = []  # replies not confirmed when the broker went
         self.odometry: dict[int, tuple] = {}  # of every scan received
         self.discovered: dict | None = None
         self.received = 0
@@ -79,21 +87,43 @@ class FakeCloud(threading.Thread):
             scans, replies = self.discovered["scan_queue"], self.discovered["reply_queue"]
         else:
             scans, replies = f"stormslam.{self.session}.scans", f"stormslam.{self.session}.replies"
-        conn = pika.BlockingConnection(pika.URLParameters(self.url))
-        ch = conn.channel()
-        for q in (scans, replies):
-            ch.queue_declare(q, durable=False, auto_delete=False)
         self.step = 0
-        ch.basic_consume(scans, lambda c, m, p, body: self._answer(c, replies, body), auto_ack=True)
-        self.ready.set()
+        while not self.stopping.is_set():
+            try:
+                self._serve(scans, replies)
+            except (pika.exceptions.AMQPError, OSError):
+                if not self.reconnect:
+                    raise
+                self.reconnects += 1
+                time.sleep(0.25)
+
+    def _serve(self, scans: str, replies: str) -> None:
+        conn = pika.BlockingConnection(pika.URLParameters(self.url))
         try:
+            ch = conn.channel()
+            for q in (scans, replies):
+                ch.queue_declare(q, durable=False, auto_delete=False)
+            if self.reconnect:
+                ch.confirm_delivery()
+                while self.unsent:
+                    ch.basic_publish("", *self.unsent[0])
+                    self.unsent.pop(0)
+            ch.basic_consume(scans, lambda c, m, p, body: self._answer(c, replies, body), auto_ack=True)
+            self.ready.set()
             while not self.stopping.is_set():
                 conn.process_data_events(time_limit=0.05)
         finally:
-            conn.close()
+            if conn.is_open:
+                conn.close()
 
     def _answer(self, ch, replies: str, body: bytes) -> None:
         frame = wire.decode(body)
+        if frame.sequence in self.lose_once:
+            self.lose_once.discard(frame.sequence)
+            return
+        if frame.sequence in self.odometry:
+            self.duplicates += 1
+            return
         self.received += 1
         self.odometry[frame.sequence] = frame.reading.odometry
         if self.stop_after is not None and self.received > self.stop_after:
@@ -109,7 +139,7 @@ class FakeCloud(threading.Thread):
         pose = wire.PoseReply(frame.session, step, frame.sequence, frame.reading.odometry,
                               (0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.001),
                               (("compute", 1.0 + frame.sequence % 3), ("io", 0.5)))
-        ch.basic_publish("", replies, wire.encode(pose))
+        self._publish(ch, replies, wire.encode(pose))
         if self.map_every and step % self.map_every == 0:
             cells = np.full(4 * 3, -1, dtype=np.int8)
             cells[:step % 12 + 1] = 0
@@ -117,6 +147,13 @@ class FakeCloud(threading.Thread):
             ch.basic_publish("", replies, wire.encode(self._map(ch, frame.session, step, cells)))
             if self.trajectories:
                 ch.basic_publish("", replies, self._trajectory(frame.session, step))
+
+    def _publish(self, ch, queue: str, body: bytes) -> None:
+        try:
+            ch.basic_publish("", queue, body)
+        except (pika.exceptions.AMQPError, OSError):
+            self.unsent.append((queue, body))
+            raise
 
     def _map(self, ch, session: str, step: int, cells):
         if self.changes:

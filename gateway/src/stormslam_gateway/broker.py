@@ -13,6 +13,10 @@ from .errors import GatewayError
 logging.getLogger("pika").setLevel(logging.CRITICAL)  # failures are reported as GatewayErrors
 
 
+class BrokerLost(GatewayError):
+    """The connection broke (the broker restarted or went away); `Broker.connect()` again."""
+
+
 def redact(url: str) -> str:
     """The URL without user name or password, for messages and the ZooKeeper record."""
     p = urllib.parse.urlsplit(url)
@@ -25,33 +29,49 @@ def redact(url: str) -> str:
 
 class Broker:
     """One blocking connection: publish to the scan queue (and the map acknowledgement queue, when
-    given), consume the reply queue."""
+    given), consume the reply queue. A broken connection raises `BrokerLost`; `connect()` makes a
+    new one and declares the queues again (a restarted broker has lost them)."""
 
     def __init__(self, url: str, scan_queue: str, reply_queue: str, timeout: float = 5.0,
                  ack_queue: str | None = None):
+        self.url = url
         self.scan_queue, self.reply_queue, self.ack_queue = scan_queue, reply_queue, ack_queue
         self.queues = [q for q in (scan_queue, reply_queue, ack_queue) if q]
         self.replies: list[tuple[float, bytes]] = []  # (time.monotonic() on arrival, frame)
         try:
-            params = pika.URLParameters(url)
+            self.params = pika.URLParameters(url)
         except Exception as e:
             raise GatewayError(f"bad broker URL {redact(url)}: {e}") from None
-        params.socket_timeout = timeout
-        params.stack_timeout = timeout
-        params.blocked_connection_timeout = max(30.0, timeout)
-        params.connection_attempts = 1
-        params.heartbeat = 30
+        self.params.socket_timeout = timeout
+        self.params.stack_timeout = timeout
+        self.params.blocked_connection_timeout = max(30.0, timeout)
+        self.params.connection_attempts = 1
+        self.params.heartbeat = 30
+        self.conn = self.channel = None
+        self.connect()
+
+    def connect(self) -> None:
+        """(Re)connects and declares the session's queues; a GatewayError when it cannot."""
+        self._drop_connection()
         try:
-            self.conn = pika.BlockingConnection(params)
+            self.conn = pika.BlockingConnection(self.params)
             self.channel = self.conn.channel()
-            self.confirms = _confirm_delivery(self.channel, url)
+            self.confirms = _confirm_delivery(self.channel, self.url)
             for q in self.queues:
                 self.channel.queue_declare(q, durable=False, auto_delete=False)
-            self.channel.basic_consume(reply_queue, self._on_reply, auto_ack=True)
+            self.channel.basic_consume(self.reply_queue, self._on_reply, auto_ack=True)
         except pika.exceptions.ProbableAuthenticationError:
-            raise GatewayError(f"the broker at {redact(url)} refused the credentials") from None
+            raise GatewayError(f"the broker at {redact(self.url)} refused the credentials") from None
         except (pika.exceptions.AMQPError, OSError) as e:
-            raise GatewayError(f"cannot reach the broker at {redact(url)}: {_describe(e)}") from None
+            raise GatewayError(f"cannot reach the broker at {redact(self.url)}: {_describe(e)}") from None
+
+    def _drop_connection(self) -> None:
+        if self.conn is not None and self.conn.is_open:
+            try:
+                self.conn.close()
+            except (pika.exceptions.AMQPError, OSError):
+                pass  # a broken connection: nothing to close politely
+        self.conn = self.channel = None
 
     def _on_reply(self, _channel, _method, _props, body: bytes) -> None:
         self.replies.append((time.monotonic(), body))
@@ -63,7 +83,7 @@ class Broker:
                 properties=pika.BasicProperties(content_type="application/x-stormslam-wire",
                                                 type="scan", message_id=str(sequence)))
         except (pika.exceptions.AMQPError, OSError) as e:
-            raise GatewayError(f"publishing scan {sequence} failed: {_describe(e)}") from None
+            raise BrokerLost(f"publishing scan {sequence} failed: {_describe(e)}") from None
 
     def publish_ack(self, frame: bytes) -> None:
         try:
@@ -71,7 +91,7 @@ class Broker:
                                        properties=pika.BasicProperties(
                                            content_type="application/x-stormslam-wire", type="map_ack"))
         except (pika.exceptions.AMQPError, OSError) as e:
-            raise GatewayError(f"publishing a map acknowledgement failed: {_describe(e)}") from None
+            raise BrokerLost(f"publishing a map acknowledgement failed: {_describe(e)}") from None
 
     def poll(self, seconds: float) -> list[tuple[float, bytes]]:
         """Waits up to `seconds` for replies (returns early when some arrived); takes them, each
@@ -82,11 +102,13 @@ class Broker:
             else:
                 self.conn.process_data_events(time_limit=0)
         except (pika.exceptions.AMQPError, OSError) as e:
-            raise GatewayError(f"lost the broker connection: {_describe(e)}") from None
+            raise BrokerLost(f"lost the broker connection: {_describe(e)}") from None
         got, self.replies = self.replies, []
         return got
 
     def close(self, delete_queues: bool = True) -> None:
+        if self.conn is None:
+            return
         try:
             if delete_queues and self.channel.is_open:
                 for q in self.queues:

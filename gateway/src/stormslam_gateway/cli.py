@@ -109,7 +109,7 @@ def _watchers(args, total: int, source: str) -> list:
 
 def _options(args, url: str, session: str, watchers: list) -> ReplayOptions:
     return ReplayOptions(broker_url=url, session=session, zk=args.zk, rate=args.rate, window=args.window,
-                         timeout=args.timeout, linger=args.linger,
+                         timeout=args.timeout, resend_after=args.resend_after, linger=args.linger,
                          progress=not args.no_progress and sys.stderr.isatty(), whole_maps=args.whole_maps,
                          watchers=tuple(watchers))
 
@@ -124,7 +124,8 @@ def _report(args, readings, result, session: str) -> None:
     maps, map_bytes = result.map_replies
     run = {"session": session, "input": str(getattr(args, "input", "live")), "rate": args.rate,
            "sent": result.sent, "answered": result.answered, "dropped": result.dropped(final=True),
-           "malformed": result.malformed, "ignored": result.ignored, "map_replies": maps,
+           "malformed": result.malformed, "ignored": result.ignored, "reconnects": result.reconnects,
+           "resent": result.resent, "map_replies": maps,
            "map_bytes": map_bytes, "elapsed_s": round(result.elapsed, 3),
            "partial": result.partial is not None, "reason": result.partial, "outputs": written}
     (args.out / "run.json").write_text(json.dumps(run, indent=2) + "\n")
@@ -197,7 +198,11 @@ def _session_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--broker", help="AMQP URL (default: $STORMSLAM_BROKER_URL)")
     p.add_argument("--zk", help="ZooKeeper connect string; registers the gateway for the spout to discover")
     p.add_argument("--window", type=int, default=2, help="lossless: scans in flight at most (default 2)")
-    p.add_argument("--timeout", type=float, default=30.0, help="seconds without a reply before giving up (default 30)")
+    p.add_argument("--timeout", type=float, default=30.0,
+                   help="seconds without a reply, or without the broker, before giving up (default 30)")
+    p.add_argument("--resend-after", type=float, default=5.0, metavar="S",
+                   help="lossless: send the unanswered scans again after S seconds without a reply "
+                        "(default 5; the cloud discards a scan it has taken)")
     p.add_argument("--linger", type=float, default=10.0,
                    help="after the last pose, at most this many seconds to wait for the final map and "
                         "trajectory replies (default 10)")

@@ -7,8 +7,14 @@ every scan up to s) and fails with a clear error when no reply comes for `timeou
 session or answer nothing outstanding are ignored and counted. Map replies are assembled
 (maps.MapAssembler) and acknowledged, so the cloud sends the next map as its changes. After the last pose the replay
 lingers until a map reply and a trajectory reply at least as new as that pose have arrived.
+
+Faults: a broken broker connection (a broker restart) is reconnected with bounded backoff for up to
+`timeout` seconds, the queues declared again, and in lossless mode the unanswered scans are sent
+again — as they are after `resend_after` seconds without a reply (a scan lost on the way); the
+cloud discards a scan it has taken already.
 """
 
+import itertools
 import logging
 import time
 from collections.abc import Iterator
@@ -18,7 +24,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from . import wire
-from .broker import Broker, redact
+from .broker import Broker, BrokerLost, redact
 from .errors import GatewayError
 from .geometry import Pose, ominus, oplus
 from .maps import MapAssembler
@@ -30,6 +36,7 @@ from .session import ack_queue, reply_queue, scan_queue
 
 log = logging.getLogger(__name__)
 RATES = ("lossless", "realtime", "max")
+RECONNECT_DELAYS = (0.25, 0.5, 1.0, 2.0)  # seconds between reconnection attempts, the last repeated
 
 
 @dataclass
@@ -39,7 +46,8 @@ class ReplayOptions:
     zk: str | None = None
     rate: str = "lossless"
     window: int = 2
-    timeout: float = 30.0  # longest wait for a reply before giving up
+    timeout: float = 30.0  # longest wait for a reply (or for the broker to come back) before giving up
+    resend_after: float = 5.0  # lossless: seconds without a reply before the unanswered scans go again
     connect_timeout: float = 5.0
     linger: float = 10.0  # after the last pose, longest wait for the final map and trajectory
     progress: bool = True
@@ -61,6 +69,8 @@ class ReplayResult:
     last_step: int = -1  # highest filter step among the accepted pose replies
     malformed: int = 0
     ignored: int = 0
+    reconnects: int = 0  # broker connections lost and made again
+    resent: int = 0  # scans sent again (after a reconnect, or --resend-after without a reply)
     elapsed: float = 0.0
     partial: str | None = None  # why the run ended before every scan was answered, if it did
 
@@ -91,6 +101,7 @@ class _Session:
         self.result = ReplayResult()
         self.sent_at: dict[int, float] = {}
         self.last_progress = time.monotonic()
+        self.last_resend = 0.0
         self.bar = tqdm(total=len(readings), unit="scan", disable=not options.progress, leave=True,
                         dynamic_ncols=True)
         self.start = time.monotonic()
@@ -98,14 +109,57 @@ class _Session:
         self.unplaced_map_bytes = 0  # map replies before the first pose reply
 
     def send(self, i: int) -> None:
-        frame = wire.encode(wire.ScanFrame(self.opt.session, i, self.readings[i]))
         self.sent_at[i] = time.monotonic()  # before publishing: the confirm wait is latency too
-        self.broker.publish(frame, i)
-        self.result.sent += 1
+        self.result.sent += 1  # sent, as far as a reconnection's resending goes
         self.bar.update(1)
+        try:
+            self._publish(i)
+        except BrokerLost as e:
+            self.reconnect(e)
+
+    def _publish(self, i: int) -> None:
+        self.broker.publish(wire.encode(wire.ScanFrame(self.opt.session, i, self.readings[i])), i)
+
+    def unanswered(self) -> range:
+        return range(self.result.last_answered + 1, self.result.sent)
+
+    def resend(self) -> None:
+        """Sends the unanswered scans again (lossless): the cloud discards those it has taken."""
+        if self.opt.rate != "lossless":
+            return
+        for i in self.unanswered():
+            self._publish(i)
+            self.result.resent += 1
+        self.last_resend = time.monotonic()
+
+    def reconnect(self, cause: BrokerLost) -> None:
+        """Connects again with bounded backoff, at most `timeout` seconds, and resends what is
+        unanswered; a GatewayError (the run ends, partial) when the broker stays away."""
+        lost = time.monotonic()
+        log.warning("%s; reconnecting (for up to %g s)", cause, self.opt.timeout)
+        for attempt in itertools.count():
+            time.sleep(RECONNECT_DELAYS[min(attempt, len(RECONNECT_DELAYS) - 1)])
+            try:
+                self.broker.connect()
+                self.resend()
+                break
+            except GatewayError as e:  # still away (BrokerLost: lost again while resending)
+                if time.monotonic() - lost > self.opt.timeout:
+                    raise GatewayError(f"{cause}; the broker did not come back within "
+                                       f"--timeout {self.opt.timeout:g} s ({e})") from None
+        self.result.reconnects += 1
+        self.last_progress = time.monotonic()  # the cloud redoes what the outage cost
+        log.warning("reconnected to the broker after %.1f s%s", self.last_progress - lost,
+                    f"; sent the {len(self.unanswered())} unanswered scans again"
+                    if self.opt.rate == "lossless" and len(self.unanswered()) else "")
 
     def absorb(self, seconds: float) -> None:
-        for arrived, body in self.broker.poll(seconds):
+        try:
+            replies = self.broker.poll(seconds)
+        except BrokerLost as e:
+            self.reconnect(e)
+            replies = []
+        for arrived, body in replies:
             self._reply(arrived, body)
         for w in self.opt.watchers:
             w.flush()
@@ -170,7 +224,10 @@ class _Session:
             for w in self.opt.watchers:
                 w.map(assembled)
         if not self.opt.whole_maps:
-            self.broker.publish_ack(wire.encode(ack))
+            try:
+                self.broker.publish_ack(wire.encode(ack))
+            except BrokerLost as e:
+                self.reconnect(e)  # that acknowledgement is lost: the next changes ask for a whole map
 
     def missing_final(self) -> list[str]:
         """What has not yet arrived at least as new as the last pose: "map", "trajectory"."""
@@ -182,8 +239,17 @@ class _Session:
         return self.result.sent - 1 - self.result.last_answered
 
     def wait_for_reply(self, why: str) -> None:
-        """Polls briefly; raises when nothing came for the whole timeout."""
+        """Polls briefly; resends the unanswered scans after `resend_after` seconds without a
+        reply; raises when nothing came for the whole timeout."""
         self.absorb(0.1)
+        now = time.monotonic()
+        if now - max(self.last_progress, self.last_resend) > self.opt.resend_after:
+            log.info("no reply for %g s: sending the %d unanswered scans again",
+                     self.opt.resend_after, len(self.unanswered()))
+            try:
+                self.resend()
+            except BrokerLost as e:
+                self.reconnect(e)
         if time.monotonic() - self.last_progress > self.opt.timeout:
             res = self.result
             raise GatewayError(
@@ -210,6 +276,8 @@ def _run(readings: list[LaserReading], options: ReplayOptions, drive) -> ReplayR
         raise GatewayError(f"unknown rate {options.rate!r} (choose {', '.join(RATES)})")
     if options.window < 1:
         raise GatewayError("--window must be at least 1")
+    if options.resend_after <= 0:
+        raise GatewayError("--resend-after must be above 0 seconds")
     sq, rq = scan_queue(options.session), reply_queue(options.session)
     broker = Broker(options.broker_url, sq, rq, options.connect_timeout,
                     None if options.whole_maps else ack_queue(options.session))

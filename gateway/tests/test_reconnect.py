@@ -1,0 +1,95 @@
+"""A broker restart and lost scans cost the replay a pause, not the session: the gateway reconnects,
+declares its queues again and sends its unanswered scans again (the cloud discards repeats)."""
+
+import json
+import subprocess
+import sys
+import threading
+import time
+
+from conftest import ACES_300
+from fake_cloud import FakeCloud
+from stormslam_gateway.carmen import read_carmen
+from stormslam_gateway.replay import ReplayOptions, replay
+
+READINGS = read_carmen(ACES_300)[:80]
+
+
+def start_cloud(url, session, **kw):
+    cloud = FakeCloud(url, session=session, **kw)
+    cloud.start()
+    assert cloud.ready.wait(10), "fake cloud did not start"
+    return cloud
+
+
+def test_a_broker_restart_mid_replay_loses_no_scan(rabbit_node):
+    session = f"t-restart-{time.time_ns()}"
+    cloud = start_cloud(rabbit_node.url, session, delay=0.03, reconnect=True, map_every=0)
+    outage = {}
+
+    def restart():
+        time.sleep(1.0)
+        rabbit_node.stop_app()  # connections closed, non-durable queues (and the scans in them) gone
+        outage["stopped"] = time.monotonic()
+        time.sleep(2.0)
+        rabbit_node.start_app()
+        outage["started"] = time.monotonic()
+
+    t = threading.Thread(target=restart)
+    t.start()
+    try:
+        result = replay(READINGS, ReplayOptions(broker_url=rabbit_node.url, session=session, progress=False,
+                                                timeout=20.0, resend_after=2.0, linger=0.1))
+    finally:
+        t.join()
+        cloud.stop()
+    assert "started" in outage, "the restart happened during the replay"
+    assert result.partial is None
+    assert (result.sent, result.answered, result.dropped(final=True)) == (80, 80, 0)
+    assert result.reconnects == 1 and cloud.reconnects >= 1
+    assert sorted(result.poses) == list(range(80))
+
+
+def test_a_lost_scan_is_sent_again_after_resend_after(broker_url):
+    session = f"t-resend-{time.time_ns()}"
+    cloud = start_cloud(broker_url, session, lose_once={7}, map_every=0)
+    try:
+        t0 = time.monotonic()
+        result = replay(READINGS[:20], ReplayOptions(broker_url=broker_url, session=session, progress=False,
+                                                     window=1, timeout=10.0, resend_after=0.5, linger=0.1))
+    finally:
+        cloud.stop()
+    assert (result.answered, result.reconnects) == (20, 0)
+    assert result.resent == 1 and cloud.duplicates == 0
+    assert time.monotonic() - t0 < 10.0
+
+
+def test_a_broker_that_stays_away_ends_the_run_partial_within_the_timeout(rabbit_node, tmp_path):
+    session = f"t-away-{time.time_ns()}"
+    cloud = start_cloud(rabbit_node.url, session, delay=0.02, map_every=5)
+    out = tmp_path / "out"
+    wire_file = tmp_path / "in.clf"
+    wire_file.write_text("".join(line for line in ACES_300.read_text().splitlines(keepends=True)[:200]))
+
+    def stop_soon():
+        time.sleep(1.0)
+        rabbit_node.stop_app()
+
+    t = threading.Thread(target=stop_soon)
+    t.start()
+    try:
+        t0 = time.monotonic()
+        p = subprocess.run([sys.executable, "-m", "stormslam_gateway", "replay", str(wire_file), "--broker",
+                            rabbit_node.url, "--session", session, "--out", str(out), "--timeout", "4",
+                            "--linger", "0.1", "--no-progress"], capture_output=True, text=True, timeout=60)
+        took = time.monotonic() - t0
+    finally:
+        t.join()
+        cloud.stop()
+        rabbit_node.start_app()
+    assert p.returncode == 1, p.stderr  # partial: what was answered is written
+    assert "reconnecting (for up to 4 s)" in p.stderr
+    assert "did not come back within --timeout 4 s" in p.stderr
+    assert took < 30
+    run = json.loads((out / "run.json").read_text())
+    assert run["partial"] is True and run["reconnects"] == 0 and run["answered"] > 0
