@@ -18,7 +18,9 @@ import org.stormslam.topology.settings.TopologySettings;
 /**
  * The embedded default in one JVM: ZooKeeper (Curator's TestingServer, loopback), an AMQP
  * broker (Qpid Broker-J, loopback) and Storm's LocalCluster using that ZooKeeper — or, for
- * either service, a real server given by URL / connect string. Closes what it started.
+ * either service, a real server given by URL / connect string. In an external ZooKeeper the
+ * run's Storm keeps its znodes under a root of its own ({@link LocalZkRoot}), deleted when the
+ * stack closes, also after a failure. Closes what it started.
  */
 public final class LocalStack implements AutoCloseable {
 
@@ -28,11 +30,13 @@ public final class LocalStack implements AutoCloseable {
   private final EmbeddedBroker broker;
   private final String amqpUrl;
   private final String zkConnect;
+  private final LocalZkRoot zkRoot;
   private final LocalCluster cluster;
 
-  private LocalStack(TestingServer zkServer, EmbeddedBroker broker, String amqpUrl,
-      String zkConnect, LocalCluster cluster) {
+  private LocalStack(TestingServer zkServer, LocalZkRoot zkRoot, EmbeddedBroker broker,
+      String amqpUrl, String zkConnect, LocalCluster cluster) {
     this.zkServer = zkServer;
+    this.zkRoot = zkRoot;
     this.broker = broker;
     this.amqpUrl = amqpUrl;
     this.zkConnect = zkConnect;
@@ -45,11 +49,14 @@ public final class LocalStack implements AutoCloseable {
    */
   public static LocalStack start(String amqpUrl, String zkConnect) throws Exception {
     TestingServer zk = null;
+    LocalZkRoot root = null;
     EmbeddedBroker broker = null;
     try {
       if (zkConnect == null) {
         zk = new TestingServer(true);
         zkConnect = "127.0.0.1:" + zk.getPort();
+      } else {
+        root = LocalZkRoot.create(zkConnect);
       }
       if (amqpUrl == null) {
         broker = EmbeddedBroker.start();
@@ -60,10 +67,16 @@ public final class LocalStack implements AutoCloseable {
       daemon.put(Config.STORM_ZOOKEEPER_SERVERS, List.of(hostPort[0]));
       daemon.put(Config.STORM_ZOOKEEPER_PORT,
           hostPort.length > 1 ? Integer.parseInt(hostPort[1]) : 2181);
+      if (root != null) {
+        daemon.put(Config.STORM_ZOOKEEPER_ROOT, root.path());
+      }
       daemon.put(Config.SUPERVISOR_WORKER_SHUTDOWN_SLEEP_SECS, 0);
       LocalCluster cluster = new LocalCluster.Builder().withDaemonConf(daemon).build();
-      return new LocalStack(zk, broker, amqpUrl, zkConnect, cluster);
+      return new LocalStack(zk, root, broker, amqpUrl, zkConnect, cluster);
     } catch (Exception e) {
+      if (root != null) {
+        root.close();
+      }
       if (broker != null) {
         broker.close();
       }
@@ -98,16 +111,22 @@ public final class LocalStack implements AutoCloseable {
 
   /**
    * Kills topology {@code name} at once and waits (at most 30 s) until it is gone and its
-   * worker has stopped: a spout still running would take the next gateway's scans.
+   * worker has stopped: a spout still running would take the next gateway's scans. A kill that
+   * fails (Nimbus lost its ZooKeeper session) is logged: closing the stack stops it anyway.
    */
-  public void kill(String name) throws Exception {
-    KillOptions now = new KillOptions();
-    now.set_wait_secs(0);
-    cluster.killTopologyWithOpts(name, now);
-    long deadline = System.nanoTime() + 30_000_000_000L;
-    while (System.nanoTime() < deadline && (cluster.getTopologySummaries().stream()
-        .anyMatch(s -> s.get_name().equals(name)) || usedWorkers() > 0)) {
-      Utils.sleep(100);
+  public void kill(String name) {
+    try {
+      KillOptions now = new KillOptions();
+      now.set_wait_secs(0);
+      cluster.killTopologyWithOpts(name, now);
+      long deadline = System.nanoTime() + 30_000_000_000L;
+      while (System.nanoTime() < deadline && (cluster.getTopologySummaries().stream()
+          .anyMatch(s -> s.get_name().equals(name)) || usedWorkers() > 0)) {
+        Utils.sleep(100);
+      }
+    } catch (Exception e) {
+      LOG.warn("topology {} not killed ({}): the LocalCluster's shutdown stops it", name,
+          e.toString());
     }
   }
 
@@ -122,6 +141,9 @@ public final class LocalStack implements AutoCloseable {
       cluster.close();
     } catch (Exception e) {
       LOG.warn("LocalCluster did not close cleanly: {}", e.toString());
+    }
+    if (zkRoot != null) {
+      zkRoot.close();
     }
     if (broker != null) {
       broker.close();
