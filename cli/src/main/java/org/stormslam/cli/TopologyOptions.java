@@ -1,8 +1,10 @@
 package org.stormslam.cli;
 
 import java.time.Duration;
+import java.util.Map;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.topology.settings.TopologySettings;
+import org.stormslam.topology.spout.LaserScanSpout;
 import picocli.CommandLine.Option;
 
 /**
@@ -24,6 +26,12 @@ public final class TopologyOptions {
       description = "longest wait of any step phase (default: ${DEFAULT-VALUE})")
   int stepTimeoutSeconds;
 
+  @Option(names = "--session-grace", paramLabel = "SECONDS", defaultValue = "10",
+      description = "how long a session's gateway may be away (gone from ZooKeeper) before the"
+          + " topology ends the session and drops its particles; a gateway restarted with"
+          + " --resume within it goes on with the same filter (default: ${DEFAULT-VALUE})")
+  int sessionGraceSeconds;
+
   @Option(names = "--zk", paramLabel = "CONNECT",
       description = "a running ZooKeeper, e.g. 127.0.0.1:2181 (map: default embedded; submit:"
           + " where gateways register)")
@@ -39,6 +47,14 @@ public final class TopologyOptions {
 
   public String zk() {
     return zk;
+  }
+
+  /** The Storm configuration these options add to the topology's. */
+  public Map<String, Object> stormConf() {
+    if (sessionGraceSeconds < 0) {
+      throw new UsageException("--session-grace " + sessionGraceSeconds + ": 0 or more");
+    }
+    return Map.of(LaserScanSpout.KEY_END_GRACE_MS, sessionGraceSeconds * 1000L);
   }
 
   /** The settings of a topology with these options (validated: an IllegalArgumentException). */

@@ -76,7 +76,7 @@ public final class ClusterMapCommand implements Callable<Integer> {
         TopologySettings.BROKER_FROM_WORKER_ENVIRONMENT, zk, gateway.session(), config);
     long t0 = System.nanoTime();
     String name = "stormslam-" + gateway.session();
-    if (SubmitTopology.submit(name, settings, workers) != 0) {
+    if (SubmitTopology.submit(name, settings, workers, topologyOptions.stormConf()) != 0) {
       return 1;
     }
     int code;

@@ -1,5 +1,6 @@
 package org.stormslam.cli.cluster;
 
+import java.util.Map;
 import java.util.concurrent.Callable;
 import org.apache.storm.Config;
 import org.apache.storm.StormSubmitter;
@@ -75,7 +76,7 @@ public final class SubmitTopology implements Callable<Integer> {
     } catch (ConfigException | IllegalArgumentException e) {
       return fail(2, e.getMessage());
     }
-    int code = submit(name, settings, workers);
+    int code = submit(name, settings, workers, topologyOptions.stormConf());
     if (code == 0) {
       System.out.printf("submitted %s: %d ScanMatcher task(s) on %d worker(s), %d particles, %s%n",
           name, settings.scanMatchers(), workers, settings.slam().particles(),
@@ -104,11 +105,14 @@ public final class SubmitTopology implements Callable<Integer> {
 
   /**
    * Submits the topology of {@code settings} as {@code name} on {@code workers} worker
-   * processes to the configured Nimbus: 0 submitted, 1 refused (the reason on stderr).
+   * processes to the configured Nimbus, with {@code extra} in its configuration: 0 submitted,
+   * 1 refused (the reason on stderr).
    */
-  static int submit(String name, TopologySettings settings, int workers) {
+  static int submit(String name, TopologySettings settings, int workers,
+      Map<String, Object> extra) {
     Config conf = SlamTopology.config(settings);
     conf.setNumWorkers(workers);
+    conf.putAll(extra);
     try {
       if (!nameAvailable(name)) {
         return fail(1, "a topology named '" + name + "' is already running (or the name is"

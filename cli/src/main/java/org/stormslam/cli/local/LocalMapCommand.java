@@ -1,6 +1,7 @@
 package org.stormslam.cli.local;
 
 import java.io.PrintWriter;
+import java.util.HashMap;
 import java.util.Locale;
 import java.util.Map;
 import java.util.concurrent.Callable;
@@ -53,6 +54,7 @@ public final class LocalMapCommand implements Callable<Integer> {
     // (the settings' checks: parallelism against particles, the timeout; any valid session)
     topologyOptions.settings(TopologySettings.BROKER_FROM_WORKER_ENVIRONMENT, null, "check",
         config);
+    topologyOptions.stormConf();
     if (checkpointInterval < 0) {
       throw new UsageException("--checkpoint-interval " + checkpointInterval + ": 0 or more");
     }
@@ -67,9 +69,11 @@ public final class LocalMapCommand implements Callable<Integer> {
       TopologySettings settings =
           topologyOptions.settings(stack.amqpUrl(), stack.zkConnect(), null, config);
       String topology = "stormslam-" + gateway.session();
-      stack.submit(topology, settings, checkpointInterval == 0
+      Map<String, Object> conf = new HashMap<>(topologyOptions.stormConf());
+      conf.putAll(checkpointInterval == 0
           ? Map.of(Checkpoints.KEY_STORE, "none")
           : Map.of(Checkpoints.KEY_STORE, "memory", Checkpoints.KEY_INTERVAL, checkpointInterval));
+      stack.submit(topology, settings, conf);
       err.printf(Locale.ROOT, "stormslam: topology %s with %d ScanMatcher tasks, %d particles;"
           + " replaying %s (%s)%n", topology, parallelism, config.particles(), files.input(),
           replayOptions.rate());

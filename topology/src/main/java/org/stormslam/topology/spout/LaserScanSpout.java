@@ -89,22 +89,35 @@ public final class LaserScanSpout extends BaseRichSpout {
     follow();
   }
 
-  /** Keeps serving the current session while its gateway is there, else takes the next. */
+  /**
+   * Keeps serving the current session while its gateway is there — and while it is briefly
+   * gone (a ZooKeeper restart or session expiry deletes its znode until it registers again):
+   * its scans are consumed on through the end grace. Then, or at once when another gateway
+   * waits, the session ends and the next is taken.
+   */
   private void follow() {
-    if (serving != null && (directory == null || directory.contains(serving.session()))
-        && source != null && source.isOpen()) {
-      return;
+    long now = System.nanoTime();
+    if (serving != null && directory != null) {
+      boolean present = directory.contains(serving.session());
+      if (!present && ending == null) {
+        LOG.info("the gateway of session {} is gone: the session ends unless it is back within"
+            + " {} ms", serving.session(), endGraceNanos / 1_000_000);
+        ending = serving.session();
+        goneAt = now;
+      } else if (present && serving.session().equals(ending)) {
+        LOG.info("the gateway of session {} is back after {} ms", ending,
+            (now - goneAt) / 1_000_000);
+        ending = null;
+      }
     }
-    if (serving != null && directory != null && !directory.contains(serving.session())) {
-      LOG.info("the gateway of session {} is gone", serving.session());
-      ending = serving.session();
-      goneAt = System.nanoTime();
+    if (ending != null && (now - goneAt >= endGraceNanos || anotherWaits())) {
       stop();
-    }
-    if (ending != null && System.nanoTime() - goneAt >= endGraceNanos) {
       end();
     }
-    if (System.nanoTime() < nextAttempt) {
+    if (serving != null && source != null && source.isOpen()) {
+      return;
+    }
+    if (now < nextAttempt) {
       return;
     }
     Gateway next = next();
@@ -112,10 +125,7 @@ public final class LaserScanSpout extends BaseRichSpout {
       return;
     }
     if (next.session().equals(ending)) {
-      LOG.info("the gateway of session {} is back", ending);
       ending = null;
-    } else if (ending != null) {
-      end();
     }
     stop();
     frames = new LinkedBlockingQueue<>(1024);
@@ -129,6 +139,11 @@ public final class LaserScanSpout extends BaseRichSpout {
       frames = null;
       nextAttempt = System.nanoTime() + RETRY_NANOS;
     }
+  }
+
+  /** Whether a gateway other than the one that went away is registered. */
+  private boolean anotherWaits() {
+    return directory.gateways().stream().anyMatch(g -> !g.session().equals(ending));
   }
 
   /** The session is over: its participants free what it held (queues, checkpoints, particles). */
