@@ -82,6 +82,38 @@ def rabbit_node():
     node.run("stop")
 
 
+class ZkNode:
+    """A private ZooKeeper that a test may restart, or restart with its data lost."""
+
+    SCRIPT = REPO / "tools" / "faults" / "zk-node.sh"
+
+    def __init__(self, port: int):
+        self.port, self.connect = port, f"127.0.0.1:{port}"
+
+    def run(self, command: str) -> int:
+        return subprocess.run([str(self.SCRIPT), command, str(self.port)], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL, timeout=120).returncode
+
+    def restart(self, lose_sessions: bool = False) -> None:
+        assert self.run("stop") == 0
+        if lose_sessions:
+            assert self.run("wipe") == 0
+        assert self.run("start") == 0
+
+
+@pytest.fixture(scope="session")
+def zk_node():
+    node = ZkNode(2184)
+    rc = node.run("start")
+    if rc != 0:
+        why = f"no private ZooKeeper on port 2184 (zk-node.sh start: exit {rc})"
+        if os.environ.get("CI") == "true":
+            pytest.fail(why + "; CI=true: tools/ci-services.sh installs zookeeper")
+        pytest.skip(why)
+    yield node
+    node.run("stop")
+
+
 @pytest.fixture
 def cloud_factory(broker_url):
     """Starts fake clouds (fake_cloud.py) on the test broker; stops them after the test."""

@@ -2,6 +2,7 @@
 declares its queues again and sends its unanswered scans again (the cloud discards repeats)."""
 
 import json
+import socket
 import subprocess
 import sys
 import threading
@@ -93,3 +94,96 @@ def test_a_broker_that_stays_away_ends_the_run_partial_within_the_timeout(rabbit
     assert took < 30
     run = json.loads((out / "run.json").read_text())
     assert run["partial"] is True and run["reconnects"] == 0 and run["answered"] > 0
+
+
+def _wait_for(predicate, seconds: float) -> bool:
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        if predicate():
+            return True
+        time.sleep(0.1)
+    return False
+
+
+class Forwarder(threading.Thread):
+    """TEST FIXTURE — a loopback TCP forwarder to a port that a test can cut, as a network would."""
+
+    def __init__(self, port: int):
+        super().__init__(daemon=True)
+        self.target, self.pairs, self.cut_until = port, [], 0.0
+        self.server = socket.create_server(("127.0.0.1", 0))
+        self.port = self.server.getsockname()[1]
+
+    def run(self):
+        while True:
+            try:
+                client, _ = self.server.accept()
+            except OSError:
+                return
+            if time.monotonic() < self.cut_until:
+                client.close()
+                continue
+            try:
+                upstream = socket.create_connection(("127.0.0.1", self.target))
+            except OSError:  # the server is restarting
+                client.close()
+                continue
+            self.pairs.append((client, upstream))
+            for a, b in ((client, upstream), (upstream, client)):
+                threading.Thread(target=self._pipe, args=(a, b), daemon=True).start()
+
+    @staticmethod
+    def _pipe(a, b):
+        try:
+            while data := a.recv(65536):
+                b.sendall(data)
+        except OSError:
+            pass
+        finally:
+            for s in (a, b):
+                try:
+                    s.close()
+                except OSError:
+                    pass
+
+    def cut(self, seconds: float) -> None:
+        self.cut_until = time.monotonic() + seconds
+        for pair in self.pairs:
+            for s in pair:
+                try:
+                    s.shutdown(socket.SHUT_RDWR)
+                except OSError:
+                    pass
+        self.pairs = []
+
+    def close(self):
+        self.server.close()
+
+
+def test_the_registration_comes_back_after_its_zookeeper_session_expired(zk_node):
+    from kazoo.client import KazooClient
+    from stormslam_gateway.registry import Registration, record
+    session = f"t-zk-{time.time_ns()}"
+    path = f"/stormslam/gateways/{session}"
+    link = Forwarder(zk_node.port)
+    link.start()
+    reg = Registration(f"127.0.0.1:{link.port}", record(session, "amqp://127.0.0.1:5672/%2F", "s", "r",
+                                                         "lossless"), session_timeout=2.0)
+    watcher = KazooClient(hosts=zk_node.connect, timeout=10.0)
+    watcher.start(timeout=10)
+    try:
+        assert watcher.exists(path) is not None
+        link.cut(5.0)  # ZooKeeper unreachable for longer than the session: it expires, the znode goes
+        assert _wait_for(lambda: watcher.exists(path) is None, 10), "the expired session's znode went"
+        assert _wait_for(lambda: watcher.exists(path) is not None, 15), "registered again"
+        assert reg.reregistered == 1
+        assert json.loads(watcher.get(path)[0])["session"] == session
+        zk_node.restart()  # a plain restart keeps the sessions: nothing to do
+        assert _wait_for(lambda: reg.zk.connected, 10)
+        time.sleep(1)
+        assert watcher.exists(path) is not None and reg.reregistered == 1
+    finally:
+        reg.close()
+        watcher.stop()
+        watcher.close()
+        link.close()

@@ -125,7 +125,7 @@ def _report(args, readings, result, session: str) -> None:
     run = {"session": session, "input": str(getattr(args, "input", "live")), "rate": args.rate,
            "sent": result.sent, "answered": result.answered, "dropped": result.dropped(final=True),
            "malformed": result.malformed, "ignored": result.ignored, "reconnects": result.reconnects,
-           "resent": result.resent, "map_replies": maps,
+           "resent": result.resent, "reregistered": result.reregistered, "map_replies": maps,
            "map_bytes": map_bytes, "elapsed_s": round(result.elapsed, 3),
            "partial": result.partial is not None, "reason": result.partial, "outputs": written}
     (args.out / "run.json").write_text(json.dumps(run, indent=2) + "\n")

@@ -1,11 +1,18 @@
 """ZooKeeper registration (kazoo): an ephemeral znode /stormslam/gateways/<session> whose JSON
-data tells the topology's spout where the session's channels are (docs/gateway-protocol.md)."""
+data tells the topology's spout where the session's channels are (docs/gateway-protocol.md).
+
+The registration outlives a ZooKeeper restart: kazoo reconnects on its own (bounded backoff), and
+when the ZooKeeper session expired meanwhile — its ephemeral znode is then gone — the znode is
+created again as soon as ZooKeeper is back. The topology keeps the session's particles while the
+gateway is away for less than its end grace (`--session-grace`)."""
 
 import json
 import logging
+import threading
 from datetime import datetime, timezone
 
-from kazoo.client import KazooClient
+from kazoo.client import KazooClient, KazooState
+from kazoo.exceptions import NodeExistsError
 from kazoo.handlers.threading import KazooTimeoutError
 
 from .errors import GatewayError
@@ -13,6 +20,7 @@ from .session import znode
 from .wire import VERSION
 
 logging.getLogger("kazoo").setLevel(logging.CRITICAL)  # its retry chatter is not for users
+log = logging.getLogger(__name__)
 
 
 def record(session: str, broker_url: str, scan_queue: str, reply_queue: str, rate: str) -> dict:
@@ -24,14 +32,22 @@ def record(session: str, broker_url: str, scan_queue: str, reply_queue: str, rat
 # kazoo's timeout is also the ZooKeeper session's: a gateway (or a ZooKeeper) starved of CPU for a
 # few seconds must not lose its ephemeral znode, which ends the session in the topology
 SESSION_TIMEOUT = 30.0
+RECONNECT_MAX_DELAY = 2.0  # seconds between kazoo's reconnection attempts, at most
 
 
 class Registration:
-    """Registers on construction; `close()` removes the znode and disconnects."""
+    """Registers on construction; `close()` removes the znode and disconnects. With `take_over`
+    (a gateway resuming its session) a znode left by the session's previous gateway, whose
+    ZooKeeper session has not expired yet, is replaced."""
 
-    def __init__(self, connect: str, data: dict, timeout: float = 5.0):
+    def __init__(self, connect: str, data: dict, timeout: float = 5.0, take_over: bool = False,
+                 session_timeout: float = SESSION_TIMEOUT):
         self.path = znode(data["session"])
-        self.zk = KazooClient(hosts=connect, timeout=SESSION_TIMEOUT, connection_retry={"max_tries": 1})
+        self.data = json.dumps(data).encode()
+        self.reregistered = 0  # znodes created again after an expired ZooKeeper session
+        self._expired = threading.Event()
+        self.zk = KazooClient(hosts=connect, timeout=session_timeout,
+                              connection_retry={"max_tries": -1, "max_delay": RECONNECT_MAX_DELAY})
         try:
             self.zk.start(timeout=timeout)
         except KazooTimeoutError:
@@ -39,12 +55,37 @@ class Registration:
             self.zk.close()
             raise GatewayError(f"cannot reach ZooKeeper at {connect} within {timeout:g} s") from None
         try:
-            self.zk.create(self.path, json.dumps(data).encode(), ephemeral=True, makepath=True)
+            if take_over and self.zk.exists(self.path):
+                self.zk.delete(self.path)
+            self.zk.create(self.path, self.data, ephemeral=True, makepath=True)
         except Exception as e:
             self.close()
             raise GatewayError(f"cannot register {self.path} in ZooKeeper at {connect}: {type(e).__name__}: {e}") from None
+        self.zk.add_listener(self._on_state)
+
+    def _on_state(self, state) -> None:
+        # kazoo's event thread: nothing blocking here
+        if state == KazooState.LOST and not self._expired.is_set():
+            self._expired.set()
+            log.warning("the ZooKeeper session expired (ZooKeeper restarted or unreachable): %s is "
+                        "gone; registering again when ZooKeeper is back", self.path)
+        elif state == KazooState.CONNECTED and self._expired.is_set():
+            self.zk.handler.spawn(self._register_again)
+
+    def _register_again(self) -> None:
+        try:
+            self.zk.create(self.path, self.data, ephemeral=True, makepath=True)
+        except NodeExistsError:
+            pass  # registered by an earlier attempt
+        except Exception as e:  # ZooKeeper gone again: the next CONNECTED tries again
+            log.warning("registering %s again failed: %s: %s", self.path, type(e).__name__, e)
+            return
+        self._expired.clear()
+        self.reregistered += 1
+        log.warning("registered %s again in ZooKeeper", self.path)
 
     def close(self) -> None:
+        self.zk.remove_listener(self._on_state)
         try:
             if self.zk.connected and self.zk.exists(self.path):
                 self.zk.delete(self.path)

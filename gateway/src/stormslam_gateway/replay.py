@@ -71,6 +71,7 @@ class ReplayResult:
     ignored: int = 0
     reconnects: int = 0  # broker connections lost and made again
     resent: int = 0  # scans sent again (after a reconnect, or --resend-after without a reply)
+    reregistered: int = 0  # ZooKeeper registrations made again after an expired session
     elapsed: float = 0.0
     partial: str | None = None  # why the run ended before every scan was answered, if it did
 
@@ -297,6 +298,7 @@ def _run(readings: list[LaserReading], options: ReplayOptions, drive) -> ReplayR
         finally:
             s.bar.close()
         s.result.elapsed = time.monotonic() - s.start
+        s.result.reregistered = registration.reregistered if registration else 0
         return s.result
     finally:
         if registration:
