@@ -51,7 +51,8 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
     this.settings = TopologySettings.fromStormConf(conf);
     this.scanMatchers = context.getComponentTasks(Components.SCAN_MATCHER).size();
     this.counters = new Counters(context, "dispatcher",
-        "rejected", "dropped", "gated", "processed", "stale", "abandoned", "rewinds");
+        "rejected", "dropped", "gated", "processed", "stale", "answered_again", "abandoned",
+        "rewinds");
     this.checkpoints = Checkpoints.fromStormConf(conf);
   }
 

@@ -6,6 +6,7 @@ import java.util.ArrayList;
 import java.util.Deque;
 import java.util.HashMap;
 import java.util.HashSet;
+import java.util.LinkedHashMap;
 import java.util.List;
 import java.util.Map;
 import java.util.Set;
@@ -39,6 +40,11 @@ import org.stormslam.topology.messages.StepOutcome;
 public final class DispatchSession {
 
   private static final Logger LOG = LoggerFactory.getLogger(DispatchSession.class);
+  /**
+   * Answers kept for scans sent again: a lossless gateway has at most its window (default 2)
+   * unanswered, so only the last few can be asked for again.
+   */
+  private static final int RECENT_ANSWERS = 64;
 
   /** Where the session's results go (the bolt's streams). */
   public interface Out {
@@ -74,6 +80,18 @@ public final class DispatchSession {
   private UpdateGate gate;
   private Snapshot snapshot;
   private final List<ScanFrame> takenSinceSnapshot = new ArrayList<>();
+  /**
+   * The latest answers, by sequence: a gateway sends a scan again when its answer did not reach
+   * it (lost in a broker restart, or sent while the gateway was away and resuming); the scan is
+   * not taken twice, but its answer goes again, exactly as the first time.
+   */
+  private final Map<Long, PoseReply> recentAnswers = new LinkedHashMap<>() {
+    @Override
+    protected boolean removeEldestEntry(Map.Entry<Long, PoseReply> eldest) {
+      return size() > RECENT_ANSWERS;
+    }
+  };
+  private final List<PoseReply> answerAgain = new ArrayList<>();
   /** The highest sequence answered: scans taken again after a rewind are not answered twice. */
   private long answeredThrough = -1;
   /** The rewind under way: waiting for every live task to have gone back. */
@@ -145,6 +163,12 @@ public final class DispatchSession {
       return;
     }
     if (frame.sequence() <= lastSequence) {
+      PoseReply answered = recentAnswers.get(frame.sequence());
+      if (answered != null) {
+        events.count("answered_again");
+        answerAgain.add(answered);
+        return;
+      }
       events.count("stale");
       LOG.warn("session {}: scan {} again (or out of order after {}): discarded", session,
           frame.sequence(), lastSequence);
@@ -250,6 +274,10 @@ public final class DispatchSession {
 
   /** Finishes the step in flight when it is complete, then takes waiting scans. */
   public void drain(Out out) {
+    for (PoseReply again : answerAgain) {
+      out.answer(again);
+    }
+    answerAgain.clear();
     if (rewinding != null) {
       if (!rewoundEverywhere()) {
         return;
@@ -372,6 +400,7 @@ public final class DispatchSession {
   private void answer(PoseReply reply, Out out) {
     if (reply.sequence() > answeredThrough) {
       answeredThrough = reply.sequence();
+      recentAnswers.put(reply.sequence(), reply);
       out.answer(reply);
     }
   }

@@ -78,4 +78,35 @@ class DispatcherBoltTest {
     assertTrue(h.collector.on(Streams.POSES).isEmpty());
     assertTrue(h.collector.errors.isEmpty());
   }
+
+  @Test
+  void aScanSentAgainIsNotTakenTwiceButItsAnswerGoesAgain() throws Exception {
+    DispatcherBolt bolt = new DispatcherBolt();
+    BoltHarness h = harness(bolt);
+    List<LaserReading> aces = BoltTests.aces();
+    bolt.execute(h.tuple(Components.SPOUT, 0, "default", scan(0, aces.get(0))));
+    bolt.execute(h.tuple(Components.RESAMPLER, 0, Streams.OUTCOMES,
+        new StepOutcome(SESSION, 0, new Pose2D(1, 2, 0.5), new double[9], List.of(),
+            new int[] {0, 1})));
+    for (int t = 0; t < 2; t++) {
+      bolt.execute(h.tuple(Components.SCAN_MATCHER, t, Streams.READY,
+          new ReadyMessage(SESSION, 0, t, 1, 0, true)));
+    }
+    bolt.execute(h.tuple(Components.SPOUT, 0, "default", scan(1, aces.get(1))));
+    List<PoseReply> first = h.collector.messages(Streams.POSES, PoseReply.class);
+    assertEquals(List.of(0L, 1L), first.stream().map(PoseReply::sequence).toList());
+
+    // the gateway did not get them (a broker restart, a resumed gateway): it sends both again
+    bolt.execute(h.tuple(Components.SPOUT, 0, "default", scan(0, aces.get(0))));
+    bolt.execute(h.tuple(Components.SPOUT, 0, "default", scan(1, aces.get(1))));
+    List<PoseReply> all = h.collector.messages(Streams.POSES, PoseReply.class);
+    assertEquals(4, all.size());
+    for (int k = 0; k < 2; k++) {
+      assertEquals(first.get(k).sequence(), all.get(2 + k).sequence());
+      assertEquals(first.get(k).step(), all.get(2 + k).step());
+      assertEquals(first.get(k).pose(), all.get(2 + k).pose(), "the same answer again");
+    }
+    assertEquals(1, h.collector.on(Streams.READINGS).size(), "no step taken again");
+    assertEquals(2, h.collector.on(Streams.ODOMETRY).size(), "no reading taken again");
+  }
 }
