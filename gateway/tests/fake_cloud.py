@@ -10,7 +10,7 @@ stop answering after a number of scans (`stop_after`), be slow (`delay`), send n
 one). With `changes=True` it reads the gateway's map acknowledgements and sends each map after
 the first acknowledged one as changes on the newest acknowledged map (one patch of the whole
 grid). The session is given, or discovered in ZooKeeper like the topology's spout does. Like the
-topology's dispatcher it discards a scan it has taken already (a gateway's resend). With
+topology's dispatcher it does not take a scan twice (a gateway's resend): it answers it again. With
 `reconnect=True` it survives a broker restart as the topology does: it connects again and declares
 its queues again, and publishes with confirms, sending a reply again that did not get through (as
 the topology's send bolts do); `lose_once` names sequences whose first arrival it ignores (lost on the way).
@@ -48,6 +48,7 @@ class FakeCloud(threading.Thread):
         self.changes, self.acked, self.changes_sent = changes, -1, 0
         self.reconnect, self.lose_once = reconnect, set(lose_once)
         self.duplicates = self.reconnects = 0
+        self.answers: dict[int, bytes] = {}  # the pose reply of every scan answered
         self.unsent: list[tuple[str, bytes]] = []  # replies not confirmed when the broker went
         self.odometry: dict[int, tuple] = {}  # of every scan received
         self.discovered: dict | None = None
@@ -123,6 +124,8 @@ class FakeCloud(threading.Thread):
             return
         if frame.sequence in self.odometry:
             self.duplicates += 1
+            if frame.sequence in self.answers:
+                self._publish(ch, replies, self.answers[frame.sequence])
             return
         self.received += 1
         self.odometry[frame.sequence] = frame.reading.odometry
@@ -139,7 +142,8 @@ class FakeCloud(threading.Thread):
         pose = wire.PoseReply(frame.session, step, frame.sequence, frame.reading.odometry,
                               (0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.001),
                               (("compute", 1.0 + frame.sequence % 3), ("io", 0.5)))
-        self._publish(ch, replies, wire.encode(pose))
+        self.answers[frame.sequence] = wire.encode(pose)
+        self._publish(ch, replies, self.answers[frame.sequence])
         if self.map_every and step % self.map_every == 0:
             cells = np.full(4 * 3, -1, dtype=np.int8)
             cells[:step % 12 + 1] = 0

@@ -187,3 +187,54 @@ def test_the_registration_comes_back_after_its_zookeeper_session_expired(zk_node
         watcher.stop()
         watcher.close()
         link.close()
+
+
+def _replay_command(input_file, url, out, *extra):
+    return [sys.executable, "-m", "stormslam_gateway", "replay", str(input_file), "--broker", url, "--out",
+            str(out), "--timeout", "10", "--resend-after", "1", "--linger", "2", "--no-progress", *extra]
+
+
+def _journaled(out) -> int:
+    path = out / "answers.jsonl"
+    return len(path.read_text().splitlines()) - 1 if path.exists() else 0
+
+
+def test_a_killed_gateway_resumed_ends_with_the_outputs_of_an_uninterrupted_run(broker_url, tmp_path):
+    log = tmp_path / "in.clf"
+    log.write_text("".join(ACES_300.read_text().splitlines(keepends=True)[:260]))
+    outputs = {}
+    for name, kill_after in (("whole", None), ("resumed", 25)):
+        session = f"t-resume-{name}-{time.time_ns()}"
+        out = tmp_path / name
+        cloud = start_cloud(broker_url, session, delay=0.01, map_every=10)
+        try:
+            if kill_after is None:
+                subprocess.run(_replay_command(log, broker_url, out, "--session", session), check=True,
+                               timeout=120, capture_output=True)
+            else:
+                first = subprocess.Popen(_replay_command(log, broker_url, out, "--session", session),
+                                         stderr=subprocess.DEVNULL)
+                assert _wait_for(lambda: _journaled(out) >= kill_after, 60), "answers journaled"
+                first.kill()  # SIGKILL: no outputs, no goodbye; its queues stay on the broker
+                first.wait(10)
+                assert not (out / "run.json").exists()
+                p = subprocess.run(_replay_command(log, broker_url, out, "--resume", session), timeout=120,
+                                   capture_output=True, text=True)
+                assert p.returncode == 0, p.stderr
+                assert f"resuming session {session} after its" in p.stderr
+                assert not (out / "answers.jsonl").exists(), "a complete run leaves no journal"
+        finally:
+            cloud.stop()
+        outputs[name] = {f: (out / f).read_bytes() for f in ("trajectory.tum", "trajectory_online.tum",
+                                                                "map.pgm")}
+        assert json.loads((out / "run.json").read_text())["partial"] is False
+    for f, whole in outputs["whole"].items():
+        assert outputs["resumed"][f] == whole, f"{f} of the resumed run differs"
+    assert len(outputs["whole"]["trajectory.tum"].splitlines()) == len(read_carmen(log))
+
+
+def test_resume_needs_the_interrupted_runs_journal(broker_url, tmp_path):
+    p = subprocess.run(_replay_command(ACES_300, broker_url, tmp_path / "empty", "--resume", "no-such-session"),
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2
+    assert "--resume no-such-session: no answers.jsonl in" in p.stderr

@@ -109,6 +109,7 @@ def _watchers(args, total: int, source: str) -> list:
 
 def _options(args, url: str, session: str, watchers: list) -> ReplayOptions:
     return ReplayOptions(broker_url=url, session=session, zk=args.zk, rate=args.rate, window=args.window,
+                         journal=args.out, resume=getattr(args, "resume", None) is not None,
                          timeout=args.timeout, resend_after=args.resend_after, linger=args.linger,
                          progress=not args.no_progress and sys.stderr.isatty(), whole_maps=args.whole_maps,
                          watchers=tuple(watchers))
@@ -142,7 +143,9 @@ def _report(args, readings, result, session: str) -> None:
 def cmd_replay(args) -> None:
     url = _broker_url(args)
     readings = _load(args)
-    session = check_session(args.session or new_session(args.input))
+    if args.resume is not None and args.session is not None:
+        raise GatewayError("--resume names the session: no --session with it")
+    session = check_session(args.resume or args.session or new_session(args.input))
     watchers = _watchers(args, len(readings), str(args.input))
     print(f"session {session}: replaying {len(readings)} readings ({args.rate})", file=sys.stderr)
     try:
@@ -249,6 +252,10 @@ def parser() -> argparse.ArgumentParser:
     r = sub.add_parser("replay", help="stream an input to the cloud through a broker and write the results")
     _input_args(r)
     r.add_argument("--rate", choices=RATES, default="lossless")
+    r.add_argument("--resume", metavar="SESSION",
+                   help="go on with SESSION, interrupted (killed, cut off) before its end, from its last "
+                        "answered reading: give the same input and --out; the cloud still holds the "
+                        "session while the gateway is back within its --session-grace (default 10 s)")
     _session_args(r)
     r.set_defaults(run=cmd_replay)
     z = sub.add_parser("live", help="map a running ROS 2 system bridged with zenoh-bridge-ros2dds")

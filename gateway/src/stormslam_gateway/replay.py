@@ -26,7 +26,9 @@ from tqdm import tqdm
 from . import wire
 from .broker import Broker, BrokerLost, redact
 from .errors import GatewayError
+from . import journal
 from .geometry import Pose, ominus, oplus
+from .journal import Journal
 from .maps import MapAssembler
 from .outputs import write_map, write_timings, write_tum
 from .reading import LaserReading
@@ -53,6 +55,8 @@ class ReplayOptions:
     progress: bool = True
     whole_maps: bool = False  # acknowledge no maps: the cloud then sends every map whole
     watchers: tuple = ()  # live outputs (live.LiveFeed, foxglove_feed.FoxgloveFeed): told of every reply
+    journal: Path | None = None  # folder of the answers journal (journal.py), if one is kept
+    resume: bool = False  # go on with the session from the journal's answers (journal.load)
 
 
 @dataclass
@@ -97,10 +101,17 @@ class ReplayResult:
 class _Session:
     """The replay loop's state: what was sent when, and what came back."""
 
-    def __init__(self, readings, options: ReplayOptions, broker: Broker):
+    def __init__(self, readings, options: ReplayOptions, broker: Broker, answers: list[dict] = ()):
         self.readings, self.opt, self.broker = readings, options, broker
         self.result = ReplayResult()
         self.sent_at: dict[int, float] = {}
+        for a in answers:  # a resumed session: what was answered before
+            self._accept(a["sequence"], a["step"], tuple(a["pose"]), tuple(a["covariance"]),
+                         {"sequence": a["sequence"], "stamp": readings[a["sequence"]].stamp,
+                          "latency_ms": a["latency_ms"], "trace": dict(a["trace"])})
+        self.result.sent = self.first = self.result.last_answered + 1
+        self.journal = (Journal(options.journal, options.session, append=bool(answers))
+                        if options.journal else None)
         self.last_progress = time.monotonic()
         self.last_resend = 0.0
         self.bar = tqdm(total=len(readings), unit="scan", disable=not options.progress, leave=True,
@@ -183,12 +194,11 @@ class _Session:
             if msg.sequence not in self.sent_at or msg.sequence in res.poses:
                 res.ignored += 1
                 return
-            res.poses[msg.sequence] = msg.pose
-            res.last_step = max(res.last_step, msg.step)
-            res.covariances[msg.sequence] = msg.covariance
-            res.timings.append({"sequence": msg.sequence, "stamp": self.readings[msg.sequence].stamp,
-                                "latency_ms": (now - self.sent_at[msg.sequence]) * 1e3,
-                                "trace": dict(msg.timings)})
+            timing = {"sequence": msg.sequence, "stamp": self.readings[msg.sequence].stamp,
+                      "latency_ms": (now - self.sent_at[msg.sequence]) * 1e3, "trace": dict(msg.timings)}
+            self._accept(msg.sequence, msg.step, msg.pose, msg.covariance, timing)
+            if self.journal:
+                self.journal.answer(msg.sequence, msg.step, msg.pose, msg.covariance, timing)
             if self.unplaced_map_bytes:
                 res.map_bytes[msg.sequence] = self.unplaced_map_bytes
                 self.unplaced_map_bytes = 0
@@ -209,6 +219,13 @@ class _Session:
                     w.trajectory(msg.poses.tolist())
         else:
             res.ignored += 1  # a scan frame on the reply queue
+
+    def _accept(self, sequence: int, step: int, pose: Pose, covariance, timing: dict) -> None:
+        res = self.result
+        res.poses[sequence] = pose
+        res.last_step = max(res.last_step, step)
+        res.covariances[sequence] = covariance
+        res.timings.append(timing)
 
     def _map(self, msg: wire.MapReply | wire.MapChanges, size: int) -> None:
         """Assembles and acknowledges a map reply; its bytes go to the newest answered reading."""
@@ -284,10 +301,15 @@ def _run(readings: list[LaserReading], options: ReplayOptions, drive) -> ReplayR
                     None if options.whole_maps else ack_queue(options.session))
     registration = None
     try:
+        answers = journal.load(options.journal, options.session) if options.resume else []
+        if answers:
+            log.warning("resuming session %s after its %d answered readings (the last: %d)", options.session,
+                        len(answers), answers[-1]["sequence"])
         if options.zk:
             registration = Registration(options.zk, record(options.session, redact(options.broker_url), sq, rq,
-                                                           options.rate), options.connect_timeout)
-        s = _Session(readings, options, broker)
+                                                           options.rate), options.connect_timeout,
+                                        take_over=options.resume)
+        s = _Session(readings, options, broker, answers)
         try:
             drive(s)
         except (GatewayError, KeyboardInterrupt) as e:
@@ -297,6 +319,8 @@ def _run(readings: list[LaserReading], options: ReplayOptions, drive) -> ReplayR
             s.result.partial = str(e) if isinstance(e, GatewayError) else "interrupted"
         finally:
             s.bar.close()
+            if s.journal:
+                s.journal.close(complete=s.result.partial is None)
         s.result.elapsed = time.monotonic() - s.start
         s.result.reregistered = registration.reregistered if registration else 0
         return s.result
@@ -308,8 +332,8 @@ def _run(readings: list[LaserReading], options: ReplayOptions, drive) -> ReplayR
 
 def _stream(s: _Session) -> None:
     opt, n = s.opt, len(s.readings)
-    t0_wall, t0_rec = time.monotonic(), s.readings[0].stamp
-    for i in range(n):
+    t0_wall, t0_rec = time.monotonic(), s.readings[s.first].stamp
+    for i in range(s.first, n):
         if opt.rate == "lossless":
             while s.in_flight() >= opt.window:
                 s.wait_for_reply(f"waiting to send scan {i}")
