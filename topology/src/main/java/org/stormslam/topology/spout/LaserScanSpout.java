@@ -108,6 +108,9 @@ public final class LaserScanSpout extends BaseRichSpout {
         LOG.info("the gateway of session {} is back after {} ms", ending,
             (now - goneAt) / 1_000_000);
         ending = null;
+        // a gateway that ended early deleted its queues and declared them again on resuming:
+        // consume the new scan queue (the scans taken from the old one are kept)
+        closeSource();
       }
     }
     if (ending != null && (now - goneAt >= endGraceNanos || anotherWaits())) {
@@ -127,8 +130,10 @@ public final class LaserScanSpout extends BaseRichSpout {
     if (next.session().equals(ending)) {
       ending = null;
     }
+    BlockingQueue<byte[]> taken =
+        serving != null && serving.session().equals(next.session()) ? frames : null;
     stop();
-    frames = new LinkedBlockingQueue<>(1024);
+    frames = taken != null ? taken : new LinkedBlockingQueue<>(1024);
     try {
       source = QueueSource.scans(settings.amqpUrl(), next.scanQueue(), settings.stepTimeout(),
           frames);
@@ -162,12 +167,16 @@ public final class LaserScanSpout extends BaseRichSpout {
   }
 
   private void stop() {
+    closeSource();
+    serving = null;
+    frames = null;
+  }
+
+  private void closeSource() {
     if (source != null) {
       source.close();
       source = null;
     }
-    serving = null;
-    frames = null;
   }
 
   /** A deactivated (or dying) topology stops consuming: another may serve the session. */
