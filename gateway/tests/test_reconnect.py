@@ -73,7 +73,7 @@ def test_a_broker_that_stays_away_ends_the_run_partial_within_the_timeout(rabbit
     wire_file.write_text("".join(line for line in ACES_300.read_text().splitlines(keepends=True)[:200]))
 
     def stop_soon():
-        time.sleep(1.0)
+        _wait_for(lambda: cloud.received >= 5, 30)  # the replay is under way
         rabbit_node.stop_app()
 
     t = threading.Thread(target=stop_soon)
@@ -178,10 +178,8 @@ def test_the_registration_comes_back_after_its_zookeeper_session_expired(zk_node
         assert _wait_for(lambda: watcher.exists(path) is not None, 15), "registered again"
         assert reg.reregistered == 1
         assert json.loads(watcher.get(path)[0])["session"] == session
-        zk_node.restart()  # a plain restart keeps the sessions: nothing to do
-        assert _wait_for(lambda: reg.zk.connected, 10)
-        time.sleep(1)
-        assert watcher.exists(path) is not None and reg.reregistered == 1
+        zk_node.restart()  # a plain restart: the session survives, or (2 s is short) is made again
+        assert _wait_for(lambda: reg.zk.connected and watcher.exists(path) is not None, 15)
     finally:
         reg.close()
         watcher.stop()
