@@ -49,69 +49,63 @@ def zk_connect() -> str:
     return ZK_CONNECT
 
 
-class RabbitNode:
-    """A private RabbitMQ node that a test may restart as an operator would."""
+class PrivateServer:
+    """A server of the test's own (tools/faults/NAME.sh on its own port) that a test may stop and
+    start as an operator would, never the shared one."""
 
-    SCRIPT = REPO / "tools" / "faults" / "rabbit-node.sh"
-
-    def __init__(self, port: int):
-        self.port = port
-        self.url = f"amqp://guest:guest@127.0.0.1:{port}/%2F"  # test fixture: loopback, default guest
+    def __init__(self, script: str, port: int):
+        self.script, self.port = REPO / "tools" / "faults" / script, port
 
     def run(self, command: str) -> int:
-        return subprocess.run([str(self.SCRIPT), command, str(self.port)], stdout=subprocess.DEVNULL,
+        return subprocess.run([str(self.script), command, str(self.port)], stdout=subprocess.DEVNULL,
                               stderr=subprocess.DEVNULL, timeout=120).returncode
 
+    def must(self, *commands: str) -> None:
+        for c in commands:
+            assert self.run(c) == 0, f"{self.script.name} {c} {self.port} failed"
+
+
+class RabbitNode(PrivateServer):
+    def __init__(self, port: int):
+        super().__init__("rabbit-node.sh", port)
+        self.url = f"amqp://guest:guest@127.0.0.1:{port}/%2F"  # test fixture: loopback, default guest
+
     def stop_app(self) -> None:
-        assert self.run("stop-app") == 0
+        self.must("stop-app")  # connections closed, non-durable queues deleted
 
     def start_app(self) -> None:
-        assert self.run("start-app") == 0
+        self.must("start-app")
+
+
+class ZkNode(PrivateServer):
+    def __init__(self, port: int):
+        super().__init__("zk-node.sh", port)
+        self.connect = f"127.0.0.1:{port}"
+
+    def restart(self) -> None:
+        self.must("stop", "start")  # the sessions survive (clients back within their timeout)
+
+
+def _started(server: PrivateServer, what: str, package: str):
+    rc = server.run("start")
+    if rc != 0:
+        why = f"no private {what} on port {server.port} ({server.script.name} start: exit {rc})"
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"{why}; CI=true: tools/ci-services.sh installs {package}")
+        pytest.skip(why)
+    return server
 
 
 @pytest.fixture(scope="session")
 def rabbit_node():
-    node = RabbitNode(5675)
-    rc = node.run("start")
-    if rc != 0:
-        why = f"no private RabbitMQ node on port 5675 (rabbit-node.sh start: exit {rc})"
-        if os.environ.get("CI") == "true":
-            pytest.fail(why + "; CI=true: tools/ci-services.sh installs rabbitmq-server")
-        pytest.skip(why)
-    yield node
-    node.run("stop")
-
-
-class ZkNode:
-    """A private ZooKeeper that a test may restart, or restart with its data lost."""
-
-    SCRIPT = REPO / "tools" / "faults" / "zk-node.sh"
-
-    def __init__(self, port: int):
-        self.port, self.connect = port, f"127.0.0.1:{port}"
-
-    def run(self, command: str) -> int:
-        return subprocess.run([str(self.SCRIPT), command, str(self.port)], stdout=subprocess.DEVNULL,
-                              stderr=subprocess.DEVNULL, timeout=120).returncode
-
-    def restart(self, lose_sessions: bool = False) -> None:
-        assert self.run("stop") == 0
-        if lose_sessions:
-            assert self.run("wipe") == 0
-        assert self.run("start") == 0
+    yield _started(RabbitNode(5675), "RabbitMQ node", "rabbitmq-server")
+    RabbitNode(5675).run("stop")
 
 
 @pytest.fixture(scope="session")
 def zk_node():
-    node = ZkNode(2184)
-    rc = node.run("start")
-    if rc != 0:
-        why = f"no private ZooKeeper on port 2184 (zk-node.sh start: exit {rc})"
-        if os.environ.get("CI") == "true":
-            pytest.fail(why + "; CI=true: tools/ci-services.sh installs zookeeper")
-        pytest.skip(why)
-    yield node
-    node.run("stop")
+    yield _started(ZkNode(2184), "ZooKeeper", "zookeeper")
+    ZkNode(2184).run("stop")
 
 
 @pytest.fixture

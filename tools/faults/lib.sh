@@ -30,7 +30,7 @@ run = json.loads((out / "fault" / "run.json").read_text()) if (out / "fault" / "
 same = {f: (out / "serial" / f).exists() and (out / "fault" / f).exists()
         and (out / "serial" / f).read_bytes() == (out / "fault" / f).read_bytes() for f in ("trajectory.tum", "map.pgm")}
 # the first answer after the fault: the gateway's timings carry no wall clock, so the logs tell
-events = {"topology back": re.findall(r"the broker is back: \d+ connections reconnected after ([\d.]+) s", log),
+events = {"topology back": re.findall(r"the broker is back after ([\d.]+) s", log),
           "gateway back": re.findall(r"reconnected to the broker after ([\d.]+) s", log),
           "gateway gone / back": re.findall(r"is (gone|back after \d+ ms)", log),
           "registered again": re.findall(r"registered (\S+) again", log),

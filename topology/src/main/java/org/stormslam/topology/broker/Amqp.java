@@ -5,6 +5,7 @@ import com.rabbitmq.client.Connection;
 import com.rabbitmq.client.ConnectionFactory;
 import com.rabbitmq.client.DeliverCallback;
 import com.rabbitmq.client.RecoveryDelayHandler;
+import com.rabbitmq.client.ShutdownSignalException;
 import com.rabbitmq.client.impl.DefaultExceptionHandler;
 import java.io.IOException;
 import java.time.Duration;
@@ -141,10 +142,15 @@ public final class Amqp {
         Thread.currentThread().interrupt();
         taken = false;
       }
-      if (taken) {
-        channel.basicAck(deliveryTag, false);
-      } else {
-        channel.basicNack(deliveryTag, false, true);
+      try {
+        if (taken) {
+          channel.basicAck(deliveryTag, false);
+        } else {
+          channel.basicNack(deliveryTag, false, true);
+        }
+      } catch (IOException | ShutdownSignalException e) {
+        // the broker went: an unacknowledged message is redelivered (or went with the queue),
+        // and the connection reconnects by itself
       }
     };
     channel.basicConsume(queue, false, deliver, tag -> { });

@@ -18,7 +18,7 @@ import org.slf4j.LoggerFactory;
  * The broker outages this JVM's stormslam connections went through: a connection the broker
  * closed (a restart, {@code rabbitmqctl stop_app}) reconnects by itself ({@link Amqp#factory})
  * and re-declares what it declared; this logs an outage once, when the first connection loses
- * the broker and when the last one is back, and counts the connections recovered. JVM-wide and
+ * the broker and when the first one is back, and counts the connections recovered. JVM-wide and
  * thread-safe (the client's recovery threads report here).
  */
 public final class BrokerOutages {
@@ -28,8 +28,8 @@ public final class BrokerOutages {
   private static final Set<Connection> RECOVERING =
       Collections.newSetFromMap(new IdentityHashMap<>());
   private static final AtomicLong RECONNECTS = new AtomicLong();
+  /** When the outage under way began (a connection lost, none back yet); 0: none. */
   private static long outageStart;
-  private static int outageConnections;
 
   private BrokerOutages() {}
 
@@ -61,7 +61,9 @@ public final class BrokerOutages {
     }
     // lost as soon as it is closed (the client waits its first delay before it says it recovers)
     connection.addShutdownListener(cause -> {
-      if (!cause.isInitiatedByApplication()) {
+      if (cause.isInitiatedByApplication()) {
+        closed(connection);
+      } else {
         lost(connection, name, cause);
       }
     });
@@ -80,9 +82,8 @@ public final class BrokerOutages {
 
   private static void lost(Connection connection, String name, ShutdownSignalException cause) {
     synchronized (RECOVERING) {
-      if (RECOVERING.isEmpty()) {
+      if (outageStart == 0) {
         outageStart = System.nanoTime();
-        outageConnections = 0;
         LOG.warn("lost the broker ({} closed first: {}): reconnecting every connection, with"
             + " backoff up to {} ms, and declaring their queues again", name,
             Amqp.describe(cause),
@@ -102,13 +103,12 @@ public final class BrokerOutages {
   private static void back(Connection connection, String name) {
     RECONNECTS.incrementAndGet();
     synchronized (RECOVERING) {
-      if (RECOVERING.remove(connection)) {
-        outageConnections++;
-        if (RECOVERING.isEmpty()) {
-          LOG.warn(String.format(Locale.ROOT, "the broker is back: %d connections reconnected"
-              + " after %.1f s (the last: %s)", outageConnections,
-              (System.nanoTime() - outageStart) / 1e9, name));
-        }
+      RECOVERING.remove(connection);
+      if (outageStart != 0) {
+        LOG.warn(String.format(Locale.ROOT, "the broker is back after %.1f s: %s reconnected"
+            + " (and %d more reconnecting)", (System.nanoTime() - outageStart) / 1e9, name,
+            RECOVERING.size()));
+        outageStart = 0;
       }
     }
   }

@@ -4,12 +4,12 @@ import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertNotNull;
 import static org.junit.jupiter.api.Assertions.assertThrows;
 import static org.junit.jupiter.api.Assertions.assertTrue;
+import static org.stormslam.topology.testing.Sinks.bytes;
 
 import com.rabbitmq.client.Channel;
 import com.rabbitmq.client.Connection;
 import com.rabbitmq.client.ConnectionFactory;
 import com.rabbitmq.client.GetResponse;
-import java.nio.charset.StandardCharsets;
 import java.time.Duration;
 import java.util.List;
 import java.util.Map;
@@ -28,6 +28,7 @@ import org.stormslam.topology.ids.Streams;
 import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.testing.BoltHarness;
 import org.stormslam.topology.testing.PrivateRabbitNode;
+import org.stormslam.topology.testing.Sinks;
 import org.stormslam.topology.testing.TestConfigs;
 import org.stormslam.topology.transport.AmqpParticleTransport;
 
@@ -56,14 +57,8 @@ class BrokerRestartTest {
     }
   }
 
-  private static byte[] bytes(String s) {
-    return s.getBytes(StandardCharsets.UTF_8);
-  }
-
   private static String next(BlockingQueue<byte[]> sink) throws InterruptedException {
-    byte[] b = sink.poll(TIMEOUT.toMillis(), TimeUnit.MILLISECONDS);
-    assertNotNull(b, "nothing arrived within " + TIMEOUT);
-    return new String(b, StandardCharsets.UTF_8);
+    return Sinks.next(sink, TIMEOUT);
   }
 
   /** Tries {@code action} until it succeeds, at most 10 s after start_app. */

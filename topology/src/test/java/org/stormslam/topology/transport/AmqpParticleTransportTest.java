@@ -3,14 +3,13 @@ package org.stormslam.topology.transport;
 import static org.junit.jupiter.api.Assertions.assertArrayEquals;
 import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertNotEquals;
-import static org.junit.jupiter.api.Assertions.assertNotNull;
 import static org.junit.jupiter.api.Assertions.assertThrows;
 import static org.junit.jupiter.api.Assertions.assertTrue;
+import static org.stormslam.topology.testing.Sinks.bytes;
 
 import com.rabbitmq.client.Channel;
 import com.rabbitmq.client.Connection;
 import com.rabbitmq.client.ConnectionFactory;
-import java.nio.charset.StandardCharsets;
 import java.time.Duration;
 import java.util.ArrayList;
 import java.util.List;
@@ -25,6 +24,7 @@ import org.junit.jupiter.api.Test;
 import org.junit.jupiter.api.TestInfo;
 import org.stormslam.topology.broker.EmbeddedBroker;
 import org.stormslam.topology.broker.TransportException;
+import org.stormslam.topology.testing.Sinks;
 
 class AmqpParticleTransportTest {
 
@@ -61,14 +61,8 @@ class AmqpParticleTransportTest {
     return info.getTestMethod().orElseThrow().getName();
   }
 
-  private static byte[] bytes(String s) {
-    return s.getBytes(StandardCharsets.UTF_8);
-  }
-
   private static String next(BlockingQueue<byte[]> sink) throws InterruptedException {
-    byte[] b = sink.poll(TIMEOUT.toMillis(), TimeUnit.MILLISECONDS);
-    assertNotNull(b, "nothing arrived within " + TIMEOUT);
-    return new String(b, StandardCharsets.UTF_8);
+    return Sinks.next(sink, TIMEOUT);
   }
 
   @Test
