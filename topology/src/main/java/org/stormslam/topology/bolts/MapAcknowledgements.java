@@ -27,12 +27,16 @@ final class MapAcknowledgements implements AutoCloseable {
 
   private static final Logger LOG = LoggerFactory.getLogger(MapAcknowledgements.class);
 
+  private static final long REOPEN_NANOS = 2_000_000_000L;
+
   private final TopologySettings settings;
   private final Counters counters;
   private final BlockingQueue<byte[]> inbox = new LinkedBlockingQueue<>(1024);
   private String session;
   private MapStream stream;
   private QueueSource source;
+  /** When a source the broker closed (a restart) is tried again next. */
+  private long reopenAt;
 
   MapAcknowledgements(TopologySettings settings, Counters counters) {
     this.settings = settings;
@@ -78,7 +82,31 @@ final class MapAcknowledgements implements AutoCloseable {
     }
   }
 
+  /**
+   * After a broker restart the acknowledgement queue is gone until the gateway declares it
+   * again: consume it again once it is there (until then the maps go as changes on the newest
+   * map acknowledged before, or whole when the gateway asks and it gets through).
+   */
+  private void reopenIfLost() {
+    if (source == null || source.isOpen() || System.nanoTime() < reopenAt) {
+      return;
+    }
+    reopenAt = System.nanoTime() + REOPEN_NANOS;
+    try {
+      QueueSource again = QueueSource.acks(settings.amqpUrl(), session, settings.stepTimeout(),
+          inbox);
+      if (again != null) {
+        source.close();
+        source = again;
+        LOG.info("session {}: consuming the map acknowledgements again", session);
+      }
+    } catch (TransportException e) {
+      // the broker is still away: next time
+    }
+  }
+
   private void drain() {
+    reopenIfLost();
     List<byte[]> frames = new ArrayList<>();
     inbox.drainTo(frames);
     for (byte[] frame : frames) {

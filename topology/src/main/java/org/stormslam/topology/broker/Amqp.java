@@ -91,11 +91,11 @@ public final class Amqp {
   }
 
   /**
-   * A connection consuming {@code queue} into {@code sink} ({@link #consume}), the queue declared
+   * A connection of its own consuming {@code queue} into {@code sink} ({@link #consume}), the queue declared
    * with the gateway's properties, or, when {@code onlyIfDeclared}, used only if someone declared
    * it already: then null when it does not exist. Every failure is a {@link TransportException}.
    */
-  static Connection consumer(String amqpUrl, String connectionName, String queue,
+  static Subscription consumer(String amqpUrl, String connectionName, String queue,
       boolean onlyIfDeclared, Duration timeout, BlockingQueue<byte[]> sink, int prefetch)
       throws TransportException {
     ConnectionFactory factory = factory(amqpUrl, timeout);
@@ -114,8 +114,7 @@ public final class Amqp {
       } else {
         channel.queueDeclare(queue, false, false, false, null);
       }
-      consume(channel, queue, sink, timeout, prefetch);
-      return connection;
+      return consume(channel, queue, sink, timeout, prefetch);
     } catch (Exception e) {
       if (connection != null) {
         close(connection, timeout);

@@ -47,11 +47,19 @@ public final class BrokerOutages {
         (Gauge<Long>) BrokerOutages::reconnects);
   }
 
-  /** Whether {@code connection} lost the broker and is reconnecting now. */
+  /**
+   * Whether {@code connection} lost the broker and is reconnecting now — also in the moment
+   * between the broker's close and the client's telling its listeners.
+   */
   public static boolean recovering(Connection connection) {
     synchronized (RECOVERING) {
-      return RECOVERING.contains(connection);
+      if (RECOVERING.contains(connection)) {
+        return true;
+      }
     }
+    ShutdownSignalException reason = connection.getCloseReason();
+    return !connection.isOpen() && reason != null && !reason.isInitiatedByApplication()
+        && connection instanceof Recoverable;
   }
 
   /** Has {@code connection} (a recovering one, from {@link Amqp#factory}) report here. */

@@ -1,5 +1,6 @@
 package org.stormslam.topology.broker;
 
+import com.rabbitmq.client.Channel;
 import com.rabbitmq.client.Connection;
 import java.time.Duration;
 import java.util.concurrent.BlockingQueue;
@@ -14,11 +15,14 @@ public final class QueueSource implements AutoCloseable {
 
   private static final int PREFETCH = 16;
 
+  private final Channel channel;
   private final Connection connection;
   private final Duration timeout;
+  private volatile boolean closed;
 
-  private QueueSource(Connection connection, Duration timeout) {
-    this.connection = connection;
+  private QueueSource(Subscription subscription, Duration timeout) {
+    this.channel = subscription.channel();
+    this.connection = channel.getConnection();
     this.timeout = timeout;
   }
 
@@ -46,18 +50,22 @@ public final class QueueSource implements AutoCloseable {
    */
   public static QueueSource acks(String amqpUrl, String session, Duration timeout,
       BlockingQueue<byte[]> sink) throws TransportException {
-    Connection connection = Amqp.consumer(amqpUrl, "stormslam-acks-" + session, ackQueue(session),
+    Subscription s = Amqp.consumer(amqpUrl, "stormslam-acks-" + session, ackQueue(session),
         true, timeout, sink, PREFETCH);
-    return connection == null ? null : new QueueSource(connection, timeout);
+    return s == null ? null : new QueueSource(s, timeout);
   }
 
-  /** Open, or reconnecting after the broker closed it (it then consumes again by itself). */
+  /**
+   * Open, or reconnecting after the broker closed it (it then consumes again by itself); not
+   * when the broker closed its channel (after a restart, a queue nobody declared again).
+   */
   public boolean isOpen() {
-    return connection.isOpen() || BrokerOutages.recovering(connection);
+    return !closed && (channel.isOpen() || BrokerOutages.recovering(connection));
   }
 
   @Override
   public void close() {
+    closed = true;
     Amqp.close(connection, timeout);
   }
 }
