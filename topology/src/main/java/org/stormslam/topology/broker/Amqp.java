@@ -95,7 +95,10 @@ public final class Amqp {
    * with the gateway's properties, or, when {@code onlyIfDeclared}, used only if someone declared
    * it already: then null when it does not exist. Every failure is a {@link TransportException}.
    */
-  static Subscription consumer(String amqpUrl, String connectionName, String queue,
+  /** A connection of its own and the channel consuming on it. */
+  record Consumer(Connection connection, Channel channel) {}
+
+  static Consumer consumer(String amqpUrl, String connectionName, String queue,
       boolean onlyIfDeclared, Duration timeout, BlockingQueue<byte[]> sink, int prefetch)
       throws TransportException {
     ConnectionFactory factory = factory(amqpUrl, timeout);
@@ -114,7 +117,8 @@ public final class Amqp {
       } else {
         channel.queueDeclare(queue, false, false, false, null);
       }
-      return consume(channel, queue, sink, timeout, prefetch);
+      consume(channel, queue, sink, timeout, prefetch);
+      return new Consumer(connection, channel);
     } catch (Exception e) {
       if (connection != null) {
         close(connection, timeout);

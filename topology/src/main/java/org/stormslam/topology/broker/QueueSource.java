@@ -20,9 +20,9 @@ public final class QueueSource implements AutoCloseable {
   private final Duration timeout;
   private volatile boolean closed;
 
-  private QueueSource(Subscription subscription, Duration timeout) {
-    this.channel = subscription.channel();
-    this.connection = channel.getConnection();
+  private QueueSource(Amqp.Consumer consumer, Duration timeout) {
+    this.channel = consumer.channel();
+    this.connection = consumer.connection();
     this.timeout = timeout;
   }
 
@@ -50,7 +50,7 @@ public final class QueueSource implements AutoCloseable {
    */
   public static QueueSource acks(String amqpUrl, String session, Duration timeout,
       BlockingQueue<byte[]> sink) throws TransportException {
-    Subscription s = Amqp.consumer(amqpUrl, "stormslam-acks-" + session, ackQueue(session),
+    Amqp.Consumer s = Amqp.consumer(amqpUrl, "stormslam-acks-" + session, ackQueue(session),
         true, timeout, sink, PREFETCH);
     return s == null ? null : new QueueSource(s, timeout);
   }

@@ -15,11 +15,6 @@ public final class Subscription implements AutoCloseable {
     this.queue = queue;
   }
 
-  /** The consuming channel (closed while its connection reconnects, or by the broker). */
-  Channel channel() {
-    return channel;
-  }
-
   /** The queue consumed (server-named for broadcast subscriptions). */
   public String queue() {
     return queue;
