@@ -142,6 +142,25 @@ class BrokerRestartTest {
   }
 
   @Test
+  void aSourceClosedWhileTheBrokerIsAwayDoesNotComeBack() throws Exception {
+    String queue = QueueSource.scanQueue("restart-closed");
+    QueueSource source = QueueSource.scans(node.amqpUrl(), queue, TIMEOUT,
+        new LinkedBlockingQueue<>());
+    node.stopApp();
+    source.close(); // the spout gave the session up meanwhile
+    node.startApp();
+    Thread.sleep(3 * Amqp.RECONNECT_DELAYS_MS.get(Amqp.RECONNECT_DELAYS_MS.size() - 1));
+    ConnectionFactory f = new ConnectionFactory();
+    f.setUri(node.amqpUrl());
+    try (Connection c = f.newConnection(); Channel ch = c.createChannel()) {
+      // nobody declared the queue again, so nobody consumes it: declaring it finds no consumer
+      assertEquals(0, ch.queueDeclare(queue, false, false, false, null).getConsumerCount(),
+          "a closed source stays closed: it would take scans nobody reads");
+      ch.queueDelete(queue);
+    }
+  }
+
+  @Test
   void aReplyWaitsForTheBrokerInsteadOfBeingDropped() throws Exception {
     String session = "restart-replies";
     String queue = ReplyPublisher.replyQueue(session);
