@@ -32,6 +32,7 @@ same = {f: (out / "serial" / f).exists() and (out / "fault" / f).exists()
 # the first answer after the fault: the gateway's timings carry no wall clock, so the logs tell
 events = {"topology back": re.findall(r"the broker is back after ([\d.]+) s", log),
           "gateway back": re.findall(r"reconnected to the broker after ([\d.]+) s", log),
+          "answered again": re.findall(r"answered again ([\d.]+) s after the broker went", log),
           "gateway gone / back": re.findall(r"is (gone|back after \d+ ms)", log),
           "registered again": re.findall(r"registered (\S+) again", log),
           "steps given up": re.findall(r"step (\d+) given up", log)}

@@ -114,6 +114,7 @@ class _Session:
                         if options.journal else None)
         self.last_progress = time.monotonic()
         self.last_resend = 0.0
+        self.outage: tuple[float, float] | None = None  # (lost, back) of the last outage, until answered again
         self.bar = tqdm(total=len(readings), unit="scan", disable=not options.progress, leave=True,
                         dynamic_ncols=True)
         self.start = time.monotonic()
@@ -161,6 +162,7 @@ class _Session:
                                        f"--timeout {self.opt.timeout:g} s ({e})") from None
         self.result.reconnects += 1
         self.last_progress = time.monotonic()  # the cloud redoes what the outage cost
+        self.outage = (lost, self.last_progress)
         log.warning("reconnected to the broker after %.1f s%s", self.last_progress - lost,
                     f"; sent the {len(self.unanswered())} unanswered scans again"
                     if self.opt.rate == "lossless" and len(self.unanswered()) else "")
@@ -197,6 +199,10 @@ class _Session:
             timing = {"sequence": msg.sequence, "stamp": self.readings[msg.sequence].stamp,
                       "latency_ms": (now - self.sent_at[msg.sequence]) * 1e3, "trace": dict(msg.timings)}
             self._accept(msg.sequence, msg.step, msg.pose, msg.covariance, timing)
+            if self.outage:
+                log.warning("answered again %.1f s after the broker went (%.1f s after reconnecting)",
+                            now - self.outage[0], now - self.outage[1])
+                self.outage = None
             if self.journal:
                 self.journal.answer(msg.sequence, msg.step, msg.pose, msg.covariance, timing)
             if self.unplaced_map_bytes:
