@@ -236,3 +236,28 @@ def test_resume_needs_the_interrupted_runs_journal(broker_url, tmp_path):
                        capture_output=True, text=True, timeout=60)
     assert p.returncode == 2
     assert "--resume no-such-session: no answers.jsonl in" in p.stderr
+
+
+def test_a_gateway_cut_off_from_the_broker_for_12_s_loses_no_scan(broker_url):
+    # a robot on bad Wi-Fi: its link to the broker drops (the cloud's stays up) and comes back
+    session = f"t-cut-{time.time_ns()}"
+    cloud = start_cloud(broker_url, session, delay=0.02, map_every=0)
+    link = Forwarder(5672)
+    link.start()
+    via_link = broker_url.replace("127.0.0.1:5672", f"127.0.0.1:{link.port}")
+
+    def cut_soon():
+        _wait_for(lambda: cloud.received >= 10, 30)
+        link.cut(12.0)
+
+    t = threading.Thread(target=cut_soon)
+    t.start()
+    try:
+        result = replay(READINGS, ReplayOptions(broker_url=via_link, session=session, progress=False,
+                                                timeout=30.0, resend_after=2.0, linger=0.1))
+    finally:
+        t.join()
+        cloud.stop()
+        link.close()
+    assert result.partial is None and result.reconnects == 1
+    assert (result.sent, result.answered, result.dropped(final=True)) == (80, 80, 0)
