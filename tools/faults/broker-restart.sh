@@ -9,16 +9,11 @@
 # trajectory.tum and map.pgm equal the serial run's byte for byte.
 set -uo pipefail
 ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
-INPUT="${1:-$ROOT/../shared/data/freiburg/aces.clf}"
-[[ -f "$INPUT" ]] || INPUT="$ROOT/data/aces_300.clf"
-AT="${2:-40}"
-FOR="${3:-5}"
-OUT="${4:-$ROOT/out/faults/broker-restart}"
+. "$ROOT/tools/faults/lib.sh"
+drill_args "$@"
 PORT="${RABBIT_FAULT_PORT:-5673}"
-SEED="${SEED:-1}"
 NODE="$ROOT/tools/faults/rabbit-node.sh"
 URL="amqp://guest:guest@127.0.0.1:$PORT/%2F"  # the private node's loopback-only guest account
-. "$ROOT/tools/faults/lib.sh"
 
 "$NODE" start "$PORT" || exit 1
 trap '"$NODE" stop "$PORT"' EXIT

@@ -1,6 +1,17 @@
-# What the fault drills share (sourced): the serial reference, the faulty run in the background,
-# and the comparison that prints the fault table's row. Needs ROOT, OUT, SEED, INPUT.
+# What the fault drills share (sourced, with ROOT set): their arguments, the serial reference, the
+# faulty run in the background, and the comparison that prints the fault table's row.
 say() { echo "$(basename "$0" .sh): $*" >&2; }
+
+# drill_args [INPUT [AT_S [FOR_S [OUT]]]]: the full ACES log (else data/aces_300.clf), the fault
+# 40 s into the replay for 5 s, outputs in out/faults/<drill>; SEED from the environment (1)
+drill_args() {
+  INPUT="${1:-$ROOT/../shared/data/freiburg/aces.clf}"
+  [[ -f "$INPUT" ]] || INPUT="$ROOT/data/aces_300.clf"
+  AT="${2:-40}"
+  FOR="${3:-5}"
+  OUT="${4:-$ROOT/out/faults/$(basename "$0" .sh)}"
+  SEED="${SEED:-1}"
+}
 
 # serial_reference: maps INPUT with --serial into $OUT/serial
 serial_reference() {

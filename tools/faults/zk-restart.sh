@@ -9,15 +9,10 @@
 # the outputs equal the serial run's byte for byte.
 set -uo pipefail
 ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
-INPUT="${1:-$ROOT/../shared/data/freiburg/aces.clf}"
-[[ -f "$INPUT" ]] || INPUT="$ROOT/data/aces_300.clf"
-AT="${2:-40}"
-FOR="${3:-5}"
-OUT="${4:-$ROOT/out/faults/zk-restart}"
-PORT="${ZK_FAULT_PORT:-2182}"
-SEED="${SEED:-1}"
-NODE="$ROOT/tools/faults/zk-node.sh"
 . "$ROOT/tools/faults/lib.sh"
+drill_args "$@"
+PORT="${ZK_FAULT_PORT:-2182}"
+NODE="$ROOT/tools/faults/zk-node.sh"
 
 "$NODE" start "$PORT" || exit 1
 trap '"$NODE" stop "$PORT"' EXIT
