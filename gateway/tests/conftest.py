@@ -2,11 +2,13 @@
 
 Replay tests need RabbitMQ on 127.0.0.1:5672 and ZooKeeper on 127.0.0.1:2181. Without them the
 tests are skipped, unless CI=true, where a missing server is a failure (tools/ci-services.sh
-starts both there).
+starts both there). Broker-restart tests get a RabbitMQ node of their own (`rabbit_node`,
+tools/faults/rabbit-node.sh on port 5675), never the shared one.
 """
 
 import os
 import socket
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -45,6 +47,65 @@ def broker_url() -> str:
 def zk_connect() -> str:
     _require(2181, "ZooKeeper")
     return ZK_CONNECT
+
+
+class PrivateServer:
+    """A server of the test's own (tools/faults/NAME.sh on its own port) that a test may stop and
+    start as an operator would, never the shared one."""
+
+    def __init__(self, script: str, port: int):
+        self.script, self.port = REPO / "tools" / "faults" / script, port
+
+    def run(self, command: str) -> int:
+        return subprocess.run([str(self.script), command, str(self.port)], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL, timeout=120).returncode
+
+    def must(self, *commands: str) -> None:
+        for c in commands:
+            assert self.run(c) == 0, f"{self.script.name} {c} {self.port} failed"
+
+
+class RabbitNode(PrivateServer):
+    def __init__(self, port: int):
+        super().__init__("rabbit-node.sh", port)
+        self.url = f"amqp://guest:guest@127.0.0.1:{port}/%2F"  # test fixture: loopback, default guest
+
+    def stop_app(self) -> None:
+        self.must("stop-app")  # connections closed, non-durable queues deleted
+
+    def start_app(self) -> None:
+        self.must("start-app")
+
+
+class ZkNode(PrivateServer):
+    def __init__(self, port: int):
+        super().__init__("zk-node.sh", port)
+        self.connect = f"127.0.0.1:{port}"
+
+    def restart(self) -> None:
+        self.must("stop", "start")  # the sessions survive (clients back within their timeout)
+
+
+def _started(server: PrivateServer, what: str, package: str):
+    rc = server.run("start")
+    if rc != 0:
+        why = f"no private {what} on port {server.port} ({server.script.name} start: exit {rc})"
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"{why}; CI=true: tools/ci-services.sh installs {package}")
+        pytest.skip(why)
+    return server
+
+
+@pytest.fixture(scope="session")
+def rabbit_node():
+    yield _started(RabbitNode(5675), "RabbitMQ node", "rabbitmq-server")
+    RabbitNode(5675).run("stop")
+
+
+@pytest.fixture(scope="session")
+def zk_node():
+    yield _started(ZkNode(2184), "ZooKeeper", "zookeeper")
+    ZkNode(2184).run("stop")
 
 
 @pytest.fixture

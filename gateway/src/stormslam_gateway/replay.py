@@ -7,8 +7,14 @@ every scan up to s) and fails with a clear error when no reply comes for `timeou
 session or answer nothing outstanding are ignored and counted. Map replies are assembled
 (maps.MapAssembler) and acknowledged, so the cloud sends the next map as its changes. After the last pose the replay
 lingers until a map reply and a trajectory reply at least as new as that pose have arrived.
+
+Faults: a broken broker connection (a broker restart) is reconnected with bounded backoff for up to
+`timeout` seconds, the queues declared again, and in lossless mode the unanswered scans are sent
+again — as they are after `resend_after` seconds without a reply (a scan lost on the way); the
+cloud discards a scan it has taken already.
 """
 
+import itertools
 import logging
 import time
 from collections.abc import Iterator
@@ -18,9 +24,11 @@ from pathlib import Path
 from tqdm import tqdm
 
 from . import wire
-from .broker import Broker, redact
+from .broker import Broker, BrokerLost, redact
 from .errors import GatewayError
+from . import journal
 from .geometry import Pose, ominus, oplus
+from .journal import Journal
 from .maps import MapAssembler
 from .outputs import write_map, write_timings, write_tum
 from .reading import LaserReading
@@ -30,6 +38,7 @@ from .session import ack_queue, reply_queue, scan_queue
 
 log = logging.getLogger(__name__)
 RATES = ("lossless", "realtime", "max")
+RECONNECT_DELAYS = (0.25, 0.5, 1.0, 2.0)  # seconds between reconnection attempts, the last repeated
 
 
 @dataclass
@@ -40,12 +49,15 @@ class ReplayOptions:
     rate: str = "lossless"
     speed: float = 1.0  # realtime: times as fast as recorded
     window: int = 2
-    timeout: float = 30.0  # longest wait for a reply before giving up
+    timeout: float = 30.0  # longest wait for a reply (or for the broker to come back) before giving up
+    resend_after: float = 5.0  # lossless: seconds without a reply before the unanswered scans go again
     connect_timeout: float = 5.0
     linger: float = 10.0  # after the last pose, longest wait for the final map and trajectory
     progress: bool = True
     whole_maps: bool = False  # acknowledge no maps: the cloud then sends every map whole
     watchers: tuple = ()  # live outputs (live.LiveFeed, foxglove_feed.FoxgloveFeed): told of every reply
+    journal: Path | None = None  # folder of the answers journal (journal.py), if one is kept
+    resume: bool = False  # go on with the session from the journal's answers (journal.load)
 
 
 @dataclass
@@ -62,6 +74,9 @@ class ReplayResult:
     last_step: int = -1  # highest filter step among the accepted pose replies
     malformed: int = 0
     ignored: int = 0
+    reconnects: int = 0  # broker connections lost and made again
+    resent: int = 0  # scans sent again (after a reconnect, or --resend-after without a reply)
+    reregistered: int = 0  # ZooKeeper registrations made again after an expired session
     elapsed: float = 0.0
     partial: str | None = None  # why the run ended before every scan was answered, if it did
 
@@ -87,11 +102,20 @@ class ReplayResult:
 class _Session:
     """The replay loop's state: what was sent when, and what came back."""
 
-    def __init__(self, readings, options: ReplayOptions, broker: Broker):
+    def __init__(self, readings, options: ReplayOptions, broker: Broker, answers: list[dict] = ()):
         self.readings, self.opt, self.broker = readings, options, broker
         self.result = ReplayResult()
         self.sent_at: dict[int, float] = {}
+        for a in answers:  # a resumed session: what was answered before
+            self._accept(a["sequence"], a["step"], tuple(a["pose"]), tuple(a["covariance"]),
+                         {"sequence": a["sequence"], "stamp": readings[a["sequence"]].stamp,
+                          "latency_ms": a["latency_ms"], "trace": dict(a["trace"])})
+        self.result.sent = self.first = self.result.last_answered + 1
+        self.journal = (Journal(options.journal, options.session, append=bool(answers))
+                        if options.journal else None)
         self.last_progress = time.monotonic()
+        self.last_resend = 0.0
+        self.outage: tuple[float, float] | None = None  # (lost, back) of the last outage, until answered again
         self.bar = tqdm(total=len(readings), unit="scan", disable=not options.progress, leave=True,
                         dynamic_ncols=True)
         self.start = time.monotonic()
@@ -99,14 +123,58 @@ class _Session:
         self.unplaced_map_bytes = 0  # map replies before the first pose reply
 
     def send(self, i: int) -> None:
-        frame = wire.encode(wire.ScanFrame(self.opt.session, i, self.readings[i]))
         self.sent_at[i] = time.monotonic()  # before publishing: the confirm wait is latency too
-        self.broker.publish(frame, i)
-        self.result.sent += 1
+        self.result.sent += 1  # sent, as far as a reconnection's resending goes
         self.bar.update(1)
+        try:
+            self._publish(i)
+        except BrokerLost as e:
+            self.reconnect(e)
+
+    def _publish(self, i: int) -> None:
+        self.broker.publish(wire.encode(wire.ScanFrame(self.opt.session, i, self.readings[i])), i)
+
+    def unanswered(self) -> range:
+        return range(self.result.last_answered + 1, self.result.sent)
+
+    def resend(self) -> None:
+        """Sends the unanswered scans again (lossless): the cloud discards those it has taken."""
+        if self.opt.rate != "lossless":
+            return
+        for i in self.unanswered():
+            self._publish(i)
+            self.result.resent += 1
+        self.last_resend = time.monotonic()
+
+    def reconnect(self, cause: BrokerLost) -> None:
+        """Connects again with bounded backoff, at most `timeout` seconds, and resends what is
+        unanswered; a GatewayError (the run ends, partial) when the broker stays away."""
+        lost = time.monotonic()
+        log.warning("%s; reconnecting (for up to %g s)", cause, self.opt.timeout)
+        for attempt in itertools.count():
+            time.sleep(RECONNECT_DELAYS[min(attempt, len(RECONNECT_DELAYS) - 1)])
+            try:
+                self.broker.connect()
+                self.resend()
+                break
+            except GatewayError as e:  # still away (BrokerLost: lost again while resending)
+                if time.monotonic() - lost > self.opt.timeout:
+                    raise GatewayError(f"{cause}; the broker did not come back within "
+                                       f"--timeout {self.opt.timeout:g} s ({e})") from None
+        self.result.reconnects += 1
+        self.last_progress = time.monotonic()  # the cloud redoes what the outage cost
+        self.outage = (lost, self.last_progress)
+        log.warning("reconnected to the broker after %.1f s%s", self.last_progress - lost,
+                    f"; sent the {len(self.unanswered())} unanswered scans again"
+                    if self.opt.rate == "lossless" and len(self.unanswered()) else "")
 
     def absorb(self, seconds: float) -> None:
-        for arrived, body in self.broker.poll(seconds):
+        try:
+            replies = self.broker.poll(seconds)
+        except BrokerLost as e:
+            self.reconnect(e)
+            replies = []
+        for arrived, body in replies:
             self._reply(arrived, body)
         for w in self.opt.watchers:
             w.flush()
@@ -129,12 +197,15 @@ class _Session:
             if msg.sequence not in self.sent_at or msg.sequence in res.poses:
                 res.ignored += 1
                 return
-            res.poses[msg.sequence] = msg.pose
-            res.last_step = max(res.last_step, msg.step)
-            res.covariances[msg.sequence] = msg.covariance
-            res.timings.append({"sequence": msg.sequence, "stamp": self.readings[msg.sequence].stamp,
-                                "latency_ms": (now - self.sent_at[msg.sequence]) * 1e3,
-                                "trace": dict(msg.timings)})
+            timing = {"sequence": msg.sequence, "stamp": self.readings[msg.sequence].stamp,
+                      "latency_ms": (now - self.sent_at[msg.sequence]) * 1e3, "trace": dict(msg.timings)}
+            self._accept(msg.sequence, msg.step, msg.pose, msg.covariance, timing)
+            if self.outage:
+                log.warning("answered again %.1f s after the broker went (%.1f s after reconnecting)",
+                            now - self.outage[0], now - self.outage[1])
+                self.outage = None
+            if self.journal:
+                self.journal.answer(msg.sequence, msg.step, msg.pose, msg.covariance, timing)
             if self.unplaced_map_bytes:
                 res.map_bytes[msg.sequence] = self.unplaced_map_bytes
                 self.unplaced_map_bytes = 0
@@ -156,6 +227,13 @@ class _Session:
         else:
             res.ignored += 1  # a scan frame on the reply queue
 
+    def _accept(self, sequence: int, step: int, pose: Pose, covariance, timing: dict) -> None:
+        res = self.result
+        res.poses[sequence] = pose
+        res.last_step = max(res.last_step, step)
+        res.covariances[sequence] = covariance
+        res.timings.append(timing)
+
     def _map(self, msg: wire.MapReply | wire.MapChanges, size: int) -> None:
         """Assembles and acknowledges a map reply; its bytes go to the newest answered reading."""
         res = self.result
@@ -171,7 +249,10 @@ class _Session:
             for w in self.opt.watchers:
                 w.map(assembled)
         if not self.opt.whole_maps:
-            self.broker.publish_ack(wire.encode(ack))
+            try:
+                self.broker.publish_ack(wire.encode(ack))
+            except BrokerLost as e:
+                self.reconnect(e)  # that acknowledgement is lost: the next changes ask for a whole map
 
     def missing_final(self) -> list[str]:
         """What has not yet arrived at least as new as the last pose: "map", "trajectory"."""
@@ -183,8 +264,17 @@ class _Session:
         return self.result.sent - 1 - self.result.last_answered
 
     def wait_for_reply(self, why: str) -> None:
-        """Polls briefly; raises when nothing came for the whole timeout."""
+        """Polls briefly; resends the unanswered scans after `resend_after` seconds without a
+        reply; raises when nothing came for the whole timeout."""
         self.absorb(0.1)
+        now = time.monotonic()
+        if now - max(self.last_progress, self.last_resend) > self.opt.resend_after:
+            log.info("no reply for %g s: sending the %d unanswered scans again",
+                     self.opt.resend_after, len(self.unanswered()))
+            try:
+                self.resend()
+            except BrokerLost as e:
+                self.reconnect(e)
         if time.monotonic() - self.last_progress > self.opt.timeout:
             res = self.result
             raise GatewayError(
@@ -213,15 +303,22 @@ def _run(readings: list[LaserReading], options: ReplayOptions, drive) -> ReplayR
         raise GatewayError("--window must be at least 1")
     if not options.speed > 0 or options.speed == float("inf"):
         raise GatewayError("--speed must be a positive number")
+    if options.resend_after <= 0:
+        raise GatewayError("--resend-after must be above 0 seconds")
     sq, rq = scan_queue(options.session), reply_queue(options.session)
     broker = Broker(options.broker_url, sq, rq, options.connect_timeout,
                     None if options.whole_maps else ack_queue(options.session))
     registration = None
     try:
+        answers = journal.load(options.journal, options.session) if options.resume else []
+        if answers:
+            log.warning("resuming session %s after its %d answered readings (the last: %d)", options.session,
+                        len(answers), answers[-1]["sequence"])
         if options.zk:
             registration = Registration(options.zk, record(options.session, redact(options.broker_url), sq, rq,
-                                                           options.rate), options.connect_timeout)
-        s = _Session(readings, options, broker)
+                                                           options.rate), options.connect_timeout,
+                                        take_over=options.resume)
+        s = _Session(readings, options, broker, answers)
         try:
             drive(s)
         except (GatewayError, KeyboardInterrupt) as e:
@@ -231,7 +328,10 @@ def _run(readings: list[LaserReading], options: ReplayOptions, drive) -> ReplayR
             s.result.partial = str(e) if isinstance(e, GatewayError) else "interrupted"
         finally:
             s.bar.close()
+            if s.journal:
+                s.journal.close(complete=s.result.partial is None)
         s.result.elapsed = time.monotonic() - s.start
+        s.result.reregistered = registration.reregistered if registration else 0
         return s.result
     finally:
         if registration:
@@ -241,8 +341,8 @@ def _run(readings: list[LaserReading], options: ReplayOptions, drive) -> ReplayR
 
 def _stream(s: _Session) -> None:
     opt, n = s.opt, len(s.readings)
-    t0_wall, t0_rec = time.monotonic(), s.readings[0].stamp
-    for i in range(n):
+    t0_wall, t0_rec = time.monotonic(), s.readings[s.first].stamp
+    for i in range(s.first, n):
         if opt.rate == "lossless":
             while s.in_flight() >= opt.window:
                 s.wait_for_reply(f"waiting to send scan {i}")

@@ -10,6 +10,7 @@ import org.stormslam.topology.checkpoint.CheckpointException;
 import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.checkpoint.RedisCheckpointStore;
 import org.stormslam.topology.settings.TopologySettings;
+import org.stormslam.topology.spout.LaserScanSpout;
 import picocli.CommandLine.Option;
 
 /**
@@ -32,6 +33,12 @@ public final class TopologyOptions {
   @Option(names = "--step-timeout", paramLabel = "SECONDS", defaultValue = "10",
       description = "longest wait of any step phase (default: ${DEFAULT-VALUE})")
   int stepTimeoutSeconds;
+
+  @Option(names = "--session-grace", paramLabel = "SECONDS", defaultValue = "10",
+      description = "how long a session's gateway may be away (gone from ZooKeeper) before the"
+          + " topology ends the session and drops its particles; a gateway restarted with"
+          + " --resume within it goes on with the same filter (default: ${DEFAULT-VALUE})")
+  int sessionGraceSeconds;
 
   @Option(names = "--zk", paramLabel = "CONNECT",
       description = "a running ZooKeeper, e.g. 127.0.0.1:2181 (map: default embedded; submit:"
@@ -74,7 +81,7 @@ public final class TopologyOptions {
    * defaults to Redis and leaves the URL to each worker's {@code STORMSLAM_REDIS_URL} unless
    * one without a password is given (Nimbus stores and logs the configuration).
    */
-  public Map<String, Object> checkpointConf(boolean cluster) {
+  Map<String, Object> checkpointConf(boolean cluster) {
     if (checkpointInterval < 0) {
       throw new UsageException("--checkpoint-interval " + checkpointInterval + ": 0 or more");
     }
@@ -141,6 +148,19 @@ public final class TopologyOptions {
       err.println("stormslam: the session's checkpoints stay until they expire ("
           + RedisCheckpointStore.SESSION_TTL.toHours() + " h): " + e.getMessage());
     }
+  }
+
+  /**
+   * The Storm configuration these options add to the topology's: the checkpoints
+   * ({@link #checkpointConf}) and how long a gone gateway's session is kept.
+   */
+  public Map<String, Object> stormConf(boolean cluster) {
+    if (sessionGraceSeconds < 0) {
+      throw new UsageException("--session-grace " + sessionGraceSeconds + ": 0 or more");
+    }
+    Map<String, Object> conf = checkpointConf(cluster);
+    conf.put(LaserScanSpout.KEY_END_GRACE_MS, sessionGraceSeconds * 1000L);
+    return conf;
   }
 
   /** The settings of a topology with these options (validated: an IllegalArgumentException). */

@@ -69,9 +69,9 @@ public final class SubmitTopology implements Callable<Integer> {
       return fail(2, "--workers must be ≥ 1: " + workers);
     }
     TopologySettings settings;
-    Map<String, Object> checkpoints;
+    Map<String, Object> extra;
     try {
-      checkpoints = topologyOptions.checkpointConf(true);
+      extra = topologyOptions.stormConf(true);
       // the workers read the URL from their own environment: the credentials stay out of the
       // topology configuration, which Nimbus stores and logs
       settings = topologyOptions.settings(TopologySettings.BROKER_FROM_WORKER_ENVIRONMENT,
@@ -79,7 +79,7 @@ public final class SubmitTopology implements Callable<Integer> {
     } catch (ConfigException | IllegalArgumentException | UsageException e) {
       return fail(2, e.getMessage());
     }
-    int code = submit(name, settings, workers, checkpoints);
+    int code = submit(name, settings, workers, extra);
     if (code == 0) {
       System.out.printf("submitted %s: %d ScanMatcher task(s) on %d worker(s), %d particles, %s%n",
           name, settings.scanMatchers(), workers, settings.slam().particles(),
@@ -108,14 +108,14 @@ public final class SubmitTopology implements Callable<Integer> {
 
   /**
    * Submits the topology of {@code settings} as {@code name} on {@code workers} worker
-   * processes to the configured Nimbus, with the checkpoint configuration {@code checkpoints}
-   * ({@link TopologyOptions#checkpointConf}): 0 submitted, 1 refused (the reason on stderr).
+   * processes to the configured Nimbus, with {@code extra} in its configuration: 0 submitted,
+   * 1 refused (the reason on stderr).
    */
   static int submit(String name, TopologySettings settings, int workers,
-      Map<String, Object> checkpoints) {
+      Map<String, Object> extra) {
     Config conf = SlamTopology.config(settings);
-    conf.putAll(checkpoints);
     conf.setNumWorkers(workers);
+    conf.putAll(extra);
     try {
       if (!nameAvailable(name)) {
         return fail(1, "a topology named '" + name + "' is already running (or the name is"

@@ -43,7 +43,7 @@ public final class LocalMapCommand implements Callable<Integer> {
     // (the settings' checks: parallelism against particles, the timeout; any valid session)
     topologyOptions.settings(TopologySettings.BROKER_FROM_WORKER_ENVIRONMENT, null, "check",
         config);
-    Map<String, Object> checkpoints = topologyOptions.checkpointConf(false);
+    Map<String, Object> conf = topologyOptions.stormConf(false);
     GatewayReplay gateway = GatewayReplay.prepare(files, replayOptions, err);
     String broker = replayOptions.broker();
     long t0 = System.nanoTime();
@@ -55,7 +55,7 @@ public final class LocalMapCommand implements Callable<Integer> {
       TopologySettings settings =
           topologyOptions.settings(stack.amqpUrl(), stack.zkConnect(), null, config);
       String topology = "stormslam-" + gateway.session();
-      stack.submit(topology, settings, checkpoints);
+      stack.submit(topology, settings, conf);
       err.printf(Locale.ROOT, "stormslam: topology %s with %d ScanMatcher tasks, %d particles;"
           + " replaying %s (%s)%n", topology, parallelism, config.particles(), files.input(),
           replayOptions.rate());

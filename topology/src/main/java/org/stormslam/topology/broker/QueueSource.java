@@ -1,5 +1,6 @@
 package org.stormslam.topology.broker;
 
+import com.rabbitmq.client.Channel;
 import com.rabbitmq.client.Connection;
 import java.time.Duration;
 import java.util.concurrent.BlockingQueue;
@@ -14,11 +15,14 @@ public final class QueueSource implements AutoCloseable {
 
   private static final int PREFETCH = 16;
 
+  private final Channel channel;
   private final Connection connection;
   private final Duration timeout;
+  private volatile boolean closed;
 
-  private QueueSource(Connection connection, Duration timeout) {
-    this.connection = connection;
+  private QueueSource(Amqp.Consumer consumer, Duration timeout) {
+    this.channel = consumer.channel();
+    this.connection = consumer.connection();
     this.timeout = timeout;
   }
 
@@ -46,19 +50,22 @@ public final class QueueSource implements AutoCloseable {
    */
   public static QueueSource acks(String amqpUrl, String session, Duration timeout,
       BlockingQueue<byte[]> sink) throws TransportException {
-    Connection connection = Amqp.consumer(amqpUrl, "stormslam-acks-" + session, ackQueue(session),
+    Amqp.Consumer s = Amqp.consumer(amqpUrl, "stormslam-acks-" + session, ackQueue(session),
         true, timeout, sink, PREFETCH);
-    return connection == null ? null : new QueueSource(connection, timeout);
+    return s == null ? null : new QueueSource(s, timeout);
   }
 
+  /**
+   * Open, or reconnecting after the broker closed it (it then consumes again by itself); not
+   * when the broker closed its channel (after a restart, a queue nobody declared again).
+   */
   public boolean isOpen() {
-    return connection.isOpen();
+    return !closed && (channel.isOpen() || BrokerOutages.recovering(connection));
   }
 
   @Override
   public void close() {
-    if (connection.isOpen()) {
-      connection.abort((int) timeout.toMillis());
-    }
+    closed = true;
+    Amqp.close(connection, timeout);
   }
 }

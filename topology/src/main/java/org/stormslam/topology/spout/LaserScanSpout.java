@@ -14,6 +14,7 @@ import org.apache.storm.tuple.Fields;
 import org.apache.storm.tuple.Values;
 import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
+import org.stormslam.topology.broker.BrokerOutages;
 import org.stormslam.topology.broker.QueueSource;
 import org.stormslam.topology.broker.TransportException;
 import org.stormslam.topology.discovery.GatewayDirectory.Gateway;
@@ -63,6 +64,7 @@ public final class LaserScanSpout extends BaseRichSpout {
   public void open(Map<String, Object> conf, TopologyContext context,
       SpoutOutputCollector out) {
     this.collector = out;
+    BrokerOutages.report(context);
     this.settings = TopologySettings.fromStormConf(conf);
     this.endGraceNanos = ((Number) conf.getOrDefault(KEY_END_GRACE_MS, DEFAULT_END_GRACE_MS))
         .longValue() * 1_000_000L;
@@ -87,22 +89,38 @@ public final class LaserScanSpout extends BaseRichSpout {
     follow();
   }
 
-  /** Keeps serving the current session while its gateway is there, else takes the next. */
+  /**
+   * Keeps serving the current session while its gateway is there — and while it is briefly
+   * gone (a ZooKeeper restart or session expiry deletes its znode until it registers again):
+   * its scans are consumed on through the end grace. Then, or at once when another gateway
+   * waits, the session ends and the next is taken.
+   */
   private void follow() {
-    if (serving != null && (directory == null || directory.contains(serving.session()))
-        && source != null && source.isOpen()) {
-      return;
+    long now = System.nanoTime();
+    if (serving != null && directory != null) {
+      boolean present = directory.contains(serving.session());
+      if (!present && ending == null) {
+        LOG.info("the gateway of session {} is gone: the session ends unless it is back within"
+            + " {} ms", serving.session(), endGraceNanos / 1_000_000);
+        ending = serving.session();
+        goneAt = now;
+      } else if (present && serving.session().equals(ending)) {
+        LOG.info("the gateway of session {} is back after {} ms", ending,
+            (now - goneAt) / 1_000_000);
+        ending = null;
+        // a gateway that ended early deleted its queues and declared them again on resuming:
+        // consume the new scan queue (the scans taken from the old one are kept)
+        closeSource();
+      }
     }
-    if (serving != null && directory != null && !directory.contains(serving.session())) {
-      LOG.info("the gateway of session {} is gone", serving.session());
-      ending = serving.session();
-      goneAt = System.nanoTime();
+    if (ending != null && (now - goneAt >= endGraceNanos || anotherWaits())) {
       stop();
-    }
-    if (ending != null && System.nanoTime() - goneAt >= endGraceNanos) {
       end();
     }
-    if (System.nanoTime() < nextAttempt) {
+    if (serving != null && source != null && source.isOpen()) {
+      return;
+    }
+    if (now < nextAttempt) {
       return;
     }
     Gateway next = next();
@@ -110,13 +128,12 @@ public final class LaserScanSpout extends BaseRichSpout {
       return;
     }
     if (next.session().equals(ending)) {
-      LOG.info("the gateway of session {} is back", ending);
       ending = null;
-    } else if (ending != null) {
-      end();
     }
+    BlockingQueue<byte[]> taken =
+        serving != null && serving.session().equals(next.session()) ? frames : null;
     stop();
-    frames = new LinkedBlockingQueue<>(1024);
+    frames = taken != null ? taken : new LinkedBlockingQueue<>(1024);
     try {
       source = QueueSource.scans(settings.amqpUrl(), next.scanQueue(), settings.stepTimeout(),
           frames);
@@ -127,6 +144,11 @@ public final class LaserScanSpout extends BaseRichSpout {
       frames = null;
       nextAttempt = System.nanoTime() + RETRY_NANOS;
     }
+  }
+
+  /** Whether a gateway other than the one that went away is registered. */
+  private boolean anotherWaits() {
+    return directory.gateways().stream().anyMatch(g -> !g.session().equals(ending));
   }
 
   /** The session is over: its participants free what it held (queues, checkpoints, particles). */
@@ -145,12 +167,16 @@ public final class LaserScanSpout extends BaseRichSpout {
   }
 
   private void stop() {
+    closeSource();
+    serving = null;
+    frames = null;
+  }
+
+  private void closeSource() {
     if (source != null) {
       source.close();
       source = null;
     }
-    serving = null;
-    frames = null;
   }
 
   /** A deactivated (or dying) topology stops consuming: another may serve the session. */
