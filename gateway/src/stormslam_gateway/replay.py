@@ -343,6 +343,12 @@ def _stream(s: _Session) -> None:
     opt, n = s.opt, len(s.readings)
     t0_wall, t0_rec = time.monotonic(), s.readings[s.first].stamp
     for i in range(s.first, n):
+        if opt.rate == "realtime" and i == s.first + 1:
+            # the recording's clock starts when the cloud has answered the first scan: scans sent
+            # while a topology is still starting would only wait in the broker
+            while s.result.answered == 0:
+                s.wait_for_reply("waiting for the first answer")
+            t0_wall, t0_rec = time.monotonic(), s.readings[i].stamp
         if opt.rate == "lossless":
             while s.in_flight() >= opt.window:
                 s.wait_for_reply(f"waiting to send scan {i}")
