@@ -4,6 +4,10 @@
 # row: fault | how injected | detected after | recovered after | readings lost | result vs
 # fault-free. Exit 0 only when the outputs are identical.
 #
+#   tools/faults.sh broker-restart|zk-restart [INPUT [AT_S [FOR_S [OUT]]]]
+#       the local-mode drills of tools/faults/: RabbitMQ stop_app/start_app, ZooKeeper stopped
+#       and started, AT_S (40) seconds into the replay for FOR_S (5), on servers of their own.
+#
 #   tools/faults.sh worker-kill [INPUT] [--at SECONDS] [--which scanmatcher|dispatcher|any]
 #                               [--seed S] [--out DIR] [--keep]
 #       `./stormslam cluster up --supervisors 2` (unless it is up), `./stormslam map INPUT
@@ -226,5 +230,8 @@ cmd="${1:-}"
 [[ $# -gt 0 ]] && shift
 case "$cmd" in
   worker-kill) cmd_worker_kill "$@" ;;
+  # the local-mode drills against servers of their own (tools/faults/)
+  broker-restart) exec "$ROOT/tools/faults/broker-restart.sh" "$@" ;;
+  zk-restart) exec "$ROOT/tools/faults/zk-restart.sh" "$@" ;;
   *) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0" >&2; exit 2 ;;
 esac
