@@ -3,8 +3,10 @@
 # (pytest), then the end-to-end test across the modules (src/test/e2e: the launcher's local
 # runner, gateway → topology → outputs), then docker-compose.yml (tools/check-compose.sh) and the
 # cluster check (Nimbus, two Supervisors in their own network namespaces and worker JVMs on this
-# machine, against RabbitMQ and ZooKeeper: tools/cluster-check.sh). Tests that need RabbitMQ or ZooKeeper expect them on 127.0.0.1 (see
-# tools/ci-services.sh); outside CI they skip with a reason when those are not running.
+# machine, against RabbitMQ and ZooKeeper: tools/cluster-check.sh), and last a fault drill on that
+# cluster (a worker JVM SIGKILLed mid-run: tools/faults.sh worker-kill). Tests that need RabbitMQ,
+# ZooKeeper or Redis expect them on 127.0.0.1 (see tools/ci-services.sh); outside CI they skip
+# with a reason when those are not running.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
@@ -30,3 +32,6 @@ tools/check-compose.sh
 
 echo "== Cluster check (a real multi-process Storm cluster on this machine, 2 supervisors in network namespaces: tools/cluster-check.sh) =="
 tools/cluster-check.sh
+
+echo "== Fault drill: the dispatcher's worker JVM SIGKILLed on the cluster, the full ACES log; outputs equal to --serial (tools/faults.sh worker-kill) =="
+tools/faults.sh worker-kill --which dispatcher --at 20 --out out/faults/ci-worker-kill
