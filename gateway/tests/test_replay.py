@@ -86,7 +86,7 @@ def test_realtime_keeps_the_recording_pace(broker_url, cloud_factory):
     session = f"t-rt-{time.time_ns()}"
     cloud_factory(session=session)
     readings = READINGS[:12]
-    span = readings[-1].stamp - readings[0].stamp
+    span = readings[-1].stamp - readings[1].stamp  # from the first answer on
     start = time.monotonic()
     result = replay(readings, options(broker_url, session, rate="realtime"))
     assert time.monotonic() - start >= span
@@ -97,7 +97,8 @@ def test_realtime_at_a_speed_keeps_that_multiple_of_the_pace(broker_url, cloud_f
     session = f"t-rt4-{time.time_ns()}"
     cloud_factory(session=session)
     readings = READINGS[:40]
-    span = readings[-1].stamp - readings[0].stamp
+    # the clock starts when the first scan is answered, with the second scan
+    span = readings[-1].stamp - readings[1].stamp
     start = time.monotonic()
     result = replay(readings, options(broker_url, session, rate="realtime", speed=4.0))
     took = time.monotonic() - start

@@ -1,5 +1,6 @@
 package org.stormslam.topology.checkpoint;
 
+import static org.junit.jupiter.api.Assertions.assertArrayEquals;
 import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertFalse;
 import static org.junit.jupiter.api.Assertions.assertThrows;
@@ -105,7 +106,10 @@ class CheckpointsTest {
     checkpoints.complete(SESSION, 4, new int[] {0, 2});
     LaserReading first = LogReaders.read(TestData.shipped("aces_300.clf")).get(0);
     checkpoints.log(SESSION, new Checkpoints.TakenScan(0, 0, true, first));
-    assertEquals(first, checkpoints.scansFrom(SESSION, 0).get(0).reading());
+    LaserReading back = checkpoints.scansFrom(SESSION, 0).get(0).reading();
+    assertEquals(List.of(first.stamp(), first.odometry(), first.laser()),
+        List.of(back.stamp(), back.odometry(), back.laser()));
+    assertArrayEquals(first.ranges(), back.ranges());
     Checkpoints.Status status = checkpoints.status(SESSION);
     assertEquals(4, status.lastComplete());
     assertEquals(List.of(0, 2), status.liveTasks());

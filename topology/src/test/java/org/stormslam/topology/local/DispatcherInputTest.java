@@ -1,5 +1,6 @@
 package org.stormslam.topology.local;
 
+import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertTrue;
 
 import java.time.Duration;
@@ -13,6 +14,7 @@ import org.apache.storm.Config;
 import org.junit.jupiter.api.AfterAll;
 import org.junit.jupiter.api.BeforeAll;
 import org.junit.jupiter.api.Test;
+import org.stormslam.core.filter.UpdateGate;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.input.LogReaders;
 import org.stormslam.core.sensor.LaserParams;
@@ -78,16 +80,27 @@ class DispatcherInputTest {
   }
 
   @Test
-  void realTimeModeDropsScansThatArriveWhileBusyAndKeepsTheLatest() throws Exception {
+  void realTimeModeGatesEveryScanAndDropsOnlySelectedOnesThatArriveWhileBusy() throws Exception {
+    // every scan sent at once: the dispatcher is busy for nearly all of them
     Replies replies = WireGateway.replay(stack.amqpUrl(), zk, "realtime-" + System.nanoTime(),
         readings, "realtime", 0, Map.of(), Duration.ofSeconds(120));
+    UpdateGate gate = new UpdateGate(TestConfigs.acesExcerpt());
+    int selected = 0;
+    for (int i = 0; i < readings.size(); i++) {
+      boolean processed = gate.accept(readings.get(i));
+      selected += processed ? 1 : 0;
+      // what the gate rejects is answered at once; only a selected scan may be dropped
+      assertTrue(processed || replies.poses().containsKey((long) i), "rejected scan " + i
+          + " answered");
+    }
     int answered = replies.poses().size();
     assertTrue(answered < readings.size(), "all " + answered + " scans sent at once, none dropped");
+    assertTrue(readings.size() - answered < selected, "some selected scans were processed");
     assertTrue(replies.poses().containsKey(readings.size() - 1L), "the latest is answered");
     for (PoseReply r : replies.poses().values()) {
       assertTrue(r.pose().isFinite());
     }
-    assertTrue(replies.trajectory().size() <= answered,
-        "the corrected trajectory covers the scans that were taken");
+    assertEquals(readings.size(), replies.trajectory().size(),
+        "every scan went through the gate: the corrected trajectory covers them all");
   }
 }
