@@ -24,6 +24,8 @@
     <snakeyaml.version>2.5</snakeyaml.version>
     <ejml.version>0.46.1</ejml.version>
     <jmh.version>1.37</jmh.version>
+    <!-- coverage-guided fuzzing of the decoders (@FuzzTest; tools/fuzz.sh) -->
+    <jazzer.version>0.30.0</jazzer.version>
     <picocli.version>4.7.7</picocli.version>
     <progressbar.version>0.10.2</progressbar.version>
     <!-- the Kryo that storm-client 2.8.3 depends on: keep them aligned, never shade another -->
@@ -48,6 +50,11 @@
         <version>${junit.version}</version>
         <type>pom</type>
         <scope>import</scope>
+      </dependency>
+      <dependency>
+        <groupId>com.code-intelligence</groupId>
+        <artifactId>jazzer-junit</artifactId>
+        <version>${jazzer.version}</version>
       </dependency>
       <dependency>
         <groupId>org.yaml</groupId>

@@ -28,6 +28,11 @@
       <scope>test</scope>
     </dependency>
     <dependency>
+      <groupId>com.code-intelligence</groupId>
+      <artifactId>jazzer-junit</artifactId>
+      <scope>test</scope>
+    </dependency>
+    <dependency>
       <groupId>org.openjdk.jmh</groupId>
       <artifactId>jmh-core</artifactId>
       <scope>test</scope>
@@ -40,6 +45,42 @@
   </dependencies>
 
   <build>
+    <testResources>
+      <testResource>
+        <directory>src/test/resources</directory>
+      </testResource>
+      <!-- the seed corpora of the fuzz targets (Jazzer's <Class>Inputs/ beside each test class) -->
+      <testResource>
+        <directory>${project.basedir}/../testdata/wire</directory>
+        <includes><include>*.bin</include></includes>
+        <targetPath>org/stormslam/core/wire/WireCodecFuzzTestInputs</targetPath>
+      </testResource>
+      <testResource>
+        <directory>${project.basedir}/../testdata/wire</directory>
+        <includes><include>scan*.bin</include><include>bad_scan_file*.bin</include></includes>
+        <targetPath>org/stormslam/core/wire/WireScanFileReaderFuzzTestInputs</targetPath>
+      </testResource>
+      <testResource>
+        <directory>${project.basedir}/../testdata/readers</directory>
+        <includes><include>*.clf</include><include>*.log</include></includes>
+        <targetPath>org/stormslam/core/input/CarmenLogReaderFuzzTestInputs</targetPath>
+      </testResource>
+      <testResource>
+        <directory>${project.basedir}/../testdata/readers</directory>
+        <includes><include>*.txt</include></includes>
+        <targetPath>org/stormslam/core/input/SimbadCsvReaderFuzzTestInputs</targetPath>
+      </testResource>
+      <testResource>
+        <directory>${project.basedir}/../testdata/readers</directory>
+        <includes><include>*.clf</include><include>*.log</include><include>*.txt</include><include>*.dat</include><include>*.bag</include><include>*.db3</include><include>*.mcap</include></includes>
+        <targetPath>org/stormslam/core/input/LogReadersFuzzTestInputs</targetPath>
+      </testResource>
+      <testResource>
+        <directory>${project.basedir}/../config</directory>
+        <includes><include>*.yaml</include></includes>
+        <targetPath>org/stormslam/core/config/SlamConfigLoaderFuzzTestInputs</targetPath>
+      </testResource>
+    </testResources>
     <plugins>
       <plugin>
         <!-- the topology's tests reuse TestData and friends -->
