@@ -176,6 +176,29 @@
           <groupId>org.apache.maven.plugins</groupId>
           <artifactId>maven-surefire-plugin</artifactId>
           <version>3.5.2</version>
+          <executions>
+            <!-- the fuzz targets (@FuzzTest, tag "jazzer") run on their corpus in a JVM of their
+                 own, so that Jazzer's agent never touches the other tests -->
+            <execution>
+              <id>default-test</id>
+              <configuration>
+                <excludedGroups>jazzer</excludedGroups>
+              </configuration>
+            </execution>
+            <execution>
+              <id>fuzz-regression</id>
+              <phase>test</phase>
+              <goals><goal>test</goal></goals>
+              <configuration>
+                <groups>jazzer</groups>
+                <systemPropertyVariables>
+                  <!-- the corpus needs no instrumentation (20 s of it in topology); tools/fuzz.sh
+                       turns it on with -Djazzer.hooks=true for coverage-guided fuzzing -->
+                  <jazzer.hooks>false</jazzer.hooks>
+                </systemPropertyVariables>
+              </configuration>
+            </execution>
+          </executions>
         </plugin>
         <plugin>
           <groupId>org.apache.maven.plugins</groupId>

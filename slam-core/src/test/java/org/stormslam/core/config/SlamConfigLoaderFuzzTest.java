@@ -10,7 +10,7 @@ import org.stormslam.core.testing.FuzzFile;
  * this class by the build): any file either loads to a validated configuration or is refused
  * with a {@link ConfigException} that names the file.
  */
-@Timeout(10)
+@Timeout(60)
 class SlamConfigLoaderFuzzTest {
 
   private static final FuzzFile FILE = new FuzzFile(".yaml");

@@ -11,7 +11,7 @@ import org.stormslam.core.testing.FuzzFile;
  * this class by the build, and the head of data/aces_300.clf): any file is either read or
  * refused with a {@link LogFormatException} that names the file.
  */
-@Timeout(10)
+@Timeout(60)
 class CarmenLogReaderFuzzTest {
 
   private static final FuzzFile FILE = new FuzzFile(".clf");

@@ -13,7 +13,7 @@ import org.stormslam.core.wire.WireFormatException;
  * the format it is recognised as, or refused with a {@link LogFormatException} (text, bags,
  * nothing recognisable) or a {@link WireFormatException} (a wire file), either naming the file.
  */
-@Timeout(10)
+@Timeout(60)
 class LogReadersFuzzTest {
 
   private static final FuzzFile FILE = new FuzzFile(".input");

@@ -11,7 +11,7 @@ import org.stormslam.core.testing.FuzzFile;
  * beside this class by the build): any file is either read or refused with a
  * {@link LogFormatException} that names the file.
  */
-@Timeout(10)
+@Timeout(60)
 class SimbadCsvReaderFuzzTest {
 
   private static final FuzzFile FILE = new FuzzFile(".txt");

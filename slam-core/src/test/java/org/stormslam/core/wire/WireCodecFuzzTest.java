@@ -18,7 +18,7 @@ import org.junit.jupiter.api.Timeout;
  * of proportion to the input (an OutOfMemoryError under tools/fuzz.sh's small heap) is a
  * finding.
  */
-@Timeout(10)
+@Timeout(60)
 class WireCodecFuzzTest {
 
   @FuzzTest

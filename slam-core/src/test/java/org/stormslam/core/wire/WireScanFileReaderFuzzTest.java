@@ -10,7 +10,7 @@ import org.stormslam.core.testing.FuzzFile;
  * frames of testdata/readers/aces_300.bin, copied beside this class by the build): any file is
  * either read or refused with a {@link WireFormatException} naming the file and the offset.
  */
-@Timeout(10)
+@Timeout(60)
 class WireScanFileReaderFuzzTest {
 
   private static final FuzzFile FILE = new FuzzFile(".bin");

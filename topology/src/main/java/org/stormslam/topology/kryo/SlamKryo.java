@@ -5,6 +5,7 @@ import com.esotericsoftware.kryo.KryoException;
 import com.esotericsoftware.kryo.Serializer;
 import com.esotericsoftware.kryo.io.Input;
 import com.esotericsoftware.kryo.io.Output;
+import com.esotericsoftware.kryo.util.DefaultClassResolver;
 import java.util.List;
 import org.stormslam.core.filter.ParticleValue;
 import org.stormslam.core.geometry.Pose2D;
@@ -69,7 +70,7 @@ public final class SlamKryo {
       new Registration(TaskCheckpoint.class, TaskCheckpointSerializer.class, 118));
 
   public static Kryo create() {
-    Kryo kryo = new Kryo();
+    Kryo kryo = new Kryo(new RegisteredIdsOnly(), null);
     kryo.setRegistrationRequired(true);
     kryo.setReferences(false);
     for (Registration r : REGISTRATIONS) {
@@ -80,6 +81,19 @@ public final class SlamKryo {
       }
     }
     return kryo;
+  }
+
+  /**
+   * Kryo's resolver, except that a payload naming its class (Kryo's form for an unregistered
+   * class) is refused as a {@link KryoException} before any class is looked up. Kryo itself
+   * would load the named class and then throw an IllegalArgumentException, which the callers,
+   * counting KryoExceptions as undecodable, did not expect (found by SlamKryoFuzzTest).
+   */
+  private static final class RegisteredIdsOnly extends DefaultClassResolver {
+    @Override
+    protected com.esotericsoftware.kryo.Registration readName(Input input) {
+      throw new KryoException("a payload naming a class is refused: only registered ids");
+    }
   }
 
   /** Bytes of a registered object, its class id first (the broker payload format). */

@@ -264,6 +264,17 @@ class SlamKryoTest {
   }
 
   @Test
+  void aClassNamedInThePayloadIsRefused() {
+    Output out = new Output(64);
+    out.writeVarInt(1, true); // Kryo's "class by name" marker
+    out.writeVarInt(1, true); // the name's id in this payload
+    out.writeString("java.util.ArrayList");
+    KryoException e = assertThrows(KryoException.class,
+        () -> SlamKryo.decode(kryo, out.toBytes(), Object.class));
+    assertTrue(e.getMessage().contains("naming a class is refused"), e.getMessage());
+  }
+
+  @Test
   void truncatedInputIsAClearError() {
     byte[] full = SlamKryo.encode(kryo,
         new ParticleValuesMessage("s", 1, 0, List.of(new ParticleValue(0, Pose2D.ZERO, 0, 0, null))));
