@@ -10,6 +10,16 @@ import socket
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, settings
+
+# The property tests (test_fuzz_*.py): few examples and derandomized (the same examples every
+# run, so never flaky) by default and in CI; tools/fuzz.sh selects "fuzz": random, and
+# STORMSLAM_FUZZ_EXAMPLES examples per property. The deadline is a hang guard, not a speed check.
+settings.register_profile("ci", max_examples=100, derandomize=True, database=None,
+                          deadline=5000, suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile("fuzz", max_examples=int(os.environ.get("STORMSLAM_FUZZ_EXAMPLES", "20000")),
+                          deadline=5000, suppress_health_check=[HealthCheck.too_slow])
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 REPO = Path(__file__).resolve().parents[2]
 DATA = REPO / "data"

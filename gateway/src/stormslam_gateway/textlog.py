@@ -13,7 +13,9 @@ from .wire import MAX_BEAMS
 # Deliberately narrower than Python's float() and Java's Double.parseDouble (no "1_0", "1f", hex).
 _NUM = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|[+-]?(?:nan|inf|infinity)"
 NUMBER = re.compile(_NUM, re.IGNORECASE)
-_NUMBERS = re.compile(rf"(?:{_NUM})(?: (?:{_NUM}))*", re.IGNORECASE)  # space-joined, checked at once
+# Line-joined, checked at once: no token holds a line break (a Simbad field may hold a blank,
+# so a blank as the separator let "1 2" pass as two numbers; found by test_fuzz_readers.py).
+_NUMBERS = re.compile(rf"(?:{_NUM})(?:\n(?:{_NUM}))*", re.IGNORECASE)
 
 
 class LogFormatError(GatewayError):
@@ -82,7 +84,7 @@ class Line:
 
     def ranges(self, start: int, n: int) -> np.ndarray:
         tokens = self.fields[start:start + n]
-        if not _NUMBERS.fullmatch(" ".join(tokens)):
+        if not _NUMBERS.fullmatch("\n".join(tokens)):
             for k in range(n):
                 self._token(start + k, f"range {k}")  # raises, naming the first bad one
         return parse_float32(tokens)

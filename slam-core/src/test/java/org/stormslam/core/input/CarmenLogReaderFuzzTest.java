@@ -22,7 +22,7 @@ class CarmenLogReaderFuzzTest {
     try {
       CarmenLogReader.parse(file);
     } catch (LogFormatException refused) {
-      LogReadersFuzzTest.assertNamesTheFile(file, refused);
+      LogReadersFuzzTest.assertNamesTheFile(file, refused.getMessage(), refused);
     }
   }
 }

@@ -23,16 +23,18 @@ class LogReadersFuzzTest {
     Path file = FILE.holding(bytes);
     try {
       LogReaders.read(file);
-    } catch (LogFormatException | WireFormatException refused) {
-      assertNamesTheFile(file, refused);
+    } catch (LogFormatException refused) {
+      assertNamesTheFile(file, refused.getMessage(), refused);
+    } catch (WireFormatException refused) {
+      // "kind: file: frame at byte N: reason"
+      assertNamesTheFile(file, refused.reason(), refused);
     }
   }
 
   /** The documented form of a refusal: {@code file: reason} or {@code file:line: reason}. */
-  static void assertNamesTheFile(Path file, IOException refused) {
-    if (!refused.getMessage().startsWith(file + ":")) {
-      throw new AssertionError("the refusal does not start with the file: "
-          + refused.getMessage(), refused);
+  static void assertNamesTheFile(Path file, String message, IOException refused) {
+    if (!message.startsWith(file + ":")) {
+      throw new AssertionError("the refusal does not start with the file: " + message, refused);
     }
   }
 }

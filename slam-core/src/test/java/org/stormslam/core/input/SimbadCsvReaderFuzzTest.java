@@ -22,7 +22,7 @@ class SimbadCsvReaderFuzzTest {
     try {
       SimbadCsvReader.read(file);
     } catch (LogFormatException refused) {
-      LogReadersFuzzTest.assertNamesTheFile(file, refused);
+      LogReadersFuzzTest.assertNamesTheFile(file, refused.getMessage(), refused);
     }
   }
 }

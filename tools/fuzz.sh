@@ -1,0 +1,114 @@
+#!/usr/bin/env bash
+# Coverage-guided fuzzing of everything that decodes untrusted bytes, for a time budget:
+#   tools/fuzz.sh [SECONDS] [FILTER]        (also ./stormslam bench fuzz [SECONDS] [FILTER])
+# Java: every @FuzzTest of slam-core and topology (Jazzer, JAZZER_FUZZ=1), one Maven run each,
+# SECONDS (default 60) apiece, with a per-input timeout (the targets' @Timeout), a small heap (an
+# allocation driven by a length field is an OutOfMemoryError, so a finding) and the coverage
+# instrumentation on. Python: the gateway's Hypothesis properties (gateway/tests/test_fuzz_*.py)
+# under the "fuzz" profile, STORMSLAM_FUZZ_EXAMPLES examples each (default 20000).
+# FILTER keeps the Java targets whose name (Class.method) contains it; "python" keeps only the
+# Python properties. Prints one line per target — target,
+# executions (Python: examples), findings — and exits 1 when there is any. A Java finding is
+# written by Jazzer into the target's inputs folder (src/test/resources/<package>/<Class>Inputs/
+# <method>/): fix the bug and keep the file, it becomes a regression input of the build.
+# Logs: out/fuzz/<target>.log. The generated corpora stay in <module>/.cifuzz-corpus/ (ignored by
+# git), so a later run goes on from there.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+SECONDS_EACH="${1:-60}"
+FILTER="${2:-}"
+if ! [[ "$SECONDS_EACH" =~ ^[1-9][0-9]*$ ]]; then
+  echo "fuzz: SECONDS must be a positive whole number, got '$SECONDS_EACH'" >&2
+  exit 2
+fi
+LOGS="$ROOT/out/fuzz"
+mkdir -p "$LOGS"
+
+# module class method, for every @FuzzTest method
+targets() {
+  local module file class
+  for module in slam-core topology; do
+    while IFS= read -r file; do
+      class="$(sed -e "s|^$module/src/test/java/||" -e 's|\.java$||' -e 's|/|.|g' <<<"$file")"
+      awk -v m="$module" -v c="$class" '
+        /@FuzzTest/ { want = 1; next }
+        want && match($0, /void [A-Za-z0-9_]+\(/) {
+          print m, c, substr($0, RSTART + 5, RLENGTH - 6); want = 0 }' "$file"
+    done < <(grep -rl --include='*FuzzTest.java' '@FuzzTest' "$module/src/test/java" | sort)
+  done
+}
+
+inputs_dir() { # module class method -> the source folder Jazzer writes findings into
+  local pkg="${2%.*}" simple="${2##*.}"
+  echo "$1/src/test/resources/${pkg//.//}/${simple}Inputs/$3"
+}
+
+count_files() { find "$1" -maxdepth 1 -type f | wc -l; }
+
+printf '%-62s %14s %9s\n' target executions findings
+total_findings=0
+failed_runs=0
+
+if [[ "$FILTER" != python ]]; then
+  echo "fuzz: building slam-core and topology" >&2
+  mvn -q -B -ntp -pl slam-core,topology -am -DskipTests install
+fi
+
+while read -r module class method; do
+  name="${class##*.}.$method"
+  [[ "$FILTER" != python && ( -z "$FILTER" || "$name" == *"$FILTER"* ) ]] || continue
+  dir="$(inputs_dir "$module" "$class" "$method")"
+  mkdir -p "$dir"
+  before="$(count_files "$dir")"
+  log="$LOGS/$name.log"
+  status=0
+  JAZZER_FUZZ=1 JAZZER_MAX_DURATION="${SECONDS_EACH}s" \
+    mvn -B -ntp -pl slam-core,topology -am test \
+      -Dtest="$class#$method" -Dsurefire.failIfNoSpecifiedTests=false \
+      -Djunit.jupiter.execution.timeout.mode=disabled -Djazzer.hooks=true \
+      -DargLine=-Xmx768m >"$log" 2>&1 || status=$?
+  runs="$(sed -n 's/^Done \([0-9]*\) runs in .*/\1/p' "$log" | tail -1)"
+  findings=$(( $(count_files "$dir") - before ))
+  if (( status != 0 && findings == 0 )); then
+    findings="error"   # the run failed without writing an input: read the log
+    failed_runs=$((failed_runs + 1))
+  else
+    total_findings=$((total_findings + findings))
+  fi
+  printf '%-62s %14s %9s\n' "java $module $name" "${runs:-?}" "$findings"
+done < <(targets)
+
+if [[ -z "$FILTER" || "$FILTER" == python ]]; then
+  tools/setup-python.sh
+  log="$LOGS/python.log"
+  status=0
+  (cd gateway && HYPOTHESIS_PROFILE=fuzz STORMSLAM_FUZZ_EXAMPLES="${STORMSLAM_FUZZ_EXAMPLES:-20000}" \
+    ../.venv/bin/python -m pytest -q -p no:cacheprovider --hypothesis-show-statistics \
+    tests/test_fuzz_*.py) >"$log" 2>&1 || status=$?
+  # one line per property: its name, the examples it ran, and whether it failed
+  .venv/bin/python - "$log" <<'PY'
+import re, sys
+text = open(sys.argv[1], encoding="utf-8", errors="replace").read()
+failed = set(re.findall(r"^FAILED \S+::(\w+)", text, re.M))
+for block in re.split(r"\n(?=\S+::\w+:\n)", text):
+    head = re.match(r"\S+::(\w+):\n", block)
+    if not head:
+        continue
+    examples = sum(int(n) for n in re.findall(r"(\d+) passing examples", block))
+    examples += sum(int(n) for n in re.findall(r"(\d+) failing examples", block))
+    name = head.group(1)
+    print(f"{'python ' + name:<62} {examples:>14} {1 if name in failed else 0:>9}")
+PY
+  if (( status != 0 )); then
+    if grep -q "^FAILED" "$log"; then
+      total_findings=$((total_findings + $(grep -c "^FAILED" "$log")))
+    else
+      failed_runs=$((failed_runs + 1))
+      echo "fuzz: the Python properties did not run: see $log" >&2
+    fi
+  fi
+fi
+
+echo "fuzz: $total_findings finding(s), $failed_runs failed run(s); logs in out/fuzz/" >&2
+(( total_findings == 0 && failed_runs == 0 ))
