@@ -3,6 +3,8 @@ package org.stormslam.topology.kryo;
 import com.esotericsoftware.kryo.KryoException;
 import com.esotericsoftware.kryo.io.Input;
 import com.esotericsoftware.kryo.io.Output;
+import java.nio.ByteBuffer;
+import java.nio.charset.CharacterCodingException;
 import java.nio.charset.StandardCharsets;
 import java.util.ArrayList;
 import java.util.Arrays;
@@ -47,6 +49,14 @@ final class Limits {
     return new String(in.readBytes(n), StandardCharsets.US_ASCII);
   }
 
+  private static String utf8(byte[] bytes, String what) {
+    try {
+      return StandardCharsets.UTF_8.newDecoder().decode(ByteBuffer.wrap(bytes)).toString();
+    } catch (CharacterCodingException e) {
+      throw new KryoException(what + " is not UTF-8");
+    }
+  }
+
   /** Builds a decoded value, turning its validation failure into a decoding failure. */
   static <T> T validated(String what, Supplier<T> constructor) {
     try {
@@ -87,10 +97,17 @@ final class Limits {
     return ids;
   }
 
+  /**
+   * Timing names as length-prefixed UTF-8, bounded like the wire format's: Kryo's own strings
+   * trust their length (a hostile one was a StringIndexOutOfBoundsException, or a huge
+   * allocation; found by SlamKryoFuzzTest).
+   */
   static void writeTimings(Output out, List<Timing> timings) {
     writeLength(out, timings.size());
     for (Timing t : timings) {
-      out.writeString(t.name());
+      byte[] name = t.name().getBytes(StandardCharsets.UTF_8);
+      writeLength(out, name.length);
+      out.writeBytes(name);
       out.writeDouble(t.millis());
     }
   }
@@ -99,7 +116,8 @@ final class Limits {
     int n = readLength(in, WireFormat.MAX_TIMINGS, "timings");
     List<Timing> timings = new ArrayList<>(n);
     for (int k = 0; k < n; k++) {
-      String name = in.readString();
+      String name = utf8(in.readBytes(readLength(in, WireFormat.MAX_TIMING_NAME_BYTES,
+          "timing name")), "timing name");
       double millis = in.readDouble();
       timings.add(validated("timing", () -> new Timing(name, millis)));
     }
