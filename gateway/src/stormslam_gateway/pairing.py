@@ -22,6 +22,11 @@ def pair(data: BagData, mode: str = "latest") -> tuple[list[LaserReading], int]:
     if mode not in MODES:
         raise GatewayError(f"unknown pairing {mode!r} (choose {' or '.join(MODES)})")
     stamps, poses = data.odom_stamps, data.odom_poses
+    unusable = ~np.isfinite(poses).all(axis=1)
+    if unusable.any():  # NaN or inf odometry crashed the interpolation (found by test_fuzz_pairing.py)
+        k = int(np.flatnonzero(unusable)[0])
+        raise GatewayError(f"odometry from {data.odometry_source} at {stamps[k]:.6f} s is not finite: "
+                           f"{tuple(float(v) for v in poses[k])}")
     out, skipped = [], 0
     for s in data.scans:
         i = int(np.searchsorted(stamps, s.stamp, side="right")) - 1
