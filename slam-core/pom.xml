@@ -62,16 +62,6 @@
       </testResource>
       <testResource>
         <directory>${project.basedir}/../testdata/readers</directory>
-        <includes><include>*.clf</include><include>*.log</include></includes>
-        <targetPath>org/stormslam/core/input/CarmenLogReaderFuzzTestInputs</targetPath>
-      </testResource>
-      <testResource>
-        <directory>${project.basedir}/../testdata/readers</directory>
-        <includes><include>*.txt</include></includes>
-        <targetPath>org/stormslam/core/input/SimbadCsvReaderFuzzTestInputs</targetPath>
-      </testResource>
-      <testResource>
-        <directory>${project.basedir}/../testdata/readers</directory>
         <includes><include>*.clf</include><include>*.log</include><include>*.txt</include><include>*.dat</include><include>*.bag</include><include>*.db3</include><include>*.mcap</include></includes>
         <targetPath>org/stormslam/core/input/LogReadersFuzzTestInputs</targetPath>
       </testResource>

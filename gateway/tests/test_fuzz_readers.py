@@ -68,54 +68,41 @@ def files(separator: str):
     return st.one_of(st.binary(max_size=2048), log_lines(separator), damaged_seeds())
 
 
-def usable(r: LaserReading) -> None:
-    """What the wire format asks of a reading: a read file can always be sent."""
-    wire.ScanFrame("s", 0, r)  # raises WireFormatError otherwise
+def reads_or_refuses(path: Path, data: bytes, read, refusal=LogFormatError) -> None:
+    """`read` either returns readings the wire format accepts (a read file can always be sent)
+    or raises `refusal` with a message naming the file; any other exception fails."""
+    path.write_bytes(data)
+    try:
+        readings = read(path)
+    except refusal as e:
+        assert str(e).startswith(f"{path}:"), str(e)
+        return
+    for r in readings:
+        wire.ScanFrame("s", 0, r)  # raises WireFormatError for a reading that cannot be sent
 
 
-def refusal_names_the_file(e: GatewayError, path: Path) -> None:
-    assert str(e).startswith(f"{path}:"), str(e)
+def load(path: Path) -> list[LaserReading]:
+    assert input_kind(path) in ("bag", "wire", "carmen", "simbad")
+    return load_readings(path)
 
 
 # ---------------------------------------------------------------- properties
 
 @given(files(" "))
 def test_any_carmen_file_is_read_or_refused(scratch, data):
-    scratch.write_bytes(data)
-    try:
-        readings = read_carmen(scratch)
-    except LogFormatError as e:
-        refusal_names_the_file(e, scratch)
-        return
-    for r in readings:
-        usable(r)
+    reads_or_refuses(scratch, data, read_carmen)
 
 
 @given(files(","))
 # a range field holding a blank passed the all-numbers check and failed float() (a ValueError)
 @example(b"100.0, 0.1, -1.0, 1.0, 0.5, 0.0, 0.0, 0.0, 1 1.50, 2.00, 2.50, 3.00\n")
 def test_any_simbad_file_is_read_or_refused(scratch, data):
-    scratch.write_bytes(data)
-    try:
-        readings = read_simbad(scratch)
-    except LogFormatError as e:
-        refusal_names_the_file(e, scratch)
-        return
-    for r in readings:
-        usable(r)
+    reads_or_refuses(scratch, data, read_simbad)
 
 
 @given(st.one_of(files(" "), files(",")))
 def test_any_file_is_recognised_and_loaded_or_refused(scratch, data):
-    scratch.write_bytes(data)
-    try:
-        assert input_kind(scratch) in ("bag", "wire", "carmen", "simbad")
-        readings = load_readings(scratch)
-    except GatewayError as e:
-        refusal_names_the_file(e, scratch)
-        return
-    for r in readings:
-        usable(r)
+    reads_or_refuses(scratch, data, load, GatewayError)
 
 
 finite = st.floats(-1e6, 1e6, allow_nan=False)

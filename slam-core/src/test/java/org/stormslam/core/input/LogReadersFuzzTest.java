@@ -8,10 +8,11 @@ import org.stormslam.core.testing.FuzzFile;
 import org.stormslam.core.wire.WireFormatException;
 
 /**
- * Fuzz target of format recognition and reading by content (corpus: every file of
- * testdata/readers, copied beside this class by the build): whatever a file holds, it is read as
- * the format it is recognised as, or refused with a {@link LogFormatException} (text, bags,
- * nothing recognisable) or a {@link WireFormatException} (a wire file), either naming the file.
+ * Fuzz targets of the text readers and of reading by content (corpus: every file of
+ * testdata/readers, copied beside this class by the build, the head of data/aces_300.clf and the
+ * regression inputs of earlier findings): whatever a file holds, it is read, or refused with a
+ * {@link LogFormatException} (a CARMEN or Simbad line, a bag, nothing recognisable) or a
+ * {@link WireFormatException} (a wire file), either naming the file.
  */
 @Timeout(60)
 class LogReadersFuzzTest {
@@ -19,10 +20,29 @@ class LogReadersFuzzTest {
   private static final FuzzFile FILE = new FuzzFile(".input");
 
   @FuzzTest
+  void anyCarmenLog(byte[] bytes) throws IOException {
+    readOrRefuse(bytes, CarmenLogReader::parse);
+  }
+
+  @FuzzTest
+  void anySimbadCsv(byte[] bytes) throws IOException {
+    readOrRefuse(bytes, SimbadCsvReader::read);
+  }
+
+  /** Recognised as the format it is, then read as that format. */
+  @FuzzTest
   void anyInput(byte[] bytes) throws IOException {
+    readOrRefuse(bytes, LogReaders::read);
+  }
+
+  private interface Reader {
+    Object read(Path file) throws IOException;
+  }
+
+  private static void readOrRefuse(byte[] bytes, Reader reader) throws IOException {
     Path file = FILE.holding(bytes);
     try {
-      LogReaders.read(file);
+      reader.read(file);
     } catch (LogFormatException refused) {
       assertNamesTheFile(file, refused.getMessage(), refused);
     } catch (WireFormatException refused) {
@@ -32,7 +52,7 @@ class LogReadersFuzzTest {
   }
 
   /** The documented form of a refusal: {@code file: reason} or {@code file:line: reason}. */
-  static void assertNamesTheFile(Path file, String message, IOException refused) {
+  private static void assertNamesTheFile(Path file, String message, IOException refused) {
     if (!message.startsWith(file + ":")) {
       throw new AssertionError("the refusal does not start with the file: " + message, refused);
     }

@@ -84,15 +84,26 @@ public final class SlamKryo {
   }
 
   /**
-   * Kryo's resolver, except that a payload naming its class (Kryo's form for an unregistered
-   * class) is refused as a {@link KryoException} before any class is looked up. Kryo itself
-   * would load the named class and then throw an IllegalArgumentException, which the callers,
-   * counting KryoExceptions as undecodable, did not expect (found by SlamKryoFuzzTest).
+   * Kryo's resolver, except that a payload may only start with the id of a type registered here
+   * (found by SlamKryoFuzzTest): one naming its class (Kryo's form for an unregistered class) is
+   * refused before any class is looked up — Kryo would load the class, then throw an
+   * IllegalArgumentException, which the callers, counting KryoExceptions as undecodable, did not
+   * expect; one with the id of a type Kryo registers itself (String, the primitives) is refused
+   * too — Kryo's String reader trusts its length (a StringIndexOutOfBoundsException).
    */
   private static final class RegisteredIdsOnly extends DefaultClassResolver {
     @Override
     protected com.esotericsoftware.kryo.Registration readName(Input input) {
       throw new KryoException("a payload naming a class is refused: only registered ids");
+    }
+
+    @Override
+    public com.esotericsoftware.kryo.Registration readClass(Input input) {
+      com.esotericsoftware.kryo.Registration r = super.readClass(input);
+      if (r != null && r.getId() < FIRST_ID) {
+        throw new KryoException("class id " + r.getId() + " is not a message type");
+      }
+      return r;
     }
   }
 

@@ -275,6 +275,15 @@ class SlamKryoTest {
   }
 
   @Test
+  void aTypeKryoRegistersItselfIsRefused() {
+    Output out = new Output(64);
+    kryo.writeClassAndObject(out, "a String: Kryo's own id 1, not a message");
+    KryoException e = assertThrows(KryoException.class,
+        () -> SlamKryo.decode(kryo, out.toBytes(), Object.class));
+    assertTrue(e.getMessage().contains("not a message type"), e.getMessage());
+  }
+
+  @Test
   void truncatedInputIsAClearError() {
     byte[] full = SlamKryo.encode(kryo,
         new ParticleValuesMessage("s", 1, 0, List.of(new ParticleValue(0, Pose2D.ZERO, 0, 0, null))));
