@@ -99,8 +99,8 @@ final class Limits {
 
   /**
    * Timing names as length-prefixed UTF-8, bounded like the wire format's: Kryo's own strings
-   * trust their length (a hostile one was a StringIndexOutOfBoundsException, or a huge
-   * allocation; found by SlamKryoFuzzTest).
+   * trust their length (a hostile one was a StringIndexOutOfBoundsException; found by
+   * SlamKryoFuzzTest).
    */
   static void writeTimings(Output out, List<Timing> timings) {
     writeLength(out, timings.size());
