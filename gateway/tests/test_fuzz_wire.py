@@ -35,7 +35,7 @@ def scans(draw):
     # any float32 bit patterns: NaN payloads, infinities, negative zero, subnormals
     ranges = np.frombuffer(draw(st.binary(min_size=4 * n, max_size=4 * n)), dtype="<f4").astype(np.float32)
     range_min = draw(st.floats(0, 1e6))
-    range_max = draw(st.floats(range_min, 1e300).filter(lambda v: v > range_min))
+    range_max = range_min + draw(st.floats(1e-3, 1e300))  # range_min is at most 1e6: strictly larger
     increment = draw(finite.filter(lambda v: v != 0))
     reading = LaserReading(draw(finite), draw(poses), draw(poses), draw(finite), increment,
                            range_min, range_max, ranges)
