@@ -5,8 +5,9 @@ import com.esotericsoftware.kryo.KryoException;
 import com.esotericsoftware.kryo.Serializer;
 import com.esotericsoftware.kryo.io.Input;
 import com.esotericsoftware.kryo.io.Output;
-import com.esotericsoftware.kryo.util.DefaultClassResolver;
 import java.util.List;
+import java.util.Set;
+import java.util.stream.Collectors;
 import org.stormslam.core.filter.ParticleValue;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.map.Patch;
@@ -69,8 +70,11 @@ public final class SlamKryo {
       new Registration(RewindMessage.class, RewindMessageSerializer.class, 117),
       new Registration(TaskCheckpoint.class, TaskCheckpointSerializer.class, 118));
 
+  private static final Set<Class<?>> MESSAGE_TYPES =
+      REGISTRATIONS.stream().map(Registration::type).collect(Collectors.toUnmodifiableSet());
+
   public static Kryo create() {
-    Kryo kryo = new Kryo(new RegisteredIdsOnly(), null);
+    Kryo kryo = new Kryo();
     kryo.setRegistrationRequired(true);
     kryo.setReferences(false);
     for (Registration r : REGISTRATIONS) {
@@ -81,30 +85,6 @@ public final class SlamKryo {
       }
     }
     return kryo;
-  }
-
-  /**
-   * Kryo's resolver, except that a payload may only start with the id of a type registered here
-   * (found by SlamKryoFuzzTest): one naming its class (Kryo's form for an unregistered class) is
-   * refused before any class is looked up — Kryo would load the class, then throw an
-   * IllegalArgumentException, which the callers, counting KryoExceptions as undecodable, did not
-   * expect; one with the id of a type Kryo registers itself (String, the primitives) is refused
-   * too — Kryo's String reader trusts its length (a StringIndexOutOfBoundsException).
-   */
-  private static final class RegisteredIdsOnly extends DefaultClassResolver {
-    @Override
-    protected com.esotericsoftware.kryo.Registration readName(Input input) {
-      throw new KryoException("a payload naming a class is refused: only registered ids");
-    }
-
-    @Override
-    public com.esotericsoftware.kryo.Registration readClass(Input input) {
-      com.esotericsoftware.kryo.Registration r = super.readClass(input);
-      if (r != null && r.getId() < FIRST_ID) {
-        throw new KryoException("class id " + r.getId() + " is not a message type");
-      }
-      return r;
-    }
   }
 
   /** Bytes of a registered object, its class id first (the broker payload format). */
@@ -121,7 +101,21 @@ public final class SlamKryo {
    */
   public static <T> T decode(Kryo kryo, byte[] bytes, Class<T> type) {
     Input in = new Input(bytes);
-    Object o = kryo.readClassAndObject(in);
+    Object o;
+    try {
+      o = kryo.readClassAndObject(in);
+    } catch (KryoException e) {
+      throw e;
+    } catch (RuntimeException e) {
+      // Kryo's own checks throw other exceptions (found by SlamKryoFuzzTest): a class named in
+      // the payload is an IllegalArgumentException, a hostile length in one of Kryo's strings
+      // a StringIndexOutOfBoundsException; the callers count KryoExceptions as undecodable
+      throw new KryoException("undecodable payload: " + e, e);
+    }
+    if (o != null && !MESSAGE_TYPES.contains(o.getClass())) {
+      // a type Kryo registers itself (String, the primitives) is not a message
+      throw new KryoException(o.getClass().getSimpleName() + " is not a message type");
+    }
     if (in.position() != bytes.length) {
       throw new KryoException((bytes.length - in.position()) + " trailing bytes after a message");
     }

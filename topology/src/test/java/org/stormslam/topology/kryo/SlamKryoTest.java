@@ -271,7 +271,7 @@ class SlamKryoTest {
     out.writeString("java.util.ArrayList");
     KryoException e = assertThrows(KryoException.class,
         () -> SlamKryo.decode(kryo, out.toBytes(), Object.class));
-    assertTrue(e.getMessage().contains("naming a class is refused"), e.getMessage());
+    assertTrue(e.getMessage().contains("is not registered"), e.getMessage());
   }
 
   @Test
@@ -280,7 +280,7 @@ class SlamKryoTest {
     kryo.writeClassAndObject(out, "a String: Kryo's own id 1, not a message");
     KryoException e = assertThrows(KryoException.class,
         () -> SlamKryo.decode(kryo, out.toBytes(), Object.class));
-    assertTrue(e.getMessage().contains("not a message type"), e.getMessage());
+    assertTrue(e.getMessage().contains("String is not a message type"), e.getMessage());
   }
 
   @Test
