@@ -6,8 +6,6 @@ import com.esotericsoftware.kryo.Serializer;
 import com.esotericsoftware.kryo.io.Input;
 import com.esotericsoftware.kryo.io.Output;
 import java.util.List;
-import java.util.Set;
-import java.util.stream.Collectors;
 import org.stormslam.core.filter.ParticleValue;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.map.Patch;
@@ -70,8 +68,8 @@ public final class SlamKryo {
       new Registration(RewindMessage.class, RewindMessageSerializer.class, 117),
       new Registration(TaskCheckpoint.class, TaskCheckpointSerializer.class, 118));
 
-  private static final Set<Class<?>> MESSAGE_TYPES =
-      REGISTRATIONS.stream().map(Registration::type).collect(Collectors.toUnmodifiableSet());
+  /** Kryo writes a class id as the varint of id + 2 (0 is null, 1 a class by name). */
+  static final int KRYO_ID_SHIFT = 2;
 
   public static Kryo create() {
     Kryo kryo = new Kryo();
@@ -101,20 +99,22 @@ public final class SlamKryo {
    */
   public static <T> T decode(Kryo kryo, byte[] bytes, Class<T> type) {
     Input in = new Input(bytes);
+    // Only our ids may start a payload (found by SlamKryoFuzzTest): Kryo would resolve a class
+    // named in the payload and then throw an IllegalArgumentException, and its own String
+    // reader (id 1) trusts its length: a StringIndexOutOfBoundsException or an OutOfMemoryError
+    int classId = in.readVarInt(true) - KRYO_ID_SHIFT;
+    if (classId < FIRST_ID || classId > LAST_ID) {
+      throw new KryoException("class id " + classId + " is not a message type");
+    }
+    in.setPosition(0);
     Object o;
     try {
       o = kryo.readClassAndObject(in);
     } catch (KryoException e) {
       throw e;
     } catch (RuntimeException e) {
-      // Kryo's own checks throw other exceptions (found by SlamKryoFuzzTest): a class named in
-      // the payload is an IllegalArgumentException, a hostile length in one of Kryo's strings
-      // a StringIndexOutOfBoundsException; the callers count KryoExceptions as undecodable
+      // the callers count KryoExceptions as undecodable: no other exception may escape
       throw new KryoException("undecodable payload: " + e, e);
-    }
-    if (o != null && !MESSAGE_TYPES.contains(o.getClass())) {
-      // a type Kryo registers itself (String, the primitives) is not a message
-      throw new KryoException(o.getClass().getSimpleName() + " is not a message type");
     }
     if (in.position() != bytes.length) {
       throw new KryoException((bytes.length - in.position()) + " trailing bytes after a message");

@@ -64,15 +64,12 @@ class SlamKryoFuzzTest {
       return;
     }
     List<SlamKryo.Registration> all = SlamKryo.REGISTRATIONS;
-    SlamKryo.Registration r = all.get(Math.floorMod(bytes[0] - KRYO_ID_SHIFT - SlamKryo.FIRST_ID,
+    SlamKryo.Registration r = all.get(Math.floorMod(bytes[0] - SlamKryo.KRYO_ID_SHIFT - SlamKryo.FIRST_ID,
         all.size()));
     byte[] payload = bytes.clone();
-    payload[0] = (byte) (r.id() + KRYO_ID_SHIFT);
+    payload[0] = (byte) (r.id() + SlamKryo.KRYO_ID_SHIFT);
     decodeOrRefuse(payload, r.type());
   }
-
-  /** Kryo writes a class id as the varint of id + 2 (0 is null, 1 a class by name). */
-  private static final int KRYO_ID_SHIFT = 2;
 
   /** One small message of each registered type, encoded: the seeds of both targets. */
   static Stream<byte[]> everyRegisteredType() {

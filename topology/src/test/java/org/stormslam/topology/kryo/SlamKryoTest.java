@@ -260,7 +260,7 @@ class SlamKryoTest {
     out.writeVarInt(SlamKryo.LAST_ID + 5 + 2, true); // Kryo writes class ids shifted by 2
     KryoException e = assertThrows(KryoException.class,
         () -> SlamKryo.decode(kryo, out.toBytes(), Object.class));
-    assertTrue(e.getMessage().contains("unregistered class ID"), e.getMessage());
+    assertTrue(e.getMessage().contains("class id " + (SlamKryo.LAST_ID + 5) + " is not a message type"), e.getMessage());
   }
 
   @Test
@@ -271,7 +271,7 @@ class SlamKryoTest {
     out.writeString("java.util.ArrayList");
     KryoException e = assertThrows(KryoException.class,
         () -> SlamKryo.decode(kryo, out.toBytes(), Object.class));
-    assertTrue(e.getMessage().contains("is not registered"), e.getMessage());
+    assertTrue(e.getMessage().contains("class id -1 is not a message type"), e.getMessage());
   }
 
   @Test
@@ -280,7 +280,7 @@ class SlamKryoTest {
     kryo.writeClassAndObject(out, "a String: Kryo's own id 1, not a message");
     KryoException e = assertThrows(KryoException.class,
         () -> SlamKryo.decode(kryo, out.toBytes(), Object.class));
-    assertTrue(e.getMessage().contains("String is not a message type"), e.getMessage());
+    assertTrue(e.getMessage().contains("class id 1 is not a message type"), e.getMessage());
   }
 
   @Test
