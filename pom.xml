@@ -24,6 +24,8 @@
     <snakeyaml.version>2.5</snakeyaml.version>
     <ejml.version>0.46.1</ejml.version>
     <jmh.version>1.37</jmh.version>
+    <!-- coverage-guided fuzzing of the decoders (@FuzzTest; tools/fuzz.sh) -->
+    <jazzer.version>0.30.0</jazzer.version>
     <picocli.version>4.7.7</picocli.version>
     <progressbar.version>0.10.2</progressbar.version>
     <!-- the Kryo that storm-client 2.8.3 depends on: keep them aligned, never shade another -->
@@ -49,6 +51,11 @@
         <version>${junit.version}</version>
         <type>pom</type>
         <scope>import</scope>
+      </dependency>
+      <dependency>
+        <groupId>com.code-intelligence</groupId>
+        <artifactId>jazzer-junit</artifactId>
+        <version>${jazzer.version}</version>
       </dependency>
       <dependency>
         <groupId>org.yaml</groupId>
@@ -175,6 +182,29 @@
           <groupId>org.apache.maven.plugins</groupId>
           <artifactId>maven-surefire-plugin</artifactId>
           <version>3.5.2</version>
+          <executions>
+            <!-- the fuzz targets (@FuzzTest, tag "jazzer") run on their corpus in a JVM of their
+                 own, so that Jazzer's agent never touches the other tests -->
+            <execution>
+              <id>default-test</id>
+              <configuration>
+                <excludedGroups>jazzer</excludedGroups>
+              </configuration>
+            </execution>
+            <execution>
+              <id>fuzz-regression</id>
+              <phase>test</phase>
+              <goals><goal>test</goal></goals>
+              <configuration>
+                <groups>jazzer</groups>
+                <systemPropertyVariables>
+                  <!-- the corpus needs no instrumentation (20 s of it in topology); tools/fuzz.sh
+                       turns it on with -Djazzer.hooks=true for coverage-guided fuzzing -->
+                  <jazzer.hooks>false</jazzer.hooks>
+                </systemPropertyVariables>
+              </configuration>
+            </execution>
+          </executions>
         </plugin>
         <plugin>
           <groupId>org.apache.maven.plugins</groupId>

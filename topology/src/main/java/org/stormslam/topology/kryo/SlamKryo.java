@@ -70,6 +70,9 @@ public final class SlamKryo {
       new Registration(TaskCheckpoint.class, TaskCheckpointSerializer.class, 118),
       new Registration(RejoinMessage.class, RejoinMessageSerializer.class, 119));
 
+  /** Kryo writes a class id as the varint of id + 2 (0 is null, 1 a class by name). */
+  static final int KRYO_ID_SHIFT = 2;
+
   public static Kryo create() {
     Kryo kryo = new Kryo();
     kryo.setRegistrationRequired(true);
@@ -98,7 +101,23 @@ public final class SlamKryo {
    */
   public static <T> T decode(Kryo kryo, byte[] bytes, Class<T> type) {
     Input in = new Input(bytes);
-    Object o = kryo.readClassAndObject(in);
+    // Only our ids may start a payload (found by SlamKryoFuzzTest): Kryo would resolve a class
+    // named in the payload and then throw an IllegalArgumentException, and its own String
+    // reader (id 1) trusts its length: a StringIndexOutOfBoundsException or an OutOfMemoryError
+    int classId = in.readVarInt(true) - KRYO_ID_SHIFT;
+    if (classId < FIRST_ID || classId > LAST_ID) {
+      throw new KryoException("class id " + classId + " is not a message type");
+    }
+    in.setPosition(0);
+    Object o;
+    try {
+      o = kryo.readClassAndObject(in);
+    } catch (KryoException e) {
+      throw e;
+    } catch (RuntimeException e) {
+      // the callers count KryoExceptions as undecodable: no other exception may escape
+      throw new KryoException("undecodable payload: " + e, e);
+    }
     if (in.position() != bytes.length) {
       throw new KryoException((bytes.length - in.position()) + " trailing bytes after a message");
     }

@@ -266,7 +266,27 @@ class SlamKryoTest {
     out.writeVarInt(SlamKryo.LAST_ID + 5 + 2, true); // Kryo writes class ids shifted by 2
     KryoException e = assertThrows(KryoException.class,
         () -> SlamKryo.decode(kryo, out.toBytes(), Object.class));
-    assertTrue(e.getMessage().contains("unregistered class ID"), e.getMessage());
+    assertTrue(e.getMessage().contains("class id " + (SlamKryo.LAST_ID + 5) + " is not a message type"), e.getMessage());
+  }
+
+  @Test
+  void aClassNamedInThePayloadIsRefused() {
+    Output out = new Output(64);
+    out.writeVarInt(1, true); // Kryo's "class by name" marker
+    out.writeVarInt(1, true); // the name's id in this payload
+    out.writeString("java.util.ArrayList");
+    KryoException e = assertThrows(KryoException.class,
+        () -> SlamKryo.decode(kryo, out.toBytes(), Object.class));
+    assertTrue(e.getMessage().contains("class id -1 is not a message type"), e.getMessage());
+  }
+
+  @Test
+  void aTypeKryoRegistersItselfIsRefused() {
+    Output out = new Output(64);
+    kryo.writeClassAndObject(out, "a String: Kryo's own id 1, not a message");
+    KryoException e = assertThrows(KryoException.class,
+        () -> SlamKryo.decode(kryo, out.toBytes(), Object.class));
+    assertTrue(e.getMessage().contains("class id 1 is not a message type"), e.getMessage());
   }
 
   @Test
