@@ -142,6 +142,28 @@ class LostTaskTest {
   }
 
   @Test
+  void aGatewayBackWithinTheSessionGraceGoesOnWithTheSameSession() throws Exception {
+    // as `replay --resume`: the gateway goes away once scan 120 is answered (its znode gone,
+    // its queues left) and a new one goes on 3 s later, within the spout's end grace (10 s)
+    String name = "resumed-gateway";
+    stack.submit(name, new TopologySettings(stack.amqpUrl(), stack.zkConnect(), null, 3, CONFIG,
+        Duration.ofSeconds(2)), Map.of(Config.TOPOLOGY_TESTING_ALWAYS_TRY_SERIALIZE, true,
+        Checkpoints.KEY_STORE, "memory", Checkpoints.KEY_INTERVAL, 5));
+    try {
+      String session = name + "-" + System.nanoTime();
+      WireGateway.Progress progress = new WireGateway.Progress();
+      WireGateway.replay(stack.amqpUrl(), zk, session, READINGS, "lossless", 2, Map.of(),
+          Duration.ofSeconds(120), progress, 120);
+      Thread.sleep(3000); // away, not a measurement
+      Replies replies = WireGateway.replay(stack.amqpUrl(), zk, session, READINGS, "lossless",
+          2, Map.of(), Duration.ofSeconds(120), progress, -1);
+      SerialReference.run(CONFIG, READINGS).assertSameAs(replies);
+    } finally {
+      stack.kill(name);
+    }
+  }
+
+  @Test
   void lostReassignmentMessagesCostARewindNotTheResult() throws Exception {
     // the AMQP transport of every participant loses some of the messages it sends
     Replies replies = run("lost-messages", Map.of(Checkpoints.KEY_STORE, "memory",

@@ -57,13 +57,37 @@ public final class WireGateway {
   public static Replies replay(String amqpUrl, CuratorFramework zk, String session,
       List<LaserReading> readings, String rate, int window, Map<Integer, List<byte[]>> junkBefore,
       Duration timeout) throws Exception {
+    return replay(amqpUrl, zk, session, readings, rate, window, junkBefore, timeout,
+        new Progress(), -1);
+  }
+
+  /**
+   * What a gateway was answered and the maps it assembled: kept across its restart, as the
+   * gateway's journal keeps them for {@code replay --resume}.
+   */
+  public static final class Progress {
+    final Map<Long, PoseReply> poses = new TreeMap<>();
+    final Map<Long, OccupancyMap> assembled = new HashMap<>();
+    MapReply map;
+    TrajectoryReply trajectory;
+    long lastStep = -1;
+  }
+
+  /**
+   * A replay that goes on from {@code progress} (the first scan not yet answered) and, when
+   * {@code stopAfter} ≥ 0, goes away once that scan is answered — as a killed gateway: its
+   * znode gone, its queues left for the one that resumes the session.
+   */
+  public static Replies replay(String amqpUrl, CuratorFramework zk, String session,
+      List<LaserReading> readings, String rate, int window, Map<Integer, List<byte[]>> junkBefore,
+      Duration timeout, Progress progress, long stopAfter) throws Exception {
     boolean lossless = rate.equals("lossless");
     ConnectionFactory factory = new ConnectionFactory();
     factory.setUri(amqpUrl);
     String scans = "stormslam." + session + ".scans";
     String replies = "stormslam." + session + ".replies";
     String acks = "stormslam." + session + ".acks";
-    Map<Long, OccupancyMap> assembled = new HashMap<>();
+    Map<Long, OccupancyMap> assembled = progress.assembled;
     String znode = "/stormslam/gateways/" + session;
     BlockingQueue<byte[]> inbox = new LinkedBlockingQueue<>();
     try (Connection connection = factory.newConnection("test-gateway-" + session)) {
@@ -77,16 +101,17 @@ public final class WireGateway {
           + " \"wire_version\": 2, \"rate\": \"" + rate + "\"}";
       zk.create().creatingParentsIfNeeded().withMode(CreateMode.EPHEMERAL)
           .forPath(znode, record.getBytes(StandardCharsets.UTF_8));
-      Map<Long, PoseReply> poses = new TreeMap<>();
-      MapReply map = null;
-      TrajectoryReply trajectory = null;
-      long answered = -1;
-      int sent = 0;
-      long lastStep = -1;
+      Map<Long, PoseReply> poses = progress.poses;
+      MapReply map = progress.map;
+      TrajectoryReply trajectory = progress.trajectory;
+      long answered = poses.isEmpty() ? -1 : ((TreeMap<Long, PoseReply>) poses).lastKey();
+      int sent = (int) answered + 1;
+      long lastStep = progress.lastStep;
       long deadline = System.nanoTime() + timeout.toNanos();
       long lastReply = System.nanoTime();
-      while (!poses.containsKey(readings.size() - 1L) || map == null || map.step() < lastStep
-          || trajectory == null || trajectory.step() < lastStep) {
+      while (stopAfter >= 0 ? !poses.containsKey(stopAfter)
+          : !poses.containsKey(readings.size() - 1L) || map == null || map.step() < lastStep
+              || trajectory == null || trajectory.step() < lastStep) {
         if (sent < readings.size() && (!lossless || sent - answered - 1 < window)) {
           for (byte[] junk : junkBefore.getOrDefault(sent, List.of())) {
             channel.basicPublish("", scans, null, junk);
@@ -137,9 +162,14 @@ public final class WireGateway {
         }
       }
       zk.delete().forPath(znode);
-      channel.queueDelete(scans);
-      channel.queueDelete(replies);
-      channel.queueDelete(acks);
+      progress.map = map;
+      progress.trajectory = trajectory;
+      progress.lastStep = lastStep;
+      if (stopAfter < 0) {
+        channel.queueDelete(scans);
+        channel.queueDelete(replies);
+        channel.queueDelete(acks);
+      }
       return new Replies(poses, map, trajectory);
     }
   }
