@@ -6,11 +6,13 @@ import java.time.Duration;
 import java.util.HashMap;
 import java.util.Map;
 import org.stormslam.core.config.SlamConfig;
+import org.stormslam.topology.broker.TransportException;
 import org.stormslam.topology.checkpoint.CheckpointException;
 import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.checkpoint.RedisCheckpointStore;
 import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.spout.LaserScanSpout;
+import org.stormslam.topology.transport.AmqpParticleTransport;
 import picocli.CommandLine.Option;
 
 /**
@@ -129,13 +131,27 @@ public final class TopologyOptions {
   }
 
   /**
-   * Removes the checkpoints of {@code session} from Redis, when they are kept there, once its
-   * topology is killed (which may come before the session's end reaches the resampler, whose
-   * job it is). This process reaches Redis at {@code --checkpoint-redis}, else
+   * Removes what the topology held of {@code session} once it is killed — which comes before
+   * the session's end (the spout's, after the end grace) could remove it: its task queues and
+   * exchange on the broker at {@code amqpUrl}, and its checkpoints in Redis when they are kept
+   * there. This process reaches Redis at {@code --checkpoint-redis}, else
    * {@code $STORMSLAM_REDIS_URL}, else the default. A failure is one line on {@code err}: the
    * checkpoints expire anyway.
    */
-  public void removeCheckpoints(String session, boolean cluster, PrintWriter err) {
+  public void removeSession(String session, String amqpUrl, boolean cluster, PrintWriter err) {
+    Duration timeout = Duration.ofSeconds(stepTimeoutSeconds);
+    try {
+      AmqpParticleTransport queues =
+          AmqpParticleTransport.open(amqpUrl, session, parallelism, timeout);
+      queues.deleteSession();
+      queues.close();
+    } catch (TransportException e) {
+      err.println("stormslam: the session's task queues stay on the broker: " + e.getMessage());
+    }
+    removeCheckpoints(session, cluster, err);
+  }
+
+  private void removeCheckpoints(String session, boolean cluster, PrintWriter err) {
     if (!store(cluster).equals("redis") || checkpointInterval == 0) {
       return;
     }

@@ -96,7 +96,8 @@ public final class ClusterMapCommand implements Callable<Integer> {
           topologyOptions.stepTimeoutSeconds());
     } finally {
       ClusterControl.run("kill", name, "--wait", "0", "--timeout", "30");
-      topologyOptions.removeCheckpoints(gateway.session(), true, err);
+      topologyOptions.removeSession(gateway.session(),
+          System.getenv(SubmitTopology.BROKER_URL_ENV), true, err);
     }
     if (code != 0) {
       err.println("stormslam: the gateway replay failed (exit " + code + ")");

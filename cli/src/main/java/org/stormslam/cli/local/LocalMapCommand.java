@@ -62,7 +62,7 @@ public final class LocalMapCommand implements Callable<Integer> {
       int code = gateway.replay(stack.amqpUrl(), stack.zkConnect(),
           topologyOptions.stepTimeoutSeconds());
       stack.kill(topology);
-      topologyOptions.removeCheckpoints(gateway.session(), false, err);
+      topologyOptions.removeSession(gateway.session(), stack.amqpUrl(), false, err);
       if (code != 0) {
         err.println("stormslam: the gateway replay failed (exit " + code + ")");
         return code;
