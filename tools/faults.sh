@@ -205,7 +205,7 @@ cmd_worker_kill() {
   elif [[ ! -f "$out/fault/trajectory.tum" ]]; then
     result="no output (map exit $rc)"
   else
-    result="differs: ${diff[*]}$([[ "$(json "$out/fault/run.json" partial)" == True ]] && echo ' (partial run)')"
+    result="differs: ${diff[*]}$([[ "$(json "$out/fault/run.json" partial)" == True ]] && echo ' (partial run)' || true)"
   fi
   local live
   live="$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "live_tasks") c = i; next }

@@ -1,6 +1,8 @@
 package org.stormslam.topology.checkpoint;
 
+import java.util.ArrayList;
 import java.util.Collection;
+import java.util.List;
 import java.util.Map;
 import java.util.Set;
 
@@ -22,6 +24,18 @@ public interface CheckpointStore {
 
   /** The value, or null when there is none. */
   byte[] get(String session, String key);
+
+  /**
+   * The values of {@code keys}, in their order (null where there is none), as {@link #get}
+   * each (a store may fetch them at once: a restore reads thousands of patches).
+   */
+  default List<byte[]> getAll(String session, List<String> keys) {
+    List<byte[]> values = new ArrayList<>(keys.size());
+    for (String k : keys) {
+      values.add(get(session, k));
+    }
+    return values;
+  }
 
   boolean has(String session, String key);
 

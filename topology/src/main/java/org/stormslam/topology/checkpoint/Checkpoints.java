@@ -47,6 +47,7 @@ public final class Checkpoints {
 
   private static final String COMPLETE = "complete";
   private static final String SCAN = "scan.";
+  private static final int SCAN_BATCH = 256;
 
   /** A Kryo per thread: the participants of a JVM share its checkpoints. */
   private static final ThreadLocal<Kryo> KRYO = ThreadLocal.withInitial(SlamKryo::create);
@@ -133,19 +134,26 @@ public final class Checkpoints {
     store.put(session, scanKey(s.index()), out.toBytes());
   }
 
-  /** The logged scans from reading {@code from} on, in order. */
+  /** The logged scans from reading {@code from} on, in order (fetched a batch at a time). */
   public List<TakenScan> scansFrom(String session, int from) {
     List<TakenScan> out = new ArrayList<>();
-    for (int i = from; ; i++) {
-      byte[] bytes = store.get(session, scanKey(i));
-      if (bytes == null) {
-        return out;
+    for (int first = from; ; first += SCAN_BATCH) {
+      List<String> keys = new ArrayList<>(SCAN_BATCH);
+      for (int i = first; i < first + SCAN_BATCH; i++) {
+        keys.add(scanKey(i));
       }
-      Input in = new Input(bytes);
-      long sequence = in.readVarLong(true);
-      boolean processed = in.readBoolean();
-      out.add(new TakenScan(i, sequence, processed,
-          KRYO.get().readObject(in, LaserReading.class)));
+      List<byte[]> batch = store.getAll(session, keys);
+      for (int k = 0; k < SCAN_BATCH; k++) {
+        byte[] bytes = batch.get(k);
+        if (bytes == null) {
+          return out;
+        }
+        Input in = new Input(bytes);
+        long sequence = in.readVarLong(true);
+        boolean processed = in.readBoolean();
+        out.add(new TakenScan(first + k, sequence, processed,
+            KRYO.get().readObject(in, LaserReading.class)));
+      }
     }
   }
 

@@ -147,6 +147,19 @@ public final class RedisCheckpointStore implements CheckpointStore {
     return call("get " + key, r -> r.hget(parts(session), utf8(key)));
   }
 
+  /** In one HMGET per batch. */
+  @Override
+  public List<byte[]> getAll(String session, List<String> keys) {
+    List<byte[]> values = new ArrayList<>(keys.size());
+    for (int from = 0; from < keys.size(); from += BATCH_ENTRIES) {
+      byte[][] fields = keys.subList(from, Math.min(keys.size(), from + BATCH_ENTRIES)).stream()
+          .map(RedisCheckpointStore::utf8).toArray(byte[][]::new);
+      values.addAll(call("get " + fields.length + " keys",
+          r -> r.hmget(parts(session), fields)));
+    }
+    return values;
+  }
+
   @Override
   public boolean has(String session, String key) {
     return call("has " + key, r -> r.hexists(parts(session), utf8(key)));

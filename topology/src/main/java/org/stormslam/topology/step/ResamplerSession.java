@@ -6,9 +6,11 @@ import com.esotericsoftware.kryo.io.Output;
 import java.time.Duration;
 import java.util.ArrayList;
 import java.util.HashMap;
+import java.util.HashSet;
 import java.util.List;
 import java.util.Map;
 import java.util.Optional;
+import java.util.Set;
 import java.util.TreeSet;
 import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
@@ -66,8 +68,11 @@ public final class ResamplerSession implements AutoCloseable {
   private final TreeSet<Integer> live = new TreeSet<>();
   private long step;
   private long firstReportAt;
-  /** The last rewind applied. */
-  private RewindMessage applied;
+  /**
+   * The rewinds applied, by id: a task forwards every rewind it takes, and a late copy (from a
+   * task that was slow to restore, after a newer rewind) must not send the resampler back again.
+   */
+  private final Set<Long> applied = new HashSet<>();
 
   private ResamplerSession(String id, int taskCount, SlamConfig config,
       ParticleTransport transport, Duration timeout, StepEvents events, Checkpoints checkpoints) {
@@ -174,13 +179,13 @@ public final class ResamplerSession implements AutoCloseable {
    * next report; applied once, whichever task's copy comes first.
    */
   public void rewind(RewindMessage r) {
-    if (checkpoints != null && (applied == null || applied.id() != r.id())) {
+    if (checkpoints != null && !applied.contains(r.id())) {
       goBack(r);
     }
   }
 
   private void goBack(RewindMessage r) {
-    applied = r;
+    applied.add(r.id());
     events.count("rewinds");
     if (r.toStep() == Checkpoints.START) {
       tree = new TrajectoryTree();

@@ -3,9 +3,11 @@ package org.stormslam.topology.step;
 import com.esotericsoftware.kryo.Kryo;
 import java.time.Duration;
 import java.util.ArrayList;
+import java.util.Arrays;
 import java.util.HashMap;
 import java.util.HashSet;
 import java.util.LinkedHashMap;
+import java.util.LinkedHashSet;
 import java.util.List;
 import java.util.Map;
 import java.util.Set;
@@ -61,8 +63,11 @@ public final class TaskPartition implements AutoCloseable {
   private final Set<Long> checkpointed = new HashSet<>();
   /** The tasks taking part, ascending (all at first; fewer after a rewind without one). */
   private int[] live;
-  /** The last rewind this task applied. */
-  private RewindMessage applied;
+  /**
+   * The rewinds this task applied, by id: a copy that comes late (after a newer rewind) must not
+   * send it back again.
+   */
+  private final Set<Long> applied = new HashSet<>();
   int[] indices = new int[0];
   Particle[] particles = new Particle[0];
   private long nextStep;
@@ -211,7 +216,7 @@ public final class TaskPartition implements AutoCloseable {
    * task applied the same rewind already (the resampler's broadcast came first).
    */
   public void rewind(RewindMessage r) {
-    if (applied == null || applied.id() != r.id()) {
+    if (!applied.contains(r.id())) {
       restore(r);
     }
   }
@@ -222,7 +227,7 @@ public final class TaskPartition implements AutoCloseable {
    * tasks' particles too), their maps from the store.
    */
   private void restore(RewindMessage r) {
-    applied = r;
+    applied.add(r.id());
     live = r.liveTasks();
     nextStep = r.toStep() + 1;
     if (r.toStep() == Checkpoints.START || position(live, taskId) < 0) {
@@ -255,14 +260,16 @@ public final class TaskPartition implements AutoCloseable {
     }
     int[] share = initialPartition(config.particles(), live.length, position(live, taskId));
     Particle[] restored = new Particle[share.length];
+    // every patch of this task's share, fetched at once
+    List<Long> ids = new ArrayList<>(new LinkedHashSet<>(Arrays.stream(share)
+        .mapToObj(maps::get).flatMapToLong(m -> Arrays.stream(m.allPatchIds())).boxed().toList()));
+    List<byte[]> encoded = store.getAll(session, ids.stream().map(Checkpoints::patchKey).toList());
     Map<Long, PlacedPatch> patches = new HashMap<>();
+    for (int k = 0; k < ids.size(); k++) {
+      patches.put(ids.get(k), SlamKryo.decode(kryo, encoded.get(k), PlacedPatch.class));
+    }
     for (int k = 0; k < share.length; k++) {
-      MapTransferMessage m = maps.get(share[k]);
-      for (long id : m.allPatchIds()) {
-        patches.computeIfAbsent(id, i -> SlamKryo.decode(kryo,
-            store.get(session, Checkpoints.patchKey(i)), PlacedPatch.class));
-      }
-      restored[k] = rebuild(values.get(share[k]), m, patches);
+      restored[k] = rebuild(values.get(share[k]), maps.get(share[k]), patches);
     }
     // patch ids this task (or its earlier self, before a restart) handed out before the
     // checkpoint are never handed out again
