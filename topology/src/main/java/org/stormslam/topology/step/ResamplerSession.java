@@ -295,14 +295,17 @@ public final class ResamplerSession implements AutoCloseable {
     }
   }
 
-  /** The session is over: its queues and checkpoints go. */
+  /**
+   * The session is over: its checkpoints go, then its queues (in that order: whoever sees the
+   * queues gone knows the checkpoints are).
+   */
   public void end() {
-    transport.deleteSession();
     if (checkpoints != null && !checkpoints.attempt("resampler", id,
         () -> checkpoints.store().deleteSession(id))) {
       // Redis expires the session's keys (RedisCheckpointStore.SESSION_TTL)
       events.count("checkpoint_errors");
     }
+    transport.deleteSession();
     close();
   }
 

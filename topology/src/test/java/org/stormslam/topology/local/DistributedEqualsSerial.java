@@ -135,7 +135,8 @@ abstract class DistributedEqualsSerial {
         }
       }
     }
-    assertEquals(0, InMemoryCheckpointStore.JVM.bytes(session), "checkpoints of " + session);
+    assertEquals(0, InMemoryCheckpointStore.JVM.bytes(session), "checkpoints of " + session
+        + " (deleted before the queues)");
   }
 
   private static boolean queueExists(Connection c, String queue) throws Exception {
