@@ -77,10 +77,7 @@ public final class TaskPartition implements AutoCloseable {
       Checkpoints checkpoints) {
     this.session = session;
     this.checkpoints = checkpoints;
-    this.live = new int[taskCount];
-    for (int t = 0; t < taskCount; t++) {
-      live[t] = t;
-    }
+    this.live = RewindMessage.allTasks(taskCount);
     this.taskId = taskId;
     this.taskCount = taskCount;
     this.config = config;
