@@ -141,10 +141,7 @@ public final class TopologyOptions {
   public void removeSession(String session, String amqpUrl, boolean cluster, PrintWriter err) {
     Duration timeout = Duration.ofSeconds(stepTimeoutSeconds);
     try {
-      AmqpParticleTransport queues =
-          AmqpParticleTransport.open(amqpUrl, session, parallelism, timeout);
-      queues.deleteSession();
-      queues.close();
+      AmqpParticleTransport.deleteLeftovers(amqpUrl, session, parallelism, timeout);
     } catch (TransportException e) {
       err.println("stormslam: the session's task queues stay on the broker: " + e.getMessage());
     }

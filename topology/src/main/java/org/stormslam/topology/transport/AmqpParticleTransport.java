@@ -146,13 +146,39 @@ public final class AmqpParticleTransport implements ParticleTransport {
   @Override
   public void deleteSession() {
     try {
-      for (int t = 0; t < taskCount; t++) {
-        publisher.channel().queueDelete(taskQueue(session, t));
-      }
-      publisher.channel().exchangeDelete(assignExchange(session));
+      delete(publisher.channel(), session, taskCount);
     } catch (IOException | RuntimeException e) {
       // nothing left to clean up with
     }
+  }
+
+  /**
+   * Deletes what a session of {@code taskCount} tasks left on the broker at {@code amqpUrl}
+   * (its topology was killed before the session's end), without declaring anything first.
+   */
+  public static void deleteLeftovers(String amqpUrl, String session, int taskCount,
+      Duration timeout) throws TransportException {
+    ConnectionFactory factory = Amqp.factory(amqpUrl, timeout);
+    Connection connection = null;
+    try {
+      connection = Amqp.connect(factory, "stormslam-cleanup-" + session);
+      delete(connection.createChannel(), session, taskCount);
+    } catch (Exception e) {
+      throw new TransportException("cannot delete the queues of session " + session + " at "
+          + factory.getHost() + ":" + factory.getPort() + ": " + Amqp.describe(e), e);
+    } finally {
+      if (connection != null) {
+        Amqp.close(connection, timeout);
+      }
+    }
+  }
+
+  private static void delete(Channel channel, String session, int taskCount)
+      throws IOException {
+    for (int t = 0; t < taskCount; t++) {
+      channel.queueDelete(taskQueue(session, t));
+    }
+    channel.exchangeDelete(assignExchange(session));
   }
 
   private void checkTask(int taskId) {
