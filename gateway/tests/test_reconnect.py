@@ -176,7 +176,8 @@ def test_the_registration_comes_back_after_its_zookeeper_session_expired(zk_node
         link.cut(5.0)  # ZooKeeper unreachable for longer than the session: it expires, the znode goes
         assert _wait_for(lambda: watcher.exists(path) is None, 10), "the expired session's znode went"
         assert _wait_for(lambda: watcher.exists(path) is not None, 15), "registered again"
-        assert reg.reregistered == 1
+        # the watcher sees the znode a moment before create() returns to the gateway
+        assert _wait_for(lambda: reg.reregistered == 1, 5)
         assert json.loads(watcher.get(path)[0])["session"] == session
         zk_node.restart()  # a plain restart: the session survives, or (2 s is short) is made again
         assert _wait_for(lambda: reg.zk.connected and watcher.exists(path) is not None, 15)

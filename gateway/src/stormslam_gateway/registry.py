@@ -46,6 +46,7 @@ class Registration:
         self.data = json.dumps(data).encode()
         self.reregistered = 0  # znodes created again after an expired ZooKeeper session
         self._expired = threading.Event()
+        self._registering = threading.Lock()
         self.zk = KazooClient(hosts=connect, timeout=session_timeout,
                               connection_retry={"max_tries": -1, "max_delay": RECONNECT_MAX_DELAY})
         try:
@@ -73,15 +74,19 @@ class Registration:
             self.zk.handler.spawn(self._register_again)
 
     def _register_again(self) -> None:
-        try:
-            self.zk.create(self.path, self.data, ephemeral=True, makepath=True)
-        except NodeExistsError:
-            pass  # registered by an earlier attempt
-        except Exception as e:  # ZooKeeper gone again: the next CONNECTED tries again
-            log.warning("registering %s again failed: %s: %s", self.path, type(e).__name__, e)
-            return
-        self._expired.clear()
-        self.reregistered += 1
+        # two CONNECTED events may spawn two attempts: the lock lets one of them register
+        with self._registering:
+            if not self._expired.is_set():
+                return
+            try:
+                self.zk.create(self.path, self.data, ephemeral=True, makepath=True)
+            except NodeExistsError:
+                pass  # this session's znode: created by an attempt whose answer was lost
+            except Exception as e:  # ZooKeeper gone again: the next CONNECTED tries again
+                log.warning("registering %s again failed: %s: %s", self.path, type(e).__name__, e)
+                return
+            self.reregistered += 1
+            self._expired.clear()
         log.warning("registered %s again in ZooKeeper", self.path)
 
     def close(self) -> None:
