@@ -87,6 +87,20 @@ class RabbitNode(PrivateServer):
         self.must("start-app")
 
 
+class TlsRabbitNode(RabbitNode):
+    """A RabbitMQ node speaking only AMQP over TLS, its certificate (for 127.0.0.1) signed by a CA
+    made as it started (`ca`); `other_ca` signed nothing of it."""
+
+    def __init__(self, port: int):
+        super().__init__(port)
+        tls = Path(f"/tmp/stormslam-rabbit-{port}/tls")
+        self.ca, self.other_ca = tls / "ca.pem", tls / "other-ca.pem"
+
+    def amqps_url(self, ca: Path | None, host: str = "127.0.0.1") -> str:
+        url = f"amqps://guest:guest@{host}:{self.port}/%2F"
+        return url if ca is None else f"{url}?cacertfile={ca}"
+
+
 class ZkNode(PrivateServer):
     def __init__(self, port: int):
         super().__init__("zk-node.sh", port)
@@ -96,10 +110,10 @@ class ZkNode(PrivateServer):
         self.must("stop", "start")  # the sessions survive (clients back within their timeout)
 
 
-def _started(server: PrivateServer, what: str, package: str):
-    rc = server.run("start")
+def _started(server: PrivateServer, what: str, package: str, command: str = "start"):
+    rc = server.run(command)
     if rc != 0:
-        why = f"no private {what} on port {server.port} ({server.script.name} start: exit {rc})"
+        why = f"no private {what} on port {server.port} ({server.script.name} {command}: exit {rc})"
         if os.environ.get("CI") == "true":
             pytest.fail(f"{why}; CI=true: tools/ci-services.sh installs {package}")
         pytest.skip(why)
@@ -110,6 +124,12 @@ def _started(server: PrivateServer, what: str, package: str):
 def rabbit_node():
     yield _started(RabbitNode(5675), "RabbitMQ node", "rabbitmq-server")
     RabbitNode(5675).run("stop")
+
+
+@pytest.fixture(scope="session")
+def tls_rabbit_node():
+    yield _started(TlsRabbitNode(5677), "RabbitMQ TLS node", "rabbitmq-server", "start-tls")
+    TlsRabbitNode(5677).run("stop")
 
 
 @pytest.fixture(scope="session")

@@ -2,6 +2,7 @@
 acknowledgements) with publisher confirms, and collects reply frames. Every wait is bounded."""
 
 import logging
+import ssl
 import time
 import urllib.parse
 
@@ -27,6 +28,36 @@ def redact(url: str) -> str:
     return urllib.parse.urlunsplit((p.scheme, netloc, p.path, "", ""))
 
 
+CA_PARAMETER = "cacertfile"  # RabbitMQ's URI query parameter for the CA that signed the broker
+
+
+def parameters(url: str) -> pika.URLParameters:
+    """pika's parameters for `url`. An amqps URL is TLS verifying the broker, chain and host name,
+    against the CA file its query names (`?cacertfile=CA.pem`), else the system's CAs; its query
+    names nothing else (pika would read other parameters as Python literals)."""
+    split = urllib.parse.urlsplit(url)
+    ca_file = None
+    for key, value in urllib.parse.parse_qsl(split.query, keep_blank_values=True):
+        if key != CA_PARAMETER:
+            raise GatewayError(f"bad broker URL {redact(url)}: its query may only name a {CA_PARAMETER}=FILE,"
+                               f" not {key}")
+        ca_file = value
+    tls = split.scheme == "amqps"
+    if ca_file is not None and not tls:
+        raise GatewayError(f"bad broker URL {redact(url)}: a {CA_PARAMETER} is for an amqps:// URL (TLS)")
+    try:
+        params = pika.URLParameters(urllib.parse.urlunsplit(split._replace(query="")))
+    except Exception as e:
+        raise GatewayError(f"bad broker URL {redact(url)}: {e}") from None
+    if tls:
+        try:
+            context = ssl.create_default_context(cafile=ca_file)
+        except (OSError, ssl.SSLError) as e:
+            raise GatewayError(f"cannot use the broker's CA file {ca_file}: {e}") from None
+        params.ssl_options = pika.SSLOptions(context, server_hostname=params.host)
+    return params
+
+
 class Broker:
     """One blocking connection: publish to the scan queue (and the map acknowledgement queue, when
     given), consume the reply queue. A broken connection raises `BrokerLost`; `connect()` makes a
@@ -38,10 +69,7 @@ class Broker:
         self.scan_queue, self.reply_queue, self.ack_queue = scan_queue, reply_queue, ack_queue
         self.queues = [q for q in (scan_queue, reply_queue, ack_queue) if q]
         self.replies: list[tuple[float, bytes]] = []  # (time.monotonic() on arrival, frame)
-        try:
-            self.params = pika.URLParameters(url)
-        except Exception as e:
-            raise GatewayError(f"bad broker URL {redact(url)}: {e}") from None
+        self.params = parameters(url)
         self.params.socket_timeout = timeout
         self.params.stack_timeout = timeout
         self.params.blocked_connection_timeout = max(30.0, timeout)
@@ -63,6 +91,11 @@ class Broker:
         except pika.exceptions.ProbableAuthenticationError:
             raise GatewayError(f"the broker at {redact(self.url)} refused the credentials") from None
         except (pika.exceptions.AMQPError, OSError) as e:
+            tls = _tls_failure(e)
+            if tls is not None:
+                raise GatewayError(f"TLS to the broker at {redact(self.url)} failed (is its certificate"
+                                   f" signed by the CA the URL's {CA_PARAMETER} names, for that host?):"
+                                   f" {tls}") from None
             raise GatewayError(f"cannot reach the broker at {redact(self.url)}: {_describe(e)}") from None
 
     def _drop_connection(self) -> None:
@@ -131,6 +164,18 @@ def _confirm_delivery(channel, url: str) -> bool:
             "the broker at %s does not advertise publisher confirms: scans are acknowledged by"
             " the replies only", redact(url))
         return False
+
+
+def _tls_failure(e: BaseException) -> str | None:
+    """The TLS error under a connection failure, if that is what it was."""
+    seen = set()
+    while e is not None and id(e) not in seen:
+        seen.add(id(e))
+        if isinstance(e, ssl.SSLError):
+            return str(e)
+        e = getattr(e, "exception", None) or (e.args[0] if e.args and isinstance(e.args[0], BaseException)
+                                                  else None) or e.__cause__ or e.__context__
+    return None
 
 
 def _describe(e: Exception) -> str:

@@ -13,6 +13,7 @@ import java.util.List;
 import java.util.concurrent.BlockingQueue;
 import java.util.concurrent.TimeUnit;
 import java.util.concurrent.TimeoutException;
+import javax.net.ssl.SSLException;
 
 /**
  * How every stormslam AMQP connection is made: every call bounded by one timeout; a connection
@@ -36,17 +37,14 @@ public final class Amqp {
    * bindings and consumers it had declared (a restarted broker has lost every non-durable one);
    * meanwhile its calls fail at once, so a caller's step or publish fails within its own bound
    * instead of waiting for the broker. Open connections with {@link #connect}, which has them
-   * reported to {@link BrokerOutages}.
+   * reported to {@link BrokerOutages}. An {@code amqps://} URL is TLS with the broker's
+   * certificate verified ({@link BrokerTls}: {@code ?cacertfile=CA.pem}, else the JVM's trust
+   * store).
    */
   public static ConnectionFactory factory(String amqpUrl, Duration timeout) {
     int millis = Math.toIntExact(timeout.toMillis());
     ConnectionFactory factory = new ConnectionFactory();
-    try {
-      factory.setUri(amqpUrl);
-    } catch (Exception e) {
-      // the URL holds the password: never put it into the message
-      throw new IllegalArgumentException("not an AMQP URL", e);
-    }
+    BrokerTls.setUri(factory, amqpUrl);
     factory.setConnectionTimeout(millis);
     factory.setHandshakeTimeout(millis);
     factory.setChannelRpcTimeout(millis);
@@ -68,7 +66,14 @@ public final class Amqp {
   /** A new connection named {@code name} whose outages {@link BrokerOutages} logs and counts. */
   public static Connection connect(ConnectionFactory factory, String name)
       throws IOException, TimeoutException {
-    Connection connection = factory.newConnection(name);
+    Connection connection;
+    try {
+      connection = factory.newConnection(name);
+    } catch (SSLException e) {
+      throw new IOException("TLS to the broker at " + factory.getHost() + ":" + factory.getPort()
+          + " failed (is its certificate signed by the CA the URL's " + BrokerTls.CA_PARAMETER
+          + " names, for that host?): " + describe(e), e);
+    }
     BrokerOutages.watch(connection, name);
     return connection;
   }
@@ -90,14 +95,14 @@ public final class Amqp {
     return e.getClass().getSimpleName() + (m == null ? "" : ": " + m);
   }
 
+  /** A connection of its own and the channel consuming on it. */
+  record Consumer(Connection connection, Channel channel) {}
+
   /**
    * A connection of its own consuming {@code queue} into {@code sink} ({@link #consume}), the queue declared
    * with the gateway's properties, or, when {@code onlyIfDeclared}, used only if someone declared
    * it already: then null when it does not exist. Every failure is a {@link TransportException}.
    */
-  /** A connection of its own and the channel consuming on it. */
-  record Consumer(Connection connection, Channel channel) {}
-
   static Consumer consumer(String amqpUrl, String connectionName, String queue,
       boolean onlyIfDeclared, Duration timeout, BlockingQueue<byte[]> sink, int prefetch)
       throws TransportException {

@@ -26,11 +26,23 @@ public final class PrivateRabbitNode implements AutoCloseable {
 
   /** Starts (or reuses) the node on 127.0.0.1:{@code port}. */
   public static PrivateRabbitNode start(int port) throws Exception {
+    return start(port, "start");
+  }
+
+  /**
+   * Starts (or reuses) a node speaking only AMQP over TLS on 127.0.0.1:{@code port}, its
+   * certificate signed by {@link #caFile} (made by the script as it starts the node).
+   */
+  public static PrivateRabbitNode startTls(int port) throws Exception {
+    return start(port, "start-tls");
+  }
+
+  private static PrivateRabbitNode start(int port, String command) throws Exception {
     PrivateRabbitNode node = new PrivateRabbitNode(port);
-    int rc = node.run("start");
+    int rc = node.run(command);
     if (rc != 0) {
-      String why = "no private RabbitMQ node on port " + port + " (rabbit-node.sh start: exit "
-          + rc + ")";
+      String why = "no private RabbitMQ node on port " + port + " (rabbit-node.sh " + command
+          + ": exit " + rc + ")";
       if ("true".equals(System.getenv("CI"))) {
         fail(why + "; CI=true: tools/ci-services.sh installs rabbitmq-server");
       }
@@ -41,6 +53,25 @@ public final class PrivateRabbitNode implements AutoCloseable {
 
   public String amqpUrl() {
     return "amqp://guest:guest@127.0.0.1:" + port + "/%2F";
+  }
+
+  /** The URL of a {@link #startTls} node, trusting the certificates {@code ca} signed. */
+  public String amqpsUrl(Path ca) {
+    return "amqps://guest:guest@127.0.0.1:" + port + "/%2F?cacertfile=" + ca;
+  }
+
+  /** The CA that signed a {@link #startTls} node's certificate. */
+  public Path caFile() {
+    return tlsDirectory().resolve("ca.pem");
+  }
+
+  /** A CA that signed nothing of the node's. */
+  public Path otherCaFile() {
+    return tlsDirectory().resolve("other-ca.pem");
+  }
+
+  private Path tlsDirectory() {
+    return Path.of("/tmp", "stormslam-rabbit-" + port, "tls");
   }
 
   /** {@code rabbitmqctl stop_app}: every connection closed, every non-durable queue gone. */
