@@ -3,7 +3,8 @@
 # loopback interface for the tests that need real servers, and waits until each answers; installs
 # docker-compose (to validate docker-compose.yml) and socat (the cluster's forwarders). Already running
 # servers are left as they are. Idempotent; every wait is bounded.
-#   RabbitMQ  127.0.0.1:${RABBIT_PORT:-5672}, node ${RABBIT_NODE:-rabbit@localhost}, guest/guest
+#   RabbitMQ  127.0.0.1:${RABBIT_PORT:-5672}, node ${RABBIT_NODE:-rabbit@localhost}, guest/guest,
+#             the stormslam queues bounded (tools/rabbit-policy.sh)
 #   ZooKeeper 127.0.0.1:${ZK_PORT:-2181}, data in ${ZK_DIR:-/tmp/stormslam-zk-$ZK_PORT}
 #   Redis     127.0.0.1:${REDIS_PORT:-6379}, no persistence (checkpoints live as long as a run),
 #             log in ${REDIS_DIR:-/tmp/stormslam-redis-$REDIS_PORT}
@@ -54,6 +55,7 @@ else
   done
   port_open "$RABBIT_PORT" || { say "RabbitMQ did not start within 60 s"; exit 1; }
 fi
+"$(dirname "$0")/rabbit-policy.sh" "$RABBIT_NODE"  # every stormslam queue bounded (also on a server already running)
 
 # --- ZooKeeper
 zk_ready() { [[ "$(timeout 2 bash -c "exec 3<>/dev/tcp/127.0.0.1/$ZK_PORT; echo srvr >&3; cat <&3" 2>/dev/null)" == *"Zookeeper version"* ]]; }

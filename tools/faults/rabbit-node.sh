@@ -2,7 +2,8 @@
 # A private RabbitMQ node for broker-restart tests and drills, never the shared one:
 #   tools/faults/rabbit-node.sh start|start-tls|stop|stop-app|start-app|status [PORT]
 # PORT (default 5673) picks the node: name rabbit-PORT@localhost, AMQP on 127.0.0.1:PORT,
-# distribution port PORT+20000, data and logs under /tmp/stormslam-rabbit-PORT. guest/guest.
+# distribution port PORT+20000, data and logs under /tmp/stormslam-rabbit-PORT. guest/guest;
+# the stormslam queues bounded as on the shared server (tools/rabbit-policy.sh).
 # start-tls makes a node that speaks only AMQP over TLS (amqps) on PORT, with a CA made now
 # (openssl): $BASE/tls/ca.pem signed its certificate (for 127.0.0.1 only, not localhost), and
 # $BASE/tls/other-ca.pem is a CA that signed nothing (a client trusting it must refuse the node).
@@ -67,7 +68,8 @@ case "$cmd" in
       RABBITMQ_PID_FILE="$BASE/pid" RABBITMQ_ENABLED_PLUGINS_FILE="$BASE/enabled_plugins" \
       RABBITMQ_SERVER_ADDITIONAL_ERL_ARGS="-kernel inet_dist_use_interface {127,0,0,1}" \
       env "${config[@]}" rabbitmq-server -detached
-    await ;;
+    await
+    "$(dirname "$0")/../rabbit-policy.sh" "$NODE" ;;
   stop) ctl stop >/dev/null 2>&1 || true ;;
   stop-app) ctl stop_app ;;
   start-app) ctl start_app; await ;;
