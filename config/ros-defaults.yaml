@@ -9,6 +9,7 @@ xmin:                -100   # initial map extent, lower x (m)
 ymin:                -100   # initial map extent, lower y (m)
 xmax:                100    # initial map extent, upper x (m)
 ymax:                100    # initial map extent, upper y (m)
+maxMapExtent:        2000   # a reading whose odometry lies outside this square (m), centred on the initial extent, is refused
 maxRange:            null   # beams longer than this are not used at all (m); null = laser rangeMax - 0.01
 maxUrange:           null   # usable range: beams are matched and traced up to this (m); null = as maxRange
 sigma:               0.05   # scan-matcher endpoint sigma (used as a variance divisor)

@@ -16,6 +16,9 @@ public enum Parameter {
   ymin("initial map extent, lower y (m)", -100, -1e6, 1e6, false),
   xmax("initial map extent, upper x (m)", 100, -1e6, 1e6, false),
   ymax("initial map extent, upper y (m)", 100, -1e6, 1e6, false),
+  maxMapExtent("side of the square, centred on the initial extent, that a reading's odometry"
+      + " must lie in (m): it bounds every particle's map; a reading outside is refused", 2000,
+      1, 1e6, false),
   maxRange("beams longer than this are not used at all (m); default: laser rangeMax − 0.01",
       Double.NaN, 0, 1e4, false),
   maxUrange("usable range: beams are matched and traced up to this (m); default: maxRange",

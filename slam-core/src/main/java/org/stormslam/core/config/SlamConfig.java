@@ -65,6 +65,10 @@ public final class SlamConfig {
     return this;
   }
 
+  public double maxMapExtent() {
+    return get(Parameter.maxMapExtent);
+  }
+
   public int particles() {
     return (int) get(Parameter.particles);
   }

@@ -4,6 +4,7 @@ import java.util.ArrayList;
 import java.util.Collections;
 import java.util.HashMap;
 import java.util.List;
+import java.util.Locale;
 import java.util.Map;
 import java.util.Optional;
 import org.stormslam.core.config.SlamConfig;
@@ -52,8 +53,15 @@ public final class SlamProcessor implements AutoCloseable {
   /** The outcome of one processed reading. */
   public record StepResult(StepReport report, int best, Pose2D bestPose, PoseEstimate estimate) {}
 
-  /** Feeds the next reading; a result when the gate let it through, else empty. */
+  /**
+   * Feeds the next reading; a result when the gate let it through, else empty. A reading outside
+   * the map's extent ({@link MapExtent}) is refused: an IllegalArgumentException naming it.
+   */
   public Optional<StepResult> process(LaserReading reading) {
+    MapExtent.refusal(config, reading).ifPresent(why -> {
+      throw new IllegalArgumentException(String.format(Locale.ROOT, "reading %d at %.6f s: %s",
+          readingIndex + 1, reading.stamp(), why));
+    });
     readingIndex++;
     odometry.add(new StampedPose(reading.stamp(), reading.odometry()));
     if (!gate.accept(reading)) {

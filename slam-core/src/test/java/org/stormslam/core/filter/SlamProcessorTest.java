@@ -2,6 +2,7 @@ package org.stormslam.core.filter;
 
 import static org.junit.jupiter.api.Assertions.assertArrayEquals;
 import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertThrows;
 import static org.junit.jupiter.api.Assertions.assertTrue;
 
 import java.io.IOException;
@@ -9,6 +10,7 @@ import java.nio.file.Files;
 import java.nio.file.Path;
 import java.util.ArrayList;
 import java.util.List;
+import java.util.Locale;
 import java.util.Optional;
 import org.junit.jupiter.api.BeforeAll;
 import org.junit.jupiter.api.Test;
@@ -83,6 +85,36 @@ class SlamProcessorTest {
       assertEquals(0, Double.compare(p.y(), q.y()), "y at reading " + k);
       assertEquals(0, Double.compare(p.theta(), q.theta()), "theta at reading " + k);
     }
+  }
+
+  /** The ACES excerpt's reading {@code k} moved by (dx, dy). */
+  private static LaserReading moved(int k, double dx, double dy) {
+    LaserReading r = readings.get(k);
+    Pose2D o = r.odometry();
+    return new LaserReading(r.stamp(), new Pose2D(o.x() + dx, o.y() + dy, o.theta()), r.laser(),
+        r.ranges());
+  }
+
+  @Test
+  void aReadingOutsideTheMapsExtentIsRefusedWithItsName() {
+    SlamProcessor p = new SlamProcessor(SlamConfig.defaults());
+    for (LaserReading r : readings.subList(0, 10)) {
+      p.process(r);
+    }
+    // a teleport of 10^7 m once grew every particle's map past what an array can index
+    IllegalArgumentException e =
+        assertThrows(IllegalArgumentException.class, () -> p.process(moved(10, 1e7, 0)));
+    assertEquals(String.format(Locale.ROOT, "reading 10 at %.6f s: odometry (1.00000e+07,"
+        + " %.6g) lies outside the map's extent (maxMapExtent 2000.00 m: x in [-1000.00, 1000.00],"
+        + " y in [-1000.00, 1000.00])", readings.get(10).stamp(),
+        readings.get(10).odometry().y()), e.getMessage());
+    assertEquals(10, p.trajectory().size(), "the refused reading left no trace");
+    // the square is centred on the initial extent, of side maxMapExtent
+    SlamConfig east = Scans.config(Parameter.xmin, 900, Parameter.xmax, 1100);
+    assertTrue(MapExtent.refusal(east, moved(0, 1500, 0)).isEmpty());
+    assertTrue(MapExtent.refusal(east, moved(0, -500, 0)).isPresent());
+    assertTrue(MapExtent.refusal(Scans.config(Parameter.maxMapExtent, 1e6), moved(0, 4e5, 4e5))
+        .isEmpty());
   }
 
   @Test

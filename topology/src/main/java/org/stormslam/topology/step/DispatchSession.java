@@ -11,11 +11,13 @@ import java.util.HashSet;
 import java.util.LinkedHashMap;
 import java.util.List;
 import java.util.Map;
+import java.util.Optional;
 import java.util.Set;
 import java.util.TreeSet;
 import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
 import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.filter.MapExtent;
 import org.stormslam.core.filter.UpdateGate;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.sensor.LaserParams;
@@ -230,6 +232,11 @@ public final class DispatchSession {
     } else if (laser.beamCount() != l.beamCount()) {
       reject("scan " + frame.sequence() + " has " + l.beamCount()
           + " beams, the session's first had " + laser.beamCount());
+      return;
+    }
+    Optional<String> outside = MapExtent.refusal(config, frame.reading());
+    if (outside.isPresent()) {
+      reject("scan " + frame.sequence() + ": " + outside.get());
       return;
     }
     if (frame.sequence() <= lastSequence) {

@@ -104,6 +104,28 @@ class DispatchSessionTest {
     assertEquals(new Pose2D(2, 0, 0), last.pose());
   }
 
+  @Test
+  void aScanOutsideTheMapsExtentIsRejectedAndCountedAndTheSessionGoesOn() throws Exception {
+    SlamConfig config = TestConfigs.acesExcerpt();
+    List<LaserReading> readings = LogReaders.read(TestData.shipped("aces_300.clf"));
+    Map<String, Long> counted = new ConcurrentHashMap<>();
+    DispatchSession d = new DispatchSession(SESSION, false, config, Duration.ofSeconds(10), 1,
+        e -> counted.merge(e, 1L, Long::sum), null);
+    Sent sent = new Sent();
+    d.scan(new ScanFrame(SESSION, 0, readings.get(0)));
+    d.drain(sent);
+    completeStep(d, sent, 0);
+    LaserReading r = readings.get(1);
+    Pose2D far = new Pose2D(r.odometry().x() + 1e7, r.odometry().y(), r.odometry().theta());
+    d.scan(new ScanFrame(SESSION, 1, new LaserReading(r.stamp(), far, r.laser(), r.ranges())));
+    d.drain(sent);
+    assertEquals(1L, counted.get("rejected"));
+    assertEquals(1, sent.readings.size(), "nothing of it reached a task");
+    d.scan(new ScanFrame(SESSION, 1, readings.get(1)));
+    d.drain(sent);
+    assertEquals(2, sent.answers.size(), "the same scan within the extent is taken");
+  }
+
   /** The gate's motion noise for {@code to}, had {@code from} been processed. */
   private static Pose2D noiseOf(SlamConfig config, List<LaserReading> readings, int from,
       int to) {
