@@ -63,6 +63,14 @@ alive_pid() { # NAME
   return 1
 }
 
+# Whether a daemon just started has exited: its pid is gone. (Not `! alive_pid`: between the
+# fork and the exec the pid still runs this script, whose command line alive_pid does not own.)
+exited() { # NAME
+  local pid
+  pid="$(cat "$RUN/$1.pid" 2>/dev/null)"
+  [[ -z "$pid" ]] || ! kill -0 "$pid" 2>/dev/null
+}
+
 # Waits up to $2 s for $1 to succeed (a command string); returns its status.
 wait_for() { # COMMAND SECONDS
   local deadline=$((SECONDS + $2))
@@ -231,8 +239,8 @@ start_daemon() { # NAME HOST STORM_HOME LOG_DIR HEAP MAIN [ARGS...]
 
 await_port() { # NAME ADDRESS PORT SECONDS LOG
   local t0=$SECONDS
-  wait_for "port_open $2 $3 || ! alive_pid $1 >/dev/null" "$4" && alive_pid "$1" >/dev/null && port_open "$2" "$3" ||
-    die "$1 is not listening on $2:$3 after $4 s$(alive_pid "$1" >/dev/null || echo ' (it exited)'); see $5"
+  wait_for "port_open $2 $3 || exited $1" "$4" && ! exited "$1" && port_open "$2" "$3" ||
+    die "$1 is not listening on $2:$3 after $4 s$(exited "$1" && echo ' (it exited)'); see $5"
   say "$1 ready on $2:$3 ($((SECONDS - t0)) s)"
 }
 
@@ -256,7 +264,7 @@ CFG
   start_daemon zookeeper nimbus "$HOME_DIR" "$LOGS" 256m \
     org.apache.storm.shade.org.apache.zookeeper.server.ZooKeeperServerMain "$HOME_DIR/conf/zoo.cfg"
   local t0=$SECONDS
-  wait_for "zk_ready $STORM_ZK || ! alive_pid zookeeper >/dev/null" 30 && zk_ready "$STORM_ZK" ||
+  wait_for "zk_ready $STORM_ZK || exited zookeeper" 30 && zk_ready "$STORM_ZK" ||
     die "ZooKeeper did not answer on $STORM_ZK within 30 s; see $LOGS/zookeeper.log"
   say "zookeeper ready on $STORM_ZK ($((SECONDS - t0)) s)"
 }
