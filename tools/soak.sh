@@ -49,7 +49,10 @@ say "serving (JVM $JVM); sessions of $(basename "$INPUT") for $MINUTES min$( ((F
 # heap used after a full GC (MB) and RSS (MB) of the topology's JVM
 heap_after_gc() {
   jcmd "$JVM" GC.run >/dev/null 2>&1 || true
-  jcmd "$JVM" GC.heap_info 2>/dev/null | sed -n 's/.*total [0-9]*K, used \([0-9]*\)K.*/\1/p' | head -1 | awk '{printf "%.1f", $1/1024}'
+  # live data after a full GC: the old generation (Parallel, Serial GC) or G1's one heap (the
+  # young generation then holds only what was allocated since, which is noise here)
+  jcmd "$JVM" GC.heap_info 2>/dev/null | grep -E 'ParOldGen|PSOldGen|tenured generation|garbage-first heap' |
+    sed -n 's/.*total [0-9]*K, used \([0-9]*\)K.*/\1/p' | awk '{s += $1} END {printf "%.1f", s/1024}'
 }
 rss() { awk '/VmRSS/ {printf "%.1f", $2/1024}' "/proc/$JVM/status"; }
 
