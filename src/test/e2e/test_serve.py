@@ -1,6 +1,7 @@
 """`./stormslam serve`: one long-lived local topology maps the sessions that gateways register, one
 after another — each session's outputs equal the serial core's, byte for byte, also the second
-one (nothing of the first is left in the tasks) — and a SIGTERM stops it in order."""
+one (nothing of the first is left in the tasks), also when four gateways come at once — and a
+SIGTERM stops it in order."""
 
 import os
 import signal
@@ -54,6 +55,24 @@ def test_sessions_one_after_another_each_equal_the_serial_core(served, tmp_path)
         assert r.returncode == 0, r.stdout + r.stderr
         for name in ("trajectory.tum", "map.pgm"):
             assert (out / name).read_bytes() == (serial / name).read_bytes(), f"session {k}: {name}"
+
+
+def test_four_gateways_at_once_are_each_answered_with_their_own_sessions_map(served, tmp_path):
+    # the topology serves one session at a time, oldest registration first: the others wait
+    # (their scans in their own queues) and none sees another's data
+    serial = tmp_path / "serial"
+    r = run("map", INPUT, "--serial", "--particles", "10", "--no-progress", "--out", str(serial), timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr
+    env = {k: v for k, v in os.environ.items() if k != "STORMSLAM_BROKER_URL"}
+    gateways = [subprocess.Popen([str(LAUNCHER), "replay", INPUT, "--broker", BROKER, "--zk", ZK, "--no-progress",
+                                  "--out", str(tmp_path / f"gateway-{k}")], cwd=ROOT, env=env,
+                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True) for k in range(4)]
+    for k, g in enumerate(gateways):
+        output, _ = g.communicate(timeout=600)
+        assert g.returncode == 0, f"gateway {k}: {output}"
+    for k in range(4):
+        for name in ("trajectory.tum", "map.pgm"):
+            assert (tmp_path / f"gateway-{k}" / name).read_bytes() == (serial / name).read_bytes(), f"gateway {k}: {name}"
 
 
 def test_a_sigterm_stops_it_in_order(served):
