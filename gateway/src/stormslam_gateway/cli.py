@@ -9,6 +9,7 @@ import os
 import sys
 from pathlib import Path
 
+from . import zk_digest
 from .bag import BagOptions
 from .carmen import write_carmen
 from .degrade import DegradeOptions, degrade
@@ -108,7 +109,8 @@ def _watchers(args, total: int, source: str) -> list:
 
 
 def _options(args, url: str, session: str, watchers: list) -> ReplayOptions:
-    return ReplayOptions(broker_url=url, session=session, zk=args.zk, rate=args.rate,
+    return ReplayOptions(broker_url=url, session=session, zk=args.zk,
+                         zk_digest=zk_digest.from_environment() if args.zk else None, rate=args.rate,
                          speed=getattr(args, "speed", 1.0), window=args.window,
                          journal=args.out, resume=getattr(args, "resume", None) is not None,
                          timeout=args.timeout, resend_after=args.resend_after, linger=args.linger,
@@ -200,7 +202,8 @@ def cmd_info(args) -> None:
 def _session_args(p: argparse.ArgumentParser) -> None:
     """The options of a session with the cloud: broker, discovery, pacing, outputs, live outputs."""
     p.add_argument("--broker", help="AMQP URL (default: $STORMSLAM_BROKER_URL)")
-    p.add_argument("--zk", help="ZooKeeper connect string; registers the gateway for the spout to discover")
+    p.add_argument("--zk", help="ZooKeeper connect string; registers the gateway for the spout to discover "
+                                "(with a digest ACL when $STORMSLAM_ZK_DIGEST or $STORMSLAM_ZK_DIGEST_FILE is set)")
     p.add_argument("--window", type=int, default=2, help="lossless: scans in flight at most (default 2)")
     p.add_argument("--timeout", type=float, default=30.0,
                    help="seconds without a reply, or without the broker, before giving up (default 30)")

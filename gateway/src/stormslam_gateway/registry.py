@@ -4,7 +4,12 @@ data tells the topology's spout where the session's channels are (docs/gateway-p
 The registration outlives a ZooKeeper restart: kazoo reconnects on its own (bounded backoff), and
 when the ZooKeeper session expired meanwhile — its ephemeral znode is then gone — the znode is
 created again as soon as ZooKeeper is back. The topology keeps the session's particles while the
-gateway is away for less than its end grace (`--session-grace`)."""
+gateway is away for less than its end grace (`--session-grace`).
+
+With digest credentials (zk_digest.py) the gateway authenticates, and the record and its parents
+carry their ACL: anyone may read them, only a holder of the credentials may register, change or
+delete a gateway. A parent that an earlier run without credentials left open is protected then;
+one protected by other credentials is refused."""
 
 import json
 import logging
@@ -12,12 +17,13 @@ import threading
 from datetime import datetime, timezone
 
 from kazoo.client import KazooClient, KazooState
-from kazoo.exceptions import NodeExistsError
+from kazoo.exceptions import NoAuthError, NodeExistsError
 from kazoo.handlers.threading import KazooTimeoutError
 
 from .errors import GatewayError
-from .session import znode
+from .session import ZK_ROOT, znode
 from .wire import VERSION
+from .zk_digest import ENV, Digest
 
 logging.getLogger("kazoo").setLevel(logging.CRITICAL)  # its retry chatter is not for users
 log = logging.getLogger(__name__)
@@ -38,17 +44,19 @@ RECONNECT_MAX_DELAY = 2.0  # seconds between kazoo's reconnection attempts, at m
 class Registration:
     """Registers on construction; `close()` removes the znode and disconnects. With `take_over`
     (a gateway resuming its session) a znode left by the session's previous gateway, whose
-    ZooKeeper session has not expired yet, is replaced."""
+    ZooKeeper session has not expired yet, is replaced. With `digest` the znodes carry its ACL."""
 
     def __init__(self, connect: str, data: dict, timeout: float = 5.0, take_over: bool = False,
-                 session_timeout: float = SESSION_TIMEOUT):
+                 session_timeout: float = SESSION_TIMEOUT, digest: Digest | None = None):
         self.path = znode(data["session"])
         self.data = json.dumps(data).encode()
         self.reregistered = 0  # znodes created again after an expired ZooKeeper session
         self._expired = threading.Event()
         self._registering = threading.Lock()
+        self._acl = digest.acl() if digest else None  # None: kazoo's default, open to anyone
         self.zk = KazooClient(hosts=connect, timeout=session_timeout,
-                              connection_retry={"max_tries": -1, "max_delay": RECONNECT_MAX_DELAY})
+                              connection_retry={"max_tries": -1, "max_delay": RECONNECT_MAX_DELAY},
+                              auth_data=digest.auth_data() if digest else None)
         try:
             self.zk.start(timeout=timeout)
         except KazooTimeoutError:
@@ -56,13 +64,46 @@ class Registration:
             self.zk.close()
             raise GatewayError(f"cannot reach ZooKeeper at {connect} within {timeout:g} s") from None
         try:
+            if digest:
+                self._protect_parents(digest)
             if take_over and self.zk.exists(self.path):
                 self.zk.delete(self.path)
-            self.zk.create(self.path, self.data, ephemeral=True, makepath=True)
+            self._create()
+        except GatewayError:
+            self.close()
+            raise
+        except NoAuthError:
+            self.close()
+            raise GatewayError(f"cannot register {self.path} in ZooKeeper at {connect}: {ZK_ROOT} is protected "
+                               f"by a digest ACL" + ("" if digest else f": set {ENV} to its credentials")) from None
         except Exception as e:
             self.close()
             raise GatewayError(f"cannot register {self.path} in ZooKeeper at {connect}: {type(e).__name__}: {e}") from None
         self.zk.add_listener(self._on_state)
+
+    def _create(self) -> None:
+        self.zk.create(self.path, self.data, acl=self._acl, ephemeral=True, makepath=True)
+
+    def _protect_parents(self, digest: Digest) -> None:
+        """Every parent of the records carries the digest ACL: made so, or fixed when an earlier run
+        without credentials left it open; one protected by other credentials is a GatewayError."""
+        parts = ZK_ROOT.strip("/").split("/")
+        for node in ("/" + "/".join(parts[:k]) for k in range(1, len(parts) + 1)):
+            try:
+                self.zk.create(node, acl=self._acl)
+                continue
+            except NodeExistsError:
+                pass
+            try:
+                if digest.owns(self.zk.get_acls(node)[0]):
+                    continue
+                self.zk.set_acls(node, self._acl)
+            except NoAuthError:
+                raise GatewayError(f"{node} in ZooKeeper is protected by credentials other than {ENV}'s "
+                                   f"(user {digest.user}): cannot register there") from None
+            # its records made before now keep their own (open) ACL until their sessions end
+            log.warning("%s in ZooKeeper was open to anyone (made by a run without credentials): it now "
+                        "carries the digest ACL of user %s", node, digest.user)
 
     def _on_state(self, state) -> None:
         # kazoo's event thread: nothing blocking here
@@ -79,7 +120,7 @@ class Registration:
             if not self._expired.is_set():
                 return
             try:
-                self.zk.create(self.path, self.data, ephemeral=True, makepath=True)
+                self._create()
             except NodeExistsError:
                 pass  # this session's znode: created by an attempt whose answer was lost
             except Exception as e:  # ZooKeeper gone again: the next CONNECTED tries again

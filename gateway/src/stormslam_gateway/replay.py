@@ -34,6 +34,7 @@ from .outputs import write_map, write_timings, write_tum
 from .reading import LaserReading
 from .rosout import write_ros_bag
 from .registry import Registration, record
+from .zk_digest import Digest
 from .session import ack_queue, reply_queue, scan_queue
 
 log = logging.getLogger(__name__)
@@ -46,6 +47,7 @@ class ReplayOptions:
     broker_url: str
     session: str
     zk: str | None = None
+    zk_digest: Digest | None = None  # the registry's credentials (zk_digest.from_environment)
     rate: str = "lossless"
     speed: float = 1.0  # realtime: times as fast as recorded
     window: int = 2
@@ -317,7 +319,7 @@ def _run(readings: list[LaserReading], options: ReplayOptions, drive) -> ReplayR
         if options.zk:
             registration = Registration(options.zk, record(options.session, redact(options.broker_url), sq, rq,
                                                            options.rate), options.connect_timeout,
-                                        take_over=options.resume)
+                                        take_over=options.resume, digest=options.zk_digest)
         s = _Session(readings, options, broker, answers)
         try:
             drive(s)
