@@ -1,10 +1,11 @@
 package org.stormslam.topology.spout;
 
+import com.codahale.metrics.Gauge;
 import java.util.Map;
+import java.util.Optional;
 import java.util.concurrent.BlockingQueue;
 import java.util.concurrent.LinkedBlockingQueue;
 import org.apache.curator.framework.CuratorFramework;
-import org.apache.curator.framework.CuratorFrameworkFactory;
 import org.apache.curator.retry.ExponentialBackoffRetry;
 import org.apache.storm.spout.SpoutOutputCollector;
 import org.apache.storm.task.TopologyContext;
@@ -19,6 +20,7 @@ import org.stormslam.topology.broker.QueueSource;
 import org.stormslam.topology.broker.TransportException;
 import org.stormslam.topology.discovery.GatewayDirectory.Gateway;
 import org.stormslam.topology.discovery.GatewayDirectory;
+import org.stormslam.topology.discovery.ZkDigest;
 import org.stormslam.topology.ids.Streams;
 import org.stormslam.topology.settings.TopologySettings;
 
@@ -26,7 +28,9 @@ import org.stormslam.topology.settings.TopologySettings;
  * Consumes the scans of one gateway session at a time and passes the frames on unchanged
  * (the dispatcher decodes them). With ZooKeeper it finds sessions in the {@link
  * GatewayDirectory}: it serves the oldest registered gateway until its znode disappears, then
- * the next. Without, it serves the configured session, losslessly.
+ * the next; with the registry's credentials in the worker's environment ({@link ZkDigest}) only
+ * gateways that hold them. Records it ignores are the metric {@code <component>.ignored_records}.
+ * Without ZooKeeper, it serves the configured session, losslessly.
  */
 public final class LaserScanSpout extends BaseRichSpout {
 
@@ -70,10 +74,15 @@ public final class LaserScanSpout extends BaseRichSpout {
         .longValue() * 1_000_000L;
     if (settings.zkConnect() != null) {
       int timeoutMs = (int) settings.stepTimeout().toMillis();
-      zk = CuratorFrameworkFactory.newClient(settings.zkConnect(), timeoutMs, timeoutMs,
-          new ExponentialBackoffRetry(250, 5));
+      Optional<ZkDigest> digest = ZkDigest.fromEnvironment();
+      zk = GatewayDirectory.client(settings.zkConnect(), timeoutMs,
+          new ExponentialBackoffRetry(250, 5), digest);
       zk.start();
-      directory = GatewayDirectory.watch(zk);
+      directory = GatewayDirectory.watch(zk, digest);
+      context.registerGauge(context.getThisComponentId() + ".ignored_records",
+          (Gauge<Long>) directory::ignored);
+      digest.ifPresent(d -> LOG.info("gateway discovery: only records made with the registry's"
+          + " credentials (user {}) count", d.user()));
     }
   }
 

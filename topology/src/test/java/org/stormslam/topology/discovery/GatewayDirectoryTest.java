@@ -65,7 +65,13 @@ class GatewayDirectoryTest {
       register("garbled", "{not json");
       register("liar", record("someone-else", 2, "lossless"));
       register("odd-rate", record("odd-rate", 2, "warp"));
-      await(() -> d.gateways().size() == 2 && d.ignored() == 5, "2 gateways, 5 ignored: "
+      register("huge", record("huge", 2, "lossless").replace("}",
+          ", \"padding\": \"" + "x".repeat(GatewayDirectory.MAX_RECORD_BYTES) + "\"}"));
+      register("12", record("12", 2, "lossless").replace("\"12\",", "12,"));
+      register("text-version", record("text-version", 2, "lossless").replace(": 2,", ": \"2\","));
+      register("multi-line", record("multi-line", 2, "lossless").replace("multi-line\"",
+          "multi-line\\nWARN forged line\""));
+      await(() -> d.gateways().size() == 2 && d.ignored() == 9, "2 gateways, 9 ignored: "
           + d.gateways() + ", " + d.ignored());
       List<Gateway> gateways = d.gateways();
       assertEquals(List.of("first", "second"), gateways.stream().map(Gateway::session).toList());
