@@ -30,6 +30,11 @@ ACES_300 = DATA / "aces_300.clf"
 BROKER_URL = "amqp://guest:guest@127.0.0.1:5672/%2F"  # test fixture: loopback, default guest
 ZK_CONNECT = "127.0.0.1:2181"
 
+# a caller's registry credentials would protect the shared /stormslam/gateways in the replays
+# below: tests that want credentials set them themselves (test_registry_acl.py, in a chroot)
+for _name in ("STORMSLAM_ZK_DIGEST", "STORMSLAM_ZK_DIGEST_FILE"):
+    os.environ.pop(_name, None)
+
 
 def _reachable(port: int) -> bool:
     try:

@@ -14,8 +14,8 @@ ROOT = Path(__file__).resolve().parents[3]
 LAUNCHER = ROOT / "stormslam"
 
 
-def run(*args: str, timeout: float) -> subprocess.CompletedProcess:
-    env = dict(os.environ)
+def run(*args: str, timeout: float, **environment: str) -> subprocess.CompletedProcess:
+    env = dict(os.environ, **environment)
     env.pop("STORMSLAM_BROKER_URL", None)  # the embedded default, whatever the caller has
     return subprocess.run([str(LAUNCHER), *args], cwd=ROOT, env=env, timeout=timeout,
                           capture_output=True, text=True)
@@ -82,3 +82,19 @@ def test_a_bad_input_stops_with_one_line(mode, tmp_path):
         assert last.startswith("stormslam: ") and message in last, r.stderr
         assert "\tat " not in r.stderr and "Traceback" not in r.stderr, r.stderr
         assert not (tmp_path / "out" / "map.pgm").exists()
+
+
+def test_with_registry_credentials_the_gateway_is_served_and_the_outputs_are_the_same(tmp_path):
+    # the gateway registers with the digest ACL, the spout serves only records made with it
+    secret = "e2e-only-s3cret"  # test fixture: a throwaway password
+    local = run("map", "data/aces_300.clf", "--no-progress", "--out", str(tmp_path / "local"), timeout=300,
+                STORMSLAM_ZK_DIGEST=f"stormslam:{secret}")
+    assert local.returncode == 0, local.stdout + local.stderr
+    assert "only records made with the registry's credentials (user stormslam) count" in local.stdout + local.stderr
+    serial = run("map", "data/aces_300.clf", "--serial", "--no-progress", "--out", str(tmp_path / "serial"),
+                 timeout=300)
+    assert serial.returncode == 0, serial.stdout + serial.stderr
+    for name in ("trajectory.tum", "map.pgm"):
+        assert (tmp_path / "local" / name).read_bytes() == (tmp_path / "serial" / name).read_bytes(), name
+    for output in (local.stdout, local.stderr, *(p.read_bytes().decode("latin-1") for p in (tmp_path / "local").iterdir())):
+        assert secret not in output
