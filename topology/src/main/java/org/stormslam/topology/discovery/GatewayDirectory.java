@@ -149,7 +149,7 @@ public final class GatewayDirectory implements AutoCloseable {
   }
 
   /** {@code s} on one line and at most {@value #MAX_QUOTED} characters: records are anyone's. */
-  private static String quoted(String s) {
+  static String quoted(String s) {
     String line = String.valueOf(s).replaceAll("\\p{Cntrl}", "?");
     return line.length() <= MAX_QUOTED ? line : line.substring(0, MAX_QUOTED) + "...";
   }

@@ -84,4 +84,12 @@ class GatewayDirectoryTest {
       assertEquals(List.of("second"), d.gateways().stream().map(Gateway::session).toList());
     }
   }
+
+  @Test
+  void aRecordIsQuotedInItsWarningOnOneLineAndShort() {
+    assertEquals("session must be 1-64 characters of [A-Za-z0-9_-]: multi-line?WARN forged",
+        GatewayDirectory.quoted(
+            "session must be 1-64 characters of [A-Za-z0-9_-]: multi-line\nWARN forged"));
+    assertEquals("x".repeat(200) + "...", GatewayDirectory.quoted("x".repeat(5000)));
+  }
 }
