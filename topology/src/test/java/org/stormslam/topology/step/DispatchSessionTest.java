@@ -49,13 +49,19 @@ class DispatchSessionTest {
     public void rewind(RewindMessage r) {}
   }
 
+  /** A session of one task, without checkpoints, counting its events into {@code counted}. */
+  private static DispatchSession session(boolean realtime, SlamConfig config,
+      Map<String, Long> counted) {
+    return new DispatchSession(SESSION, realtime, config, Duration.ofSeconds(10), 1,
+        e -> counted.merge(e, 1L, Long::sum), null);
+  }
+
   @Test
   void inRealTimeABurstIsGatedAtOnceAndOnlyTheNewestSelectedScanWaits() throws Exception {
     SlamConfig config = TestConfigs.acesExcerpt();
     List<LaserReading> readings = LogReaders.read(TestData.shipped("aces_300.clf"));
     Map<String, Long> counted = new ConcurrentHashMap<>();
-    DispatchSession d = new DispatchSession(SESSION, true, config, Duration.ofSeconds(10), 1,
-        e -> counted.merge(e, 1L, Long::sum), null);
+    DispatchSession d = session(true, config, counted);
     Sent sent = new Sent();
     // which scans a lossless run processes: the gate on every scan, in order
     UpdateGate gate = new UpdateGate(config);
@@ -109,8 +115,7 @@ class DispatchSessionTest {
     SlamConfig config = TestConfigs.acesExcerpt();
     List<LaserReading> readings = LogReaders.read(TestData.shipped("aces_300.clf"));
     Map<String, Long> counted = new ConcurrentHashMap<>();
-    DispatchSession d = new DispatchSession(SESSION, false, config, Duration.ofSeconds(10), 1,
-        e -> counted.merge(e, 1L, Long::sum), null);
+    DispatchSession d = session(false, config, counted);
     Sent sent = new Sent();
     d.scan(new ScanFrame(SESSION, 0, readings.get(0)));
     d.drain(sent);
