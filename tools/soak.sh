@@ -4,8 +4,10 @@
 #   tools/soak.sh MINUTES [--input LOG] [--faults] [--seed N] [--out DIR]
 # Every minute one row: minute, sessions completed, scans answered, scans lost (a reading a
 # session's run.json does not count as answered; must be 0), the topology JVM's heap after a
-# full GC and its RSS. At the end the verdict on the two figures the README reports: scans lost
-# and the heap after GC against its value after the first 5 minutes (within 10%).
+# full GC and its RSS. The heap is measured between two sessions (the last one over, the next
+# not begun), where the live data is the topology's own and no session's: a leak is what grows
+# there. At the end the verdict on the two figures the README reports: scans lost, and the heap
+# after GC against its value after the first 5 minutes (within 10%).
 # Servers of its own, so that no other gateway's session reaches its topology and its faults
 # touch no one else: a RabbitMQ node (tools/faults/rabbit-node.sh, port 5680: --faults restarts
 # it) and a ZooKeeper (tools/faults/zk-node.sh, port 2185).
@@ -33,7 +35,9 @@ rm -rf "$OUT" && mkdir -p "$OUT/sessions"
 "$ROOT/tools/faults/rabbit-node.sh" start "$PORT" || { say "no RabbitMQ node on $PORT (tools/ci-services.sh installs rabbitmq-server)"; exit 1; }
 "$ROOT/tools/faults/zk-node.sh" start "$ZK_PORT" || { say "no ZooKeeper on $ZK (tools/ci-services.sh installs zookeeper)"; exit 1; }
 
-"$ROOT/stormslam" serve --broker "$BROKER" --zk "$ZK" --parallelism 2 >"$OUT/serve.log" 2>&1 &
+# a session is over 1 s after its gateway left (not the default 10 s): the soak runs no gaps
+"$ROOT/stormslam" serve --broker "$BROKER" --zk "$ZK" --parallelism 2 --session-grace 1 \
+  >"$OUT/serve.log" 2>&1 &
 SERVE=$!
 cleanup() {
   kill "$SERVE" 2>/dev/null && wait "$SERVE" 2>/dev/null || true
@@ -59,7 +63,7 @@ rss() { awk '/VmRSS/ {printf "%.1f", $2/1024}' "/proc/$JVM/status"; }
 RANDOM=$SEED
 start=$(date +%s); end=$((start + MINUTES * 60)); next_row=$((start + 60))
 next_fault=$((start + 120 + RANDOM % 240))
-sessions=0; answered=0; lost=0; faults=0; minute=0; heap5=""
+sessions=0; answered=0; lost=0; faults=0; minute=0; heap5=""; heap="-"
 echo "minute,sessions,answered,lost,faults,heap_after_gc_mb,rss_mb" > "$OUT/soak.csv"
 readings=""
 while (( $(date +%s) < end )); do
@@ -78,24 +82,26 @@ while (( $(date +%s) < end )); do
     fi
     if ((now >= next_row)); then
       minute=$((minute + 1)); next_row=$((next_row + 60))
-      h=$(heap_after_gc); r=$(rss)
-      ((minute == 5)) && heap5=$h
-      echo "$minute,$sessions,$answered,$lost,$faults,$h,$r" | tee -a "$OUT/soak.csv"
+      echo "$minute,$sessions,$answered,$lost,$faults,$heap,$(rss)" | tee -a "$OUT/soak.csv"
     fi
     sleep 1
   done
   wait "$gw" || say "session $n: the gateway exited $? (log: $dir.log)"
   if [[ -f "$dir/run.json" ]]; then
-    read -r got total < <("$ROOT/.venv/bin/python" -c \
-      'import json, sys; r = json.load(open(sys.argv[1])); print(r["answered"], r["sent"])' "$dir/run.json")
+    read -r got total session < <("$ROOT/.venv/bin/python" -c \
+      'import json, sys; r = json.load(open(sys.argv[1])); print(r["answered"], r["sent"], r["session"])' "$dir/run.json")
     readings=${readings:-$total}
     answered=$((answered + got)); lost=$((lost + readings - got))
+    for _ in $(seq 60); do grep -q "session $session is over" "$OUT/serve.log" && break; sleep 0.25; done
+    sleep 1  # the session's end travels to every participant, which then frees what it held
+    heap=$(heap_after_gc)
+    if [[ -z "$heap5" ]] && (( $(date +%s) >= start + 300 )); then heap5=$heap; fi
   else
     lost=$((lost + ${readings:-0})); say "session $n: no run.json (log: $dir.log)"
   fi
   sessions=$n
 done
-h=$(heap_after_gc)
+h=$heap
 echo "end,$sessions,$answered,$lost,$faults,$h,$(rss)" | tee -a "$OUT/soak.csv"
 verdict=0
 ((lost == 0)) || { say "LOST $lost scans"; verdict=1; }

@@ -7,6 +7,7 @@ import org.apache.curator.test.TestingServer;
 import org.apache.storm.Config;
 import org.apache.storm.LocalCluster;
 import org.apache.storm.generated.KillOptions;
+import org.apache.storm.generated.TopologySummary;
 import org.apache.storm.utils.Utils;
 import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
@@ -113,9 +114,13 @@ public final class LocalStack implements AutoCloseable {
    * Kills topology {@code name} at once and waits (at most 30 s) until it is gone and its
    * worker has stopped: a spout still running would take the next gateway's scans. A kill that
    * fails (Nimbus lost its ZooKeeper session) is logged: closing the stack stops it anyway.
+   * A topology whose worker has not started yet (a gateway that failed at once) is first given
+   * up to 30 s to start: killed — or the stack closed — while the supervisor still localizes its
+   * files, Storm's slot halts the whole JVM (exit status 20, "Unable to read local file").
    */
   public void kill(String name) {
     try {
+      awaitWorker(name);
       KillOptions now = new KillOptions();
       now.set_wait_secs(0);
       cluster.killTopologyWithOpts(name, now);
@@ -127,6 +132,23 @@ public final class LocalStack implements AutoCloseable {
     } catch (Exception e) {
       LOG.warn("topology {} not killed ({}): the LocalCluster's shutdown stops it", name,
           e.toString());
+    }
+  }
+
+  /**
+   * Waits, at most 30 s, until an executor of topology {@code name} has sent a heartbeat (its
+   * worker runs): before that Nimbus lists the assigned executors without their stats.
+   */
+  private void awaitWorker(String name) throws Exception {
+    long deadline = System.nanoTime() + 30_000_000_000L;
+    while (System.nanoTime() < deadline) {
+      for (TopologySummary s : cluster.getTopologySummaries()) {
+        if (s.get_name().equals(name) && cluster.getTopologyInfo(s.get_id()).get_executors()
+            .stream().anyMatch(e -> e.is_set_stats())) {
+          return;
+        }
+      }
+      Utils.sleep(100);
     }
   }
 
