@@ -125,9 +125,10 @@ cmd_worker_kill() {
   local started=0
   if ! "$ROOT/tools/cluster.sh" status 2>&1 | grep -q "nimbus running"; then started=1; fi
   say "cluster up --supervisors 2 (log $out/up.log)"
-  "$STORMSLAM" cluster up --supervisors 2 >"$out/up.log" 2>&1 || die "cluster up failed: see $out/up.log"
+  # set before `up`: an up that fails half-way is torn down too (its daemons would outlive it)
   # shellcheck disable=SC2064
   ((started && !keep)) && trap "\"$STORMSLAM\" cluster down >\"$out/down.log\" 2>&1 || true" EXIT
+  "$STORMSLAM" cluster up --supervisors 2 >"$out/up.log" 2>&1 || die "cluster up failed: see $out/up.log"
 
   say "map $(basename "$input") --cluster --seed $seed in the background (log $out/fault.log)"
   "$STORMSLAM" map "$input" --cluster --parallelism 2 --workers 2 --seed "$seed" --no-progress \

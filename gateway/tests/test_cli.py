@@ -75,8 +75,14 @@ def test_replay_without_broker(tmp_path, monkeypatch):
 
 
 def test_replay_unreachable_broker(tmp_path):
-    proc = run("replay", ACES_300, "--broker", "amqp://user:secret@127.0.0.1:1/%2F", "--out", tmp_path, timeout=30)
-    assert_clear_error(proc, "cannot reach the broker at amqp://127.0.0.1:1/")
+    proc = run("replay", ACES_300, "--broker", "amqp://user:secret@127.0.0.1:1/%2F", "--timeout", "2", "--out",
+               tmp_path, timeout=30)
+    # a broker away at the start may be restarting: one warning, tried again for --timeout, one error
+    *_, warning, error = proc.stderr.strip().splitlines()
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert warning.startswith("stormslam: warning: cannot reach the broker at amqp://127.0.0.1:1/")
+    assert error.startswith("stormslam: error: cannot reach the broker at amqp://127.0.0.1:1/")
+    assert error.endswith("not reachable within --timeout 2 s")
     assert "secret" not in proc.stderr
 
 

@@ -51,6 +51,21 @@ def test_a_broker_restart_mid_replay_loses_no_scan(rabbit_node):
     assert sorted(result.poses) == list(range(80))
 
 
+def test_a_replay_started_while_the_broker_restarts_waits_for_it(rabbit_node):
+    session = f"t-start-{time.time_ns()}"
+    cloud = start_cloud(rabbit_node.url, session, delay=0.01, reconnect=True, map_every=0)
+    rabbit_node.stop_app()
+    t = threading.Timer(2.0, rabbit_node.start_app)
+    t.start()
+    try:
+        result = replay(READINGS[:20], ReplayOptions(broker_url=rabbit_node.url, session=session, progress=False,
+                                                     timeout=20.0, linger=0.1))
+    finally:
+        t.join()
+        cloud.stop()
+    assert result.partial is None and result.answered == 20
+
+
 def test_a_lost_scan_is_sent_again_after_resend_after(broker_url):
     session = f"t-resend-{time.time_ns()}"
     cloud = start_cloud(broker_url, session, lose_once={7}, map_every=0)

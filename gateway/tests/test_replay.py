@@ -148,9 +148,13 @@ def test_a_run_that_ends_early_writes_what_was_answered_and_says_so(broker_url, 
 
 
 def test_unreachable_broker():
-    with pytest.raises(GatewayError, match="cannot reach the broker at amqp://127.0.0.1:1/"):
+    # tried again for --timeout seconds (a broker restarting), then one clear error
+    t0 = time.monotonic()
+    with pytest.raises(GatewayError, match="cannot reach the broker at amqp://127.0.0.1:1/.*; not reachable"
+                                           " within --timeout 2 s"):
         replay(READINGS, ReplayOptions("amqp://guest:guest@127.0.0.1:1/%2F", "s", progress=False,
-                                       connect_timeout=2))
+                                       connect_timeout=2, timeout=2))
+    assert time.monotonic() - t0 >= 2
 
 
 def test_unreachable_zookeeper(broker_url):

@@ -81,6 +81,9 @@ net_up() { # SUPERVISORS RATE
     veth="v${NET_PREFIX:0:5}-$host"
     if ! ip netns list | grep -qw "$ns"; then
       ip netns add "$ns"
+      # a host end left by an earlier run (its namespace deleted while a stray daemon still
+      # held it) would make the new pair "File exists"
+      ip link del "$veth" 2>/dev/null || true
       ip link add "$veth" type veth peer name eth0 netns "$ns"
       ip link set "$veth" master "$NET_BRIDGE" up
       ip netns exec "$ns" ip link set lo up

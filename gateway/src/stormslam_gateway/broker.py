@@ -18,6 +18,11 @@ class BrokerLost(GatewayError):
     """The connection broke (the broker restarted or went away); `Broker.connect()` again."""
 
 
+class BrokerUnreachable(GatewayError):
+    """No connection could be made (refused, timed out): the broker may be restarting. Refused
+    credentials or certificates, or a bad URL, are plain GatewayErrors: trying again won't help."""
+
+
 def redact(url: str) -> str:
     """The URL without user name or password, for messages and the ZooKeeper record."""
     p = urllib.parse.urlsplit(url)
@@ -96,7 +101,7 @@ class Broker:
                 raise GatewayError(f"TLS to the broker at {redact(self.url)} failed (is its certificate"
                                    f" signed by the CA the URL's {CA_PARAMETER} names, for that host?):"
                                    f" {tls}") from None
-            raise GatewayError(f"cannot reach the broker at {redact(self.url)}: {_describe(e)}") from None
+            raise BrokerUnreachable(f"cannot reach the broker at {redact(self.url)}: {_describe(e)}") from None
 
     def _drop_connection(self) -> None:
         if self.conn is not None and self.conn.is_open:

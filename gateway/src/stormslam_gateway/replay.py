@@ -8,8 +8,8 @@ session or answer nothing outstanding are ignored and counted. Map replies are a
 (maps.MapAssembler) and acknowledged, so the cloud sends the next map as its changes. After the last pose the replay
 lingers until a map reply and a trajectory reply at least as new as that pose have arrived.
 
-Faults: a broken broker connection (a broker restart) is reconnected with bounded backoff for up to
-`timeout` seconds, the queues declared again, and in lossless mode the unanswered scans are sent
+Faults: a broker away at the start, or a broken broker connection (a broker restart), is
+(re)connected with bounded backoff for up to `timeout` seconds, the queues declared again, and in lossless mode the unanswered scans are sent
 again — as they are after `resend_after` seconds without a reply (a scan lost on the way); the
 cloud discards a scan it has taken already.
 """
@@ -24,7 +24,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from . import wire
-from .broker import Broker, BrokerLost, redact
+from .broker import Broker, BrokerLost, BrokerUnreachable, redact
 from .errors import GatewayError
 from . import journal
 from .geometry import Pose, ominus, oplus
@@ -298,6 +298,23 @@ def replay_live(source: Iterator[LaserReading | None], options: ReplayOptions,
     return _run(readings, replace(options, rate="realtime"), lambda s: _stream_live(s, source))
 
 
+def _first_connection(options: ReplayOptions, scans: str, replies: str) -> Broker:
+    """The session's broker connection. A broker away when the replay starts (restarting) is
+    tried again with the reconnection's backoff for up to `timeout` seconds, as one lost later
+    would be; refused credentials or certificates end the replay at once."""
+    since = time.monotonic()
+    for attempt in itertools.count():
+        try:
+            return Broker(options.broker_url, scans, replies, options.connect_timeout,
+                          None if options.whole_maps else ack_queue(options.session))
+        except BrokerUnreachable as e:
+            if time.monotonic() - since > options.timeout:
+                raise GatewayError(f"{e}; not reachable within --timeout {options.timeout:g} s") from None
+            if attempt == 0:
+                log.warning("%s; trying again for up to %g s", e, options.timeout)
+            time.sleep(RECONNECT_DELAYS[min(attempt, len(RECONNECT_DELAYS) - 1)])
+
+
 def _run(readings: list[LaserReading], options: ReplayOptions, drive) -> ReplayResult:
     if options.rate not in RATES:
         raise GatewayError(f"unknown rate {options.rate!r} (choose {', '.join(RATES)})")
@@ -308,8 +325,7 @@ def _run(readings: list[LaserReading], options: ReplayOptions, drive) -> ReplayR
     if options.resend_after <= 0:
         raise GatewayError("--resend-after must be above 0 seconds")
     sq, rq = scan_queue(options.session), reply_queue(options.session)
-    broker = Broker(options.broker_url, sq, rq, options.connect_timeout,
-                    None if options.whole_maps else ack_queue(options.session))
+    broker = _first_connection(options, sq, rq)
     registration = None
     try:
         answers = journal.load(options.journal, options.session) if options.resume else []
