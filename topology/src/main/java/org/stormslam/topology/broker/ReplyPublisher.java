@@ -4,6 +4,9 @@ import com.rabbitmq.client.AMQP;
 import com.rabbitmq.client.Channel;
 import com.rabbitmq.client.Connection;
 import com.rabbitmq.client.ConnectionFactory;
+import com.rabbitmq.client.Recoverable;
+import com.rabbitmq.client.RecoveryListener;
+import java.io.IOException;
 import java.time.Duration;
 import org.stormslam.topology.messages.MessageChecks;
 
@@ -23,6 +26,13 @@ public final class ReplyPublisher implements AutoCloseable {
   private final Duration timeout;
   private final Connection connection;
   private final ConfirmedPublisher publisher;
+  /**
+   * False from a lost connection until it is recovered and the queue declared again: the
+   * connection is open again a moment before the client's own topology recovery declares the
+   * queue (which may fail, the broker still starting), and a reply published in between was
+   * "not routed" — lost (seen in CI under load).
+   */
+  private volatile boolean ready = true;
 
   private ReplyPublisher(String queue, Duration timeout, Connection connection,
       ConfirmedPublisher publisher) {
@@ -45,8 +55,24 @@ public final class ReplyPublisher implements AutoCloseable {
       connection = Amqp.connect(factory, "stormslam-replies-" + session);
       Channel channel = connection.createChannel();
       channel.queueDeclare(queue, false, false, false, null);
-      return new ReplyPublisher(queue, timeout, connection,
+      ReplyPublisher p = new ReplyPublisher(queue, timeout, connection,
           new ConfirmedPublisher(channel, timeout));
+      connection.addShutdownListener(cause -> p.ready = false);
+      ((Recoverable) connection).addRecoveryListener(new RecoveryListener() {
+        @Override
+        public void handleRecovery(Recoverable recovered) {
+          try {
+            channel.queueDeclare(queue, false, false, false, null);
+            p.ready = true;
+          } catch (IOException | RuntimeException e) {
+            // the broker went again: the next recovery declares it
+          }
+        }
+
+        @Override
+        public void handleRecoveryStarted(Recoverable recovering) {}
+      });
+      return p;
     } catch (Exception e) {
       if (connection != null) {
         Amqp.close(connection, timeout);
@@ -61,9 +87,12 @@ public final class ReplyPublisher implements AutoCloseable {
     publisher.publish("", queue, WIRE, frame, "reply on " + queue);
   }
 
-  /** Whether the connection is up now (false while it reconnects after a broker restart). */
+  /**
+   * Whether replies can go now: false while the connection reconnects after a broker restart
+   * and until the queue is declared again.
+   */
   public boolean connected() {
-    return connection.isOpen();
+    return ready && connection.isOpen();
   }
 
   @Override
