@@ -46,6 +46,12 @@ class SlamKryoTest {
 
   private final Kryo kryo = SlamKryo.create();
 
+  /** The message of the KryoException that decoding {@code out}'s bytes as {@code type} is. */
+  private String refusal(Output out, Class<?> type) {
+    return assertThrows(KryoException.class, () -> SlamKryo.decode(kryo, out.toBytes(), type))
+        .getMessage();
+  }
+
   private static final LaserParams LASER =
       new LaserParams(5, -1.5, 0.75, 0.1, 30.0, new Pose2D(0.2, -0.01, Math.PI));
   private static final LaserReading READING = new LaserReading(
@@ -264,9 +270,8 @@ class SlamKryoTest {
         () -> SlamKryo.encode(kryo, new ArrayList<>(List.of(1))));
     Output out = new Output(16);
     out.writeVarInt(SlamKryo.LAST_ID + 5 + 2, true); // Kryo writes class ids shifted by 2
-    KryoException e = assertThrows(KryoException.class,
-        () -> SlamKryo.decode(kryo, out.toBytes(), Object.class));
-    assertTrue(e.getMessage().contains("class id " + (SlamKryo.LAST_ID + 5) + " is not a message type"), e.getMessage());
+    String refusal = refusal(out, Object.class);
+    assertTrue(refusal.contains("class id " + (SlamKryo.LAST_ID + 5) + " is not a message type"), refusal);
   }
 
   @Test
@@ -275,18 +280,16 @@ class SlamKryoTest {
     out.writeVarInt(1, true); // Kryo's "class by name" marker
     out.writeVarInt(1, true); // the name's id in this payload
     out.writeString("java.util.ArrayList");
-    KryoException e = assertThrows(KryoException.class,
-        () -> SlamKryo.decode(kryo, out.toBytes(), Object.class));
-    assertTrue(e.getMessage().contains("class id -1 is not a message type"), e.getMessage());
+    String refusal = refusal(out, Object.class);
+    assertTrue(refusal.contains("class id -1 is not a message type"), refusal);
   }
 
   @Test
   void aTypeKryoRegistersItselfIsRefused() {
     Output out = new Output(64);
     kryo.writeClassAndObject(out, "a String: Kryo's own id 1, not a message");
-    KryoException e = assertThrows(KryoException.class,
-        () -> SlamKryo.decode(kryo, out.toBytes(), Object.class));
-    assertTrue(e.getMessage().contains("class id 1 is not a message type"), e.getMessage());
+    String refusal = refusal(out, Object.class);
+    assertTrue(refusal.contains("class id 1 is not a message type"), refusal);
   }
 
   @Test
@@ -312,9 +315,8 @@ class SlamKryoTest {
     Limits.writeSession(out, "s");
     out.writeVarLong(1, true);
     out.writeVarInt(Integer.MAX_VALUE, true);
-    KryoException e = assertThrows(KryoException.class,
-        () -> SlamKryo.decode(kryo, out.toBytes(), AssignmentMessage.class));
-    assertTrue(e.getMessage().contains("outside [0, 1000000]"), e.getMessage());
+    String refusal = refusal(out, AssignmentMessage.class);
+    assertTrue(refusal.contains("outside [0, 1000000]"), refusal);
   }
 
   @Test
@@ -327,9 +329,8 @@ class SlamKryoTest {
     out.writeDouble(0);
     out.writeDouble(10);
     kryo.writeObject(out, Pose2D.ZERO);
-    KryoException e = assertThrows(KryoException.class,
-        () -> SlamKryo.decode(kryo, out.toBytes(), LaserParams.class));
-    assertTrue(e.getMessage().contains("beam count"), e.getMessage());
+    String refusal = refusal(out, LaserParams.class);
+    assertTrue(refusal.contains("beam count"), refusal);
   }
 
   @Test

@@ -3,11 +3,13 @@ package org.stormslam.topology.step;
 import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertTrue;
 
+import java.io.IOException;
 import java.time.Duration;
 import java.util.ArrayList;
 import java.util.List;
 import java.util.Map;
 import java.util.concurrent.ConcurrentHashMap;
+import org.junit.jupiter.api.BeforeAll;
 import org.junit.jupiter.api.Test;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.filter.UpdateGate;
@@ -49,22 +51,27 @@ class DispatchSessionTest {
     public void rewind(RewindMessage r) {}
   }
 
+  private static final SlamConfig CONFIG = TestConfigs.acesExcerpt();
+  private static List<LaserReading> readings;
+
+  @BeforeAll
+  static void readTheAcesExcerpt() throws IOException {
+    readings = LogReaders.read(TestData.shipped("aces_300.clf"));
+  }
+
   /** A session of one task, without checkpoints, counting its events into {@code counted}. */
-  private static DispatchSession session(boolean realtime, SlamConfig config,
-      Map<String, Long> counted) {
-    return new DispatchSession(SESSION, realtime, config, Duration.ofSeconds(10), 1,
+  private static DispatchSession session(boolean realtime, Map<String, Long> counted) {
+    return new DispatchSession(SESSION, realtime, CONFIG, Duration.ofSeconds(10), 1,
         e -> counted.merge(e, 1L, Long::sum), null);
   }
 
   @Test
   void inRealTimeABurstIsGatedAtOnceAndOnlyTheNewestSelectedScanWaits() throws Exception {
-    SlamConfig config = TestConfigs.acesExcerpt();
-    List<LaserReading> readings = LogReaders.read(TestData.shipped("aces_300.clf"));
     Map<String, Long> counted = new ConcurrentHashMap<>();
-    DispatchSession d = session(true, config, counted);
+    DispatchSession d = session(true, counted);
     Sent sent = new Sent();
     // which scans a lossless run processes: the gate on every scan, in order
-    UpdateGate gate = new UpdateGate(config);
+    UpdateGate gate = new UpdateGate(CONFIG);
     List<Integer> selected = new ArrayList<>();
     for (int i = 0; i < readings.size(); i++) {
       if (gate.accept(readings.get(i))) {
@@ -100,7 +107,7 @@ class DispatchSessionTest {
     assertEquals(selected.get(1), readings.indexOf(readings.stream()
         .filter(r -> r.odometry().equals(next.previousOdometry())).findFirst().orElseThrow()),
         "the particles move from the last processed reading");
-    Pose2D alone = noiseOf(config, readings, selected.get(2), burst);
+    Pose2D alone = noiseOf(selected.get(2), burst);
     assertTrue(next.motionNoise().x() > alone.x() && next.motionNoise().theta() > alone.theta(),
         "the dropped leg's noise is added: " + next.motionNoise() + " vs " + alone);
     // its answer comes when its step ends, although later scans were answered before it
@@ -112,10 +119,8 @@ class DispatchSessionTest {
 
   @Test
   void aScanOutsideTheMapsExtentIsRejectedAndCountedAndTheSessionGoesOn() throws Exception {
-    SlamConfig config = TestConfigs.acesExcerpt();
-    List<LaserReading> readings = LogReaders.read(TestData.shipped("aces_300.clf"));
     Map<String, Long> counted = new ConcurrentHashMap<>();
-    DispatchSession d = session(false, config, counted);
+    DispatchSession d = session(false, counted);
     Sent sent = new Sent();
     d.scan(new ScanFrame(SESSION, 0, readings.get(0)));
     d.drain(sent);
@@ -132,9 +137,8 @@ class DispatchSessionTest {
   }
 
   /** The gate's motion noise for {@code to}, had {@code from} been processed. */
-  private static Pose2D noiseOf(SlamConfig config, List<LaserReading> readings, int from,
-      int to) {
-    UpdateGate g = new UpdateGate(config);
+  private static Pose2D noiseOf(int from, int to) {
+    UpdateGate g = new UpdateGate(CONFIG);
     g.accept(readings.get(from));
     for (int i = from + 1; i <= to; i++) {
       g.accept(readings.get(i));
