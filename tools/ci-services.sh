@@ -26,11 +26,13 @@ command -v rabbitmq-server >/dev/null || missing+=(rabbitmq-server)
 command -v redis-server >/dev/null || missing+=(redis-server)
 # tools without their recommendations (docker-compose's would bring a Docker engine):
 # docker-compose validates docker-compose.yml (tools/check-compose.sh); socat and iproute2
-# make the cluster's simulated hosts (tools/cluster/hosts.sh)
+# make the cluster's simulated hosts (tools/cluster/hosts.sh); openssl the TLS tests' CA
 tools=()
 command -v docker-compose >/dev/null || tools+=(docker-compose)
 command -v socat >/dev/null || tools+=(socat)
 command -v ip >/dev/null || tools+=(iproute2)
+# openssl makes the CA of the TLS tests' RabbitMQ node (tools/faults/rabbit-node.sh start-tls)
+command -v openssl >/dev/null || tools+=(openssl)
 if ((${#missing[@]} + ${#tools[@]})); then
   say "installing ${missing[*]} ${tools[*]}"
   export DEBIAN_FRONTEND=noninteractive
