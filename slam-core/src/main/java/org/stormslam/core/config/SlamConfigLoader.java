@@ -45,6 +45,11 @@ public final class SlamConfigLoader {
       throw new ConfigException(source + ": cannot read: " + e, e);
     } catch (YAMLException e) {
       throw new ConfigException(source + ": not valid YAML: " + e.getMessage(), e);
+    } catch (NumberFormatException e) {
+      // SnakeYAML's YAML 1.1 float pattern takes "._" for a number that Double then refuses
+      // (found by fuzzing: tools/fuzz.sh)
+      throw new ConfigException(source + ": not valid YAML: a value that looks like a number"
+          + " is none: " + e.getMessage(), e);
     }
     if (document == null) {
       return SlamConfig.defaults();

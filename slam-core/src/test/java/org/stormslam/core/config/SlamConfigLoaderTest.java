@@ -138,6 +138,9 @@ class SlamConfigLoaderTest {
     assertTrue(errorOf("particles: 1\nparticles: 2\n").contains("not valid YAML"));
     assertTrue(errorOf("particles: [1\n").startsWith(dir.resolve("my.yaml") + ": not valid YAML"));
     assertTrue(errorOf("- 1\n- 2\n").endsWith("expected a mapping of parameter names to values"));
+    // YAML 1.1 reads "._" as a float that is none (a fuzzing finding): refused, not thrown
+    assertTrue(errorOf("particles: ._\n").startsWith(dir.resolve("my.yaml")
+        + ": not valid YAML: a value that looks like a number is none"));
   }
 
   @Test
