@@ -25,6 +25,7 @@ public final class PatchedGrid {
   private int widthP;
   private int heightP;
   private Patch[] patches;
+  private long writes;
 
   /** An empty grid whose initial window covers [xmin, xmax] × [ymin, ymax]. */
   public PatchedGrid(double delta, double xmin, double ymin, double xmax, double ymax) {
@@ -90,6 +91,7 @@ public final class PatchedGrid {
    * (with a new id from {@code ids}) if frozen, the window grown if needed.
    */
   public Patch patchForWrite(int i, int j, PatchIds ids) {
+    writes++;
     int pi = i >> Patch.BITS;
     int pj = j >> Patch.BITS;
     if (pi < minPi || pj < minPj || pi >= minPi + widthP || pj >= minPj + heightP) {
@@ -152,59 +154,24 @@ public final class PatchedGrid {
   }
 
   /**
-   * The scan matcher's correspondence query: the smallest squared distance from (px, py) to the
-   * mean hit point of an occupied cell in the (2·kernel+1)² window around the cell holding
-   * (px, py); +inf when there is none. Allocation-free. Most windows lie inside one patch,
-   * which is then looked up once and scanned row by row in its occupancy bits.
+   * The scan matcher's correspondence candidates: the occupied cells of the (2·kernel+1)²
+   * window around global cell (gi, gj), each as its cell's centre and its mean hit point's
+   * offset from that centre, (cx, mx, cy, my), written to {@code out} from {@code at}; returns
+   * how many (at most (2·kernel+1)²). The squared distance from a point (px, py) to one is
+   * ((px − cx) − mx)² + ((py − cy) − my)², in that order of operations. Allocation-free: row by
+   * row, each row's run of cells split at patch borders and read in the occupancy bits of its
+   * patch, looked up once per run — the same candidates as looking at every cell on its own.
    */
-  public double nearestHit(double px, double py, int kernel) {
-    int gi = cellOf(px);
-    int gj = cellOf(py);
-    int li = gi & Patch.MASK;
-    int lj = gj & Patch.MASK;
-    if (li < kernel || lj < kernel || li + kernel > Patch.MASK || lj + kernel > Patch.MASK) {
-      return nearestHitAcrossPatches(px, py, gi, gj, kernel);
+  public int occupiedNeighbours(int gi, int gj, int kernel, double[] out, int at) {
+    int ci = gi & Patch.MASK;
+    int cj = gj & Patch.MASK;
+    if (ci >= kernel && cj >= kernel && ci + kernel <= Patch.MASK && cj + kernel <= Patch.MASK) {
+      return occupiedNeighboursInOnePatch(gi, gj, kernel, out, at);
     }
-    Patch p = patchAt(gi, gj);
-    if (p == null) {
-      return Double.POSITIVE_INFINITY;
-    }
-    float[] mean = p.mean;
-    int window = (1 << (2 * kernel + 1)) - 1;
-    double best = Double.POSITIVE_INFINITY;
-    for (int dj = -kernel; dj <= kernel; dj++) {
-      int y = lj + dj;
-      int bits = (int) (p.occupiedRow(y) >>> (li - kernel)) & window;
-      if (bits == 0) {
-        continue;
-      }
-      double cy = py - cellCentre(gj + dj);
-      do {
-        int dx = Integer.numberOfTrailingZeros(bits) - kernel;
-        bits &= bits - 1;
-        int k = 2 * p.slot((li + dx) | (y << Patch.BITS));
-        double mx = px - cellCentre(gi + dx) - mean[k];
-        double my = cy - mean[k + 1];
-        double d2 = mx * mx + my * my;
-        if (d2 < best) {
-          best = d2;
-        }
-      } while (bits != 0);
-    }
-    return best;
-  }
-
-  /**
-   * {@link #nearestHit} for a window that spans patches (about one beam in eight with kernel
-   * 1): row by row, each row's run of cells split at the patch border and scanned in the
-   * occupancy bits of each patch, looked up once per run. The same candidates and distances as
-   * a cell-by-cell search, so the same minimum.
-   */
-  private double nearestHitAcrossPatches(double px, double py, int gi, int gj, int kernel) {
-    double best = Double.POSITIVE_INFINITY;
+    int n = 0;
     for (int j = gj - kernel; j <= gj + kernel; j++) {
       int y = j & Patch.MASK;
-      double cy = py - cellCentre(j);
+      double cy = cellCentre(j);
       for (int i = gi - kernel; i <= gi + kernel; ) {
         int runEnd = Math.min(gi + kernel, i | Patch.MASK); // the last cell of this patch's run
         Patch p = patchAt(i, j);
@@ -216,18 +183,52 @@ public final class PatchedGrid {
             int dx = Integer.numberOfTrailingZeros(bits);
             bits &= bits - 1;
             int k = 2 * p.slot((li + dx) | (y << Patch.BITS));
-            double mx = px - cellCentre(i + dx) - p.mean[k];
-            double my = cy - p.mean[k + 1];
-            double d2 = mx * mx + my * my;
-            if (d2 < best) {
-              best = d2;
-            }
+            int o = at + 4 * n++;
+            out[o] = cellCentre(i + dx);
+            out[o + 1] = p.mean[k];
+            out[o + 2] = cy;
+            out[o + 3] = p.mean[k + 1];
           }
         }
         i = runEnd + 1;
       }
     }
-    return best;
+    return n;
+  }
+
+  /** {@link #occupiedNeighbours} for a window inside one patch (most are): one lookup. */
+  private int occupiedNeighboursInOnePatch(int gi, int gj, int kernel, double[] out, int at) {
+    Patch p = patchAt(gi, gj);
+    if (p == null) {
+      return 0;
+    }
+    int li = (gi & Patch.MASK) - kernel;
+    int window = (1 << (2 * kernel + 1)) - 1;
+    int n = 0;
+    for (int j = gj - kernel; j <= gj + kernel; j++) {
+      int y = j & Patch.MASK;
+      int bits = (int) (p.occupiedRow(y) >>> li) & window;
+      while (bits != 0) {
+        int dx = Integer.numberOfTrailingZeros(bits);
+        bits &= bits - 1;
+        int k = 2 * p.slot((li + dx) | (y << Patch.BITS));
+        int o = at + 4 * n++;
+        out[o] = cellCentre(gi - kernel + dx);
+        out[o + 1] = p.mean[k];
+        out[o + 2] = cellCentre(j);
+        out[o + 3] = p.mean[k + 1];
+      }
+    }
+    return n;
+  }
+
+  /**
+   * How many times this grid has been opened for writing: what the matcher's memory of the
+   * grid's correspondence candidates is valid for (every write goes through
+   * {@link #patchForWrite}).
+   */
+  public long writes() {
+    return writes;
   }
 
   /** A patch and its lattice coordinates, for export. */

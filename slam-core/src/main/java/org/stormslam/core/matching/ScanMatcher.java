@@ -23,15 +23,17 @@ import org.stormslam.core.sensor.BeamSet;
  * correspondences on slanted or noise-thickened walls, where hit cells line up along the beam.
  * So there is no free-cell test, which is what the reference effectively does.
  *
- * <p>{@link #score} allocates nothing. An instance holds an evaluation counter and is used by
- * one thread.
+ * <p>A beam's correspondence window is looked up in the map once and then remembered while the
+ * climber scores the same particle's map on the same reading ({@link Correspondences}): the
+ * same result, bit for bit. {@link #score} allocates nothing once that memory fits the reading.
+ * An instance holds an evaluation counter and is used by one thread.
  */
 public final class ScanMatcher {
 
   /** GMapping's likelihood of a beam that finds no correspondence. */
   public static final double NULL_LIKELIHOOD = -0.5;
 
-  private static final double NO_MATCH = Double.POSITIVE_INFINITY;
+  private static final double NO_MATCH = Correspondences.NONE;
 
   private final int kernel;
   private final double invSigma;
@@ -41,6 +43,7 @@ public final class ScanMatcher {
   private final int iterations;
   private final int cutoff;
   private final double minimumScore;
+  private final Correspondences correspondences;
 
   private long evaluations;
   /**
@@ -60,6 +63,7 @@ public final class ScanMatcher {
     this.iterations = config.iterations();
     this.cutoff = config.maxScoreEvaluations();
     this.minimumScore = config.minimumScore();
+    this.correspondences = new Correspondences(kernel);
   }
 
   /** score() calls made by this matcher so far. */
@@ -78,9 +82,10 @@ public final class ScanMatcher {
     }
     double c = cachedCos;
     double s = cachedSin;
+    correspondences.use(grid, beams);
     double sum = 0;
     for (int b = 0, n = beams.matchedBeams(); b < n; b++) {
-      double mu2 = correspondence(grid, beams, b, x, y, c, s);
+      double mu2 = correspondence(beams, b, x, y, c, s);
       if (mu2 != NO_MATCH) {
         sum += expTable(mu2 * invSigma);
       }
@@ -96,9 +101,10 @@ public final class ScanMatcher {
     double c = Math.cos(pose.theta());
     double s = Math.sin(pose.theta());
     double noHit = NULL_LIKELIHOOD * invLsigma;
+    correspondences.use(grid, beams);
     double l = 0;
     for (int b = 0, n = beams.matchedBeams(); b < n; b++) {
-      double mu2 = correspondence(grid, beams, b, pose.x(), pose.y(), c, s);
+      double mu2 = correspondence(beams, b, pose.x(), pose.y(), c, s);
       l += mu2 != NO_MATCH ? -mu2 * invLsigma : noHit;
     }
     return l;
@@ -132,13 +138,12 @@ public final class ScanMatcher {
   }
 
   /** Squared distance from beam b's endpoint to its best correspondence, or NO_MATCH. */
-  private double correspondence(
-      PatchedGrid grid, BeamSet beams, int b, double x, double y, double c, double s) {
+  private double correspondence(BeamSet beams, int b, double x, double y, double c, double s) {
     double hx = beams.hitX(b);
     double hy = beams.hitY(b);
     double px = x + c * hx - s * hy;
     double py = y + s * hx + c * hy;
-    return grid.nearestHit(px, py, kernel);
+    return correspondences.squaredDistance(b, px, py);
   }
 
   /** The result of matching one particle: its new pose and the score there. */

@@ -339,11 +339,27 @@ class PatchedGridTest {
     hit(g, gi - 2, gj - 2, 0, 0, ids);
     double px = g.cellCentre(gi) + 0.125;
     double py = g.cellCentre(gj);
-    return g.nearestHit(px, py, kernel);
+    return nearestHit(g, px, py, kernel);
+  }
+
+  /**
+   * The scan matcher's correspondence from {@link PatchedGrid#occupiedNeighbours}: the smallest
+   * squared distance from (px, py) to a candidate, computed as the matcher computes it.
+   */
+  static double nearestHit(PatchedGrid g, double px, double py, int kernel) {
+    double[] out = new double[4 * (2 * kernel + 1) * (2 * kernel + 1)];
+    int n = g.occupiedNeighbours(g.cellOf(px), g.cellOf(py), kernel, out, 0);
+    double best = Double.POSITIVE_INFINITY;
+    for (int k = 0; k < n; k++) {
+      double mx = px - out[4 * k] - out[4 * k + 1];
+      double my = py - out[4 * k + 2] - out[4 * k + 3];
+      best = Math.min(best, mx * mx + my * my);
+    }
+    return best;
   }
 
   @Test
-  void nearestHitFindsTheNearestMeanHitPointOfAnOccupiedCellInTheWindow() {
+  void theCandidatesGiveTheNearestMeanHitPointOfAnOccupiedCellInTheWindow() {
     assertEquals(0.203125, arrangementAt(16, 16, 1), 0);
     assertEquals(0.203125, arrangementAt(-16, 48, 1), 0);
     assertEquals(Double.POSITIVE_INFINITY, arrangementAt(16, 16, 0),
@@ -353,7 +369,7 @@ class PatchedGridTest {
   }
 
   @Test
-  void nearestHitSlowPathAcrossPatchBordersAgreesWithTheFastPath() {
+  void aWindowAcrossPatchBordersFindsWhatTheSameArrangementInsideOnePatchFinds() {
     double fast = arrangementAt(16, 16, 1); // window well inside patch (0, 0)
     assertEquals(fast, arrangementAt(32, 32, 1), 0); // the window straddles four patches
     assertEquals(fast, arrangementAt(0, 0, 1), 0);
@@ -364,13 +380,13 @@ class PatchedGridTest {
   }
 
   @Test
-  void nearestHitInAnUnallocatedPatchIsInfinite() {
+  void aWindowInAnUnallocatedPatchHasNoCandidates() {
     PatchedGrid g = grid();
-    assertEquals(Double.POSITIVE_INFINITY, g.nearestHit(8.25, 8.25, 1));
-    assertEquals(Double.POSITIVE_INFINITY, g.nearestHit(0.25, 0.25, 1));
+    assertEquals(0, g.occupiedNeighbours(g.cellOf(8.25), g.cellOf(8.25), 1, new double[36], 0));
+    assertEquals(Double.POSITIVE_INFINITY, nearestHit(g, 0.25, 0.25, 1));
   }
 
-  /** The definition nearestHit implements: every cell of the window looked at on its own. */
+  /** The definition the candidates implement: every cell of the window looked at on its own. */
   private static double nearestHitCellByCell(PatchedGrid g, double px, double py, int kernel) {
     int gi = g.cellOf(px);
     int gj = g.cellOf(py);
@@ -390,7 +406,7 @@ class PatchedGridTest {
   }
 
   @Test
-  void nearestHitEqualsTheCellByCellSearchBitForBitAlsoAcrossPatchBorders() {
+  void theCandidatesGiveTheCellByCellNearestHitBitForBitAlsoAcrossPatchBorders() {
     PatchedGrid g = new PatchedGrid(0.05, -2, -2, 2, 2);
     PatchIds ids = new PatchIds(0);
     java.util.Random random = new java.util.Random(15);
@@ -409,7 +425,7 @@ class PatchedGridTest {
       acrossBorders += li < kernel || lj < kernel || li + kernel > Patch.MASK
           || lj + kernel > Patch.MASK ? 1 : 0;
       assertEquals(Double.doubleToRawLongBits(nearestHitCellByCell(g, px, py, kernel)),
-          Double.doubleToRawLongBits(g.nearestHit(px, py, kernel)),
+          Double.doubleToRawLongBits(nearestHit(g, px, py, kernel)),
           "at (" + px + ", " + py + "), kernel " + kernel);
     }
     assertTrue(acrossBorders > 1000, acrossBorders + " windows across patch borders");

@@ -70,12 +70,15 @@ class MapTransferRoundTripTest {
     assertEquals(expected.height(), actual.height());
     assertEquals(expected.originX(), actual.originX());
     assertArrayEquals(expected.cells(), actual.cells());
-    double px = 2.97;
-    double py = 0.31;
-    double nearest = source.nearestHit(px, py, 2);
-    assertTrue(Double.isFinite(nearest), "the query sees hits");
-    assertEquals(
-        nearest, rebuilt.nearestHit(px, py, 2));
+    // the scan matcher's view: the same correspondence candidates, mean hit points included
+    int gi = source.cellOf(2.97);
+    int gj = source.cellOf(0.31);
+    double[] seen = new double[100];
+    double[] seenRebuilt = new double[100];
+    int n = source.occupiedNeighbours(gi, gj, 2, seen, 0);
+    assertTrue(n > 0, "the query sees hits");
+    assertEquals(n, rebuilt.occupiedNeighbours(gi, gj, 2, seenRebuilt, 0));
+    assertArrayEquals(seen, seenRebuilt);
 
     // sparse patches travel compactly: well under the 16 KB of a patch's arrays
     assertTrue(bytes.length < missing.size() * 4096,
