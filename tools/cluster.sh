@@ -414,7 +414,10 @@ ensure_jar() {
         "$ROOT"/{slam-core,topology,cli}/src/main -newer "$jar" -print -quit)" ]] ||
      [[ -n "$(find "$ROOT"/cli/pom.xml "$ROOT"/cli/src/main -newer "$submit" -print -quit)" ]]; then
     say "building the shaded topology jar and the submit jar (Maven)"
-    (cd "$ROOT" && mvn -o -q -B -pl slam-core,topology,cli -am -Dmaven.test.skip=true package) \
+    # offline first (fast, and what CI has fetched); online when a dependency was never fetched
+    # (a fresh machine whose first command was not the cli's build: bench paper)
+    (cd "$ROOT" && { mvn -o -q -B -pl slam-core,topology,cli -am -Dmaven.test.skip=true package ||
+      mvn -q -B -pl slam-core,topology,cli -am -Dmaven.test.skip=true package; }) \
       >"$LOGS/maven-build.log" 2>&1 || die "the build failed: see $LOGS/maven-build.log"
   fi
   "$ROOT/tools/check-storm-jar.sh" "$(storm_jar)" >"$LOGS/check-storm-jar.log" 2>&1 ||
