@@ -4,10 +4,11 @@
 # Java: every @FuzzTest of slam-core and topology (Jazzer, JAZZER_FUZZ=1), one Maven run each,
 # SECONDS (default 60) apiece, with a per-input timeout (the targets' @Timeout), a small heap (an
 # allocation driven by a length field is an OutOfMemoryError, so a finding) and the coverage
-# instrumentation on. Python: the gateway's Hypothesis properties (gateway/tests/test_fuzz_*.py)
-# under the "fuzz" profile, STORMSLAM_FUZZ_EXAMPLES examples each (default 20000).
+# instrumentation on. Python: each of the gateway's Hypothesis properties (gateway/tests/
+# test_fuzz_*.py) for SECONDS as well, under the "fuzz" profile, in rounds of
+# STORMSLAM_FUZZ_EXAMPLES random examples (default 2000).
 # FILTER keeps the Java targets whose name (Class.method) contains it; "python" keeps only the
-# Python properties. Prints one line per target — target,
+# Python properties, "python:TEXT" those whose name contains TEXT. Prints one line per target — target,
 # executions (Python: examples), findings — and exits 1 when there is any. A Java finding is
 # written by Jazzer into the target's inputs folder (src/test/resources/<package>/<Class>Inputs/
 # <method>/): fix the bug and keep the file, it becomes a regression input of the build.
@@ -50,14 +51,14 @@ printf '%-62s %14s %9s\n' target executions findings
 total_findings=0
 failed_runs=0
 
-if [[ "$FILTER" != python ]]; then
+if [[ "$FILTER" != python* ]]; then
   echo "fuzz: building slam-core and topology" >&2
   mvn -q -B -ntp -pl slam-core,topology -am -DskipTests install
 fi
 
 while read -r module class method; do
   name="${class##*.}.$method"
-  [[ "$FILTER" != python && ( -z "$FILTER" || "$name" == *"$FILTER"* ) ]] || continue
+  [[ "$FILTER" != python* && ( -z "$FILTER" || "$name" == *"$FILTER"* ) ]] || continue
   dir="$(inputs_dir "$module" "$class" "$method")"
   mkdir -p "$dir"
   before="$(count_files "$dir")"
@@ -79,35 +80,39 @@ while read -r module class method; do
   printf '%-62s %14s %9s\n' "java $module $name" "${runs:-?}" "$findings"
 done < <(targets)
 
-if [[ -z "$FILTER" || "$FILTER" == python ]]; then
+if [[ -z "$FILTER" || "$FILTER" == python* ]]; then
   tools/setup-python.sh
-  log="$LOGS/python.log"
-  status=0
-  (cd gateway && HYPOTHESIS_PROFILE=fuzz STORMSLAM_FUZZ_EXAMPLES="${STORMSLAM_FUZZ_EXAMPLES:-20000}" \
-    ../.venv/bin/python -m pytest -q -p no:cacheprovider --hypothesis-show-statistics \
-    tests/test_fuzz_*.py) >"$log" 2>&1 || status=$?
-  # one line per property: its name, the examples it ran, and whether it failed
-  .venv/bin/python - "$log" <<'PY'
-import re, sys
-text = open(sys.argv[1], encoding="utf-8", errors="replace").read()
-failed = set(re.findall(r"^FAILED \S+::(\w+)", text, re.M))
-for block in re.split(r"\n(?=\S+::\w+:\n)", text):
-    head = re.match(r"\S+::(\w+):\n", block)
-    if not head:
-        continue
-    examples = sum(int(n) for n in re.findall(r"(\d+) passing examples", block))
-    examples += sum(int(n) for n in re.findall(r"(\d+) failing examples", block))
-    name = head.group(1)
-    print(f"{'python ' + name:<62} {examples:>14} {1 if name in failed else 0:>9}")
-PY
-  if (( status != 0 )); then
-    if grep -q "^FAILED" "$log"; then
-      total_findings=$((total_findings + $(grep -c "^FAILED" "$log")))
-    else
-      failed_runs=$((failed_runs + 1))
-      echo "fuzz: the Python properties did not run: see $log" >&2
-    fi
-  fi
+  # each property for SECONDS too: rounds of STORMSLAM_FUZZ_EXAMPLES random examples (a new
+  # random start each round; Hypothesis keeps a failing example in gateway/.hypothesis/) until
+  # the budget is spent or one fails
+  properties="$(cd gateway && ../.venv/bin/python -m pytest -p no:cacheprovider --collect-only \
+    tests/test_fuzz_*.py 2>/dev/null | grep '::')"
+  for node in $properties; do
+    name="${node##*::}"
+    [[ "$FILTER" != python:* || "$name" == *"${FILTER#python:}"* ]] || continue
+    log="$LOGS/python-$name.log"
+    : >"$log"
+    examples=0
+    failed=0
+    start=$SECONDS
+    while (( SECONDS - start < SECONDS_EACH )); do
+      status=0
+      (cd gateway && HYPOTHESIS_PROFILE=fuzz \
+        STORMSLAM_FUZZ_EXAMPLES="${STORMSLAM_FUZZ_EXAMPLES:-2000}" \
+        ../.venv/bin/python -m pytest -q -p no:cacheprovider --hypothesis-show-statistics \
+        "$node") >"$log.round" 2>&1 || status=$?
+      ran="$(grep -Eo '[0-9]+ (passing|failing) examples' "$log.round" |
+        awk '{n += $1} END {print n + 0}')"
+      examples=$((examples + ran))
+      cat "$log.round" >>"$log" && rm -f "$log.round"
+      if (( status != 0 )); then
+        if grep -q "^FAILED" "$log"; then failed=1; else failed_runs=$((failed_runs + 1)); fi
+        break
+      fi
+    done
+    total_findings=$((total_findings + failed))
+    printf '%-62s %14s %9s\n' "python $name" "$examples" "$failed"
+  done
 fi
 
 echo "fuzz: $total_findings finding(s), $failed_runs failed run(s); logs in out/fuzz/" >&2
