@@ -22,6 +22,11 @@ x-storm: &storm
 x-broker: &broker
   STORMSLAM_BROKER_URL: amqp://${RABBITMQ_USER:?set RABBITMQ_USER in .env}:${RABBITMQ_PASSWORD:?set RABBITMQ_PASSWORD in .env}@rabbitmq:5672/%2F
 
+# the gateway registry's digest ACL (README "The ZooKeeper registry"): the gateways register
+# with these credentials, the workers' LaserScanSpouts read the protected records with them
+x-registry: &registry
+  STORMSLAM_ZK_DIGEST: ${ZK_REGISTRY_USER:?set ZK_REGISTRY_USER in .env}:${ZK_REGISTRY_PASSWORD:?set ZK_REGISTRY_PASSWORD in .env}
+
 # the checkpoint store (map --cluster's and SubmitTopology's default): each worker reads its URL
 x-redis: &redis
   STORMSLAM_REDIS_URL: redis://:${REDIS_PASSWORD:?set REDIS_PASSWORD in .env}@redis:6379/0
@@ -62,7 +67,7 @@ services:
     <<: *storm
     depends_on: [zookeeper, nimbus, rabbitmq, redis]
     environment:
-      <<: [*broker, *redis]
+      <<: [*broker, *redis, *registry]
     command: >-
       sh -c 'exec storm supervisor -c "storm.zookeeper.servers=[zookeeper]" -c "nimbus.seeds=[nimbus]" -c storm.local.hostname="$$(hostname -i)"
       -c supervisor.thrift.port=6628 -c "supervisor.slots.ports=[6700, 6701]"'
@@ -103,7 +108,8 @@ services:
     image: stormslam-gateway:0.1.0
     profiles: [gateway]
     depends_on: [rabbitmq, zookeeper]
-    environment: *broker
+    environment:
+      <<: [*broker, *registry]
     volumes:
       - ./data:/data:ro
       - ./out/compose:/out

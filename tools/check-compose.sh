@@ -3,7 +3,8 @@
 # interpolates and checks it: `config -q`) and checks that it agrees with the rest of the
 # repository: the Storm image is pom.xml's <storm.version>, the jar the submit service uploads is
 # the one Maven builds, the Storm ports are tools/cluster.sh's defaults, the broker URL's
-# variable is the one SubmitTopology and the gateway read, credentials come only from the env
+# variable is the one SubmitTopology and the gateway read, so is the registry credentials' (for
+# the supervisors and the gateway), credentials come only from the env
 # file (config fails without them, no password in the file), and published ports bind to
 # 127.0.0.1. Prints OK or every problem; exit 1 on any.
 #   tools/check-compose.sh
@@ -21,11 +22,11 @@ compose --env-file .env.example config -q 2>/tmp/check-compose.$$ ||
 rm -f /tmp/check-compose.$$
 # without the env file's credentials the file must not resolve
 if compose --env-file /dev/null config -q >/dev/null 2>&1; then
-  problem "docker-compose.yml resolves without RABBITMQ_USER/RABBITMQ_PASSWORD/REDIS_PASSWORD: credentials must come from .env"
+  problem "docker-compose.yml resolves without RABBITMQ_USER/RABBITMQ_PASSWORD/REDIS_PASSWORD/ZK_REGISTRY_*: credentials must come from .env"
 fi
 git ls-files --error-unmatch .env >/dev/null 2>&1 && problem ".env is committed: only .env.example belongs in the repository"
 grep -qx '/.env' .gitignore || problem ".gitignore does not keep .env out"
-grep -Eq '^\s*[A-Z_]*PASS[A-Z_]*:\s*[^$[:space:]]|amqps?://[^$:/]+:[^$@]+@|rediss?://[^$@/]*:[^$@]+@' docker-compose.yml &&
+grep -Eq '^\s*[A-Z_]*PASS[A-Z_]*:\s*[^$[:space:]]|^\s*STORMSLAM_ZK_DIGEST:\s*[^$[:space:]]|amqps?://[^$:/]+:[^$@]+@|rediss?://[^$@/]*:[^$@]+@' docker-compose.yml &&
   problem "docker-compose.yml holds a literal password (take it from .env)"
 
 config="$(compose --env-file .env.example config 2>/dev/null || true)"
@@ -78,6 +79,16 @@ redis_env="$(sed -n 's/.*REDIS_FROM_WORKER_ENVIRONMENT = "env:\([A-Z_]*\)".*/\1/
 [[ -n "$redis_env" ]] || problem "Checkpoints names no worker variable for the Redis URL"
 awk '$0 == "  supervisor:" { on = 1; next } /^  [a-z]/ { on = 0 } on' <<<"$config" |
   grep -q "$redis_env: redis://" || problem "the supervisor gets no $redis_env"
+
+# the registry's credentials, under the variable ZkDigest and the gateway read, for the
+# supervisors' workers and the gateway
+zk_env="$(sed -n 's/.*String ENV = "\([A-Z_]*\)".*/\1/p' topology/src/main/java/org/stormslam/topology/discovery/ZkDigest.java)"
+grep -q "^ENV = \"$zk_env\"" gateway/src/stormslam_gateway/zk_digest.py ||
+  problem "the gateway does not read $zk_env"
+for service in supervisor gateway; do
+  awk -v s="  $service:" '$0 == s { on = 1; next } /^  [a-z]/ { on = 0 } on' <<<"$config" |
+    grep -Eq "$zk_env: [^:[:space:]]+:[^[:space:]]+" || problem "$service gets no $zk_env (USER:PASSWORD)"
+done
 
 if ((${#problems[@]})); then
   printf 'check-compose: %s\n' "${problems[@]}" >&2
