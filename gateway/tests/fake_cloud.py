@@ -4,7 +4,8 @@ Consumes a session's scan queue and answers each scan with a pose reply carrying
 odometry (and a small timing trace), plus, every `map_every` scans, a map reply and a trajectory
 reply of the same step covering every scan received so far with `smoothed(odometry)`. Knobs make
 it misbehave the ways a real cloud can: skip scans (`drop`), send garbage replies (`malformed`),
-stop answering after a number of scans (`stop_after`), be slow (`delay`), send no trajectories
+stop answering after a number of scans (`stop_after`), be slow (`delay`; `pause` {seq: seconds}
+before answering the first arrival of a scan), send no trajectories
 (`trajectories=False`) or send them broken (`trajectory_fault`: "malformed" = a NaN pose,
 "foreign" = another session's, "unsent" = covering a scan not sent, each instead of the real
 one). With `changes=True` it reads the gateway's map acknowledgements and sends each map after
@@ -14,6 +15,11 @@ topology's dispatcher it does not take a scan twice (a gateway's resend): it ans
 `reconnect=True` it survives a broker restart as the topology does: it connects again and declares
 its queues again, and publishes with confirms, sending a reply again that did not get through (as
 the topology's send bolts do); `lose_once` names sequences whose first arrival it ignores (lost on the way).
+`refuse(seq)` returns None or (wire.RefusalReason, detail): such a scan is answered with a scan
+refusal in place of a pose reply, is not taken (no step, not in the trajectories) and, sent
+again, is refused again; `stray_refusals` {k: s} sends, right after answering scan k, a refusal
+of sequence s (one answered already, or not sent). `arrivals` counts every arrival of each
+sequence (resends included).
 """
 
 import json
@@ -21,6 +27,7 @@ import math
 import struct
 import threading
 import time
+from collections import Counter
 
 import numpy as np
 import pika
@@ -39,14 +46,18 @@ def smoothed(odometry):
 class FakeCloud(threading.Thread):
     def __init__(self, broker_url, session=None, zk=None, map_every=10, drop=lambda seq: False,
                  malformed_every=0, stop_after=None, delay=0.0, trajectories=True,
-                 trajectory_fault=None, changes=False, reconnect=False, lose_once=()):
+                 trajectory_fault=None, changes=False, reconnect=False, lose_once=(),
+                 refuse=lambda seq: None, stray_refusals=None, pause=None):
         super().__init__(daemon=True)
         self.url, self.session, self.zk = broker_url, session, zk
         self.map_every, self.drop, self.malformed_every = map_every, drop, malformed_every
-        self.stop_after, self.delay = stop_after, delay
+        self.stop_after, self.delay, self.pause = stop_after, delay, dict(pause or {})
         self.trajectories, self.trajectory_fault = trajectories, trajectory_fault
         self.changes, self.acked, self.changes_sent = changes, -1, 0
         self.reconnect, self.lose_once = reconnect, set(lose_once)
+        self.refuse, self.stray_refusals = refuse, dict(stray_refusals or {})
+        self.refused: set[int] = set()  # sequences refused
+        self.arrivals: Counter = Counter()  # sequence -> times it arrived
         self.duplicates = self.reconnects = 0
         self.answers: dict[int, bytes] = {}  # the pose reply of every scan answered
         self.unsent: list[tuple[str, bytes]] = []  # replies not confirmed when the broker went
@@ -119,20 +130,27 @@ class FakeCloud(threading.Thread):
 
     def _answer(self, ch, replies: str, body: bytes) -> None:
         frame = wire.decode(body)
+        self.arrivals[frame.sequence] += 1
         if frame.sequence in self.lose_once:
             self.lose_once.discard(frame.sequence)
             return
-        if frame.sequence in self.odometry:
+        if frame.sequence in self.odometry or frame.sequence in self.refused:
             self.duplicates += 1
             if frame.sequence in self.answers:
                 self._publish(ch, replies, self.answers[frame.sequence])
+            return
+        refusal = self.refuse(frame.sequence)
+        if refusal is not None:
+            self.refused.add(frame.sequence)
+            self.answers[frame.sequence] = wire.encode(wire.ScanRefusal(frame.session, frame.sequence, *refusal))
+            self._publish(ch, replies, self.answers[frame.sequence])
             return
         self.received += 1
         self.odometry[frame.sequence] = frame.reading.odometry
         if self.stop_after is not None and self.received > self.stop_after:
             return
-        if self.delay:
-            time.sleep(self.delay)
+        if self.delay or frame.sequence in self.pause:
+            time.sleep(self.delay + self.pause.get(frame.sequence, 0.0))
         if self.malformed_every and self.received % self.malformed_every == 0:
             ch.basic_publish("", replies, b"SSLM\x01\x00\x02\x00garbage")
         if self.drop(frame.sequence):
@@ -144,6 +162,9 @@ class FakeCloud(threading.Thread):
                               (("compute", 1.0 + frame.sequence % 3), ("io", 0.5)))
         self.answers[frame.sequence] = wire.encode(pose)
         self._publish(ch, replies, self.answers[frame.sequence])
+        if frame.sequence in self.stray_refusals:
+            self._publish(ch, replies, wire.encode(wire.ScanRefusal(
+                frame.session, self.stray_refusals[frame.sequence], wire.RefusalReason.BEAM_COUNT, "stray")))
         if self.map_every and step % self.map_every == 0:
             cells = np.full(4 * 3, -1, dtype=np.int8)
             cells[:step % 12 + 1] = 0

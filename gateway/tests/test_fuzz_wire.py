@@ -75,6 +75,13 @@ def map_changes(draw):
 
 map_acks = st.builds(wire.MapAck, sessions, counters, st.booleans())
 
+# a refusal's detail: no control characters (U+0000-U+001F, U+007F), at most 255 bytes
+details = st.text(st.characters(exclude_categories=("Cs",),
+                                exclude_characters=[chr(c) for c in (*range(0x20), *range(0x7F, 0xA0))]),
+                  min_size=1, max_size=wire.MAX_REFUSAL_DETAIL_BYTES).filter(
+    lambda s: len(s.encode("utf-8")) <= wire.MAX_REFUSAL_DETAIL_BYTES)
+scan_refusals = st.builds(wire.ScanRefusal, sessions, counters, st.sampled_from(wire.RefusalReason), details)
+
 
 @st.composite
 def trajectories(draw):
@@ -83,7 +90,8 @@ def trajectories(draw):
     return wire.TrajectoryReply.of(draw(sessions), draw(counters), entries)
 
 
-messages = st.one_of(scans(), pose_replies, map_replies(), map_changes(), map_acks, trajectories())
+messages = st.one_of(scans(), pose_replies, map_replies(), map_changes(), map_acks, scan_refusals,
+                     trajectories())
 
 
 def same(a, b) -> bool:
@@ -126,7 +134,7 @@ def test_any_bytes_decode_or_are_refused(frame):
     decodes_or_refuses(frame)
 
 
-@given(st.integers(wire.VERSION_1, wire.VERSION), st.integers(wire.TYPE_SCAN, wire.TYPE_MAP_ACK),
+@given(st.integers(wire.VERSION_1, wire.VERSION), st.integers(wire.TYPE_SCAN, wire.TYPE_SCAN_REFUSAL),
        st.binary(max_size=4096))
 def test_any_body_behind_a_valid_header_decodes_or_is_refused(version, kind, body):
     decodes_or_refuses(wire.HEADER.pack(wire.MAGIC, version, kind, len(body)) + body)
@@ -157,3 +165,15 @@ def test_any_concatenation_of_frames_is_read_or_refused_at_an_offset(parts):
         list(wire.iter_frames(b"".join(parts)))
     except WireFormatError as e:
         assert e.reason.startswith("frame at byte ")
+
+
+@given(st.integers(0, 3), st.binary(max_size=255))
+def test_a_refusal_with_any_detail_bytes_decodes_without_control_characters_or_is_refused(reason, detail):
+    body = b"\x01s" + struct.pack("<QB", 7, reason) + bytes([len(detail)]) + detail
+    try:
+        message = wire.decode(wire.HEADER.pack(wire.MAGIC, wire.VERSION, wire.TYPE_SCAN_REFUSAL, len(body)) + body)
+    except WireFormatError as e:
+        assert isinstance(e.kind, wire.ErrorKind)
+        return
+    assert message.detail.encode("utf-8") == detail and reason in (1, 2)
+    assert not any(ord(c) < 0x20 or 0x7F <= ord(c) <= 0x9F for c in message.detail)

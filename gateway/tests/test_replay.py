@@ -177,6 +177,10 @@ def test_cli_replay_end_to_end(broker_url, cloud_factory, tmp_path):
     assert "dropped 0" in proc.stderr and "guest" not in proc.stderr
     n = len(read_carmen(clf))
     assert len((tmp_path / "out" / "trajectory.tum").read_text().splitlines()) == n
+    # nothing refused: run.json says so, and the console names no refusal
+    run = json.loads((tmp_path / "out" / "run.json").read_text())
+    assert run["refused"] == {} and run["partial"] is False
+    assert "cloud refused" not in proc.stderr and f"answered {n}, refused 0, dropped 0" in proc.stderr
 
 
 def test_output_ros_bag(broker_url, cloud_factory, tmp_path):
@@ -288,3 +292,85 @@ def test_smoothed_trajectory_fills_gaps_like_the_serial_core():
     for k in (3, 4):  # between covered readings: previous covered pose ⊕ odometry motion
         assert poses[k] == oplus((1.0, 2.0, 0.5), ominus(readings[k].odometry, readings[2].odometry))
     assert smoothed_trajectory(readings, online, None) == online
+
+
+EXTENT = ("odometry (-0.136864, 1.00000e+07) lies outside the map's extent (maxMapExtent 2000.00 m: "
+          "x -2000.00 .. 2000.00, y -2000.00 .. 2000.00)")
+BEAMS = "361 beams, the session's first scan had 360 (θ −1.5708 … 1.5708 rad)"
+
+
+def refusing(seq):
+    """Scans 20-29 and 50-59 outside the map's extent, 40 and 41 of another beam count."""
+    if 20 <= seq < 30 or 50 <= seq < 60:
+        return wire.RefusalReason.MAP_EXTENT, EXTENT
+    if seq in (40, 41):
+        return wire.RefusalReason.BEAM_COUNT, BEAMS
+    return None
+
+
+def test_refused_scans_end_a_lossless_run_as_partial_without_a_pose_or_a_resend(broker_url, cloud_factory,
+                                                                                 tmp_path):
+    session = f"t-refused-{time.time_ns()}"
+    # scan 19 is lost on the way and the cloud pauses at scan 30: the gateway sends its unanswered
+    # scans again (--resend-after 0.3) while the refused 20-29 are in its window after 19
+    cloud = cloud_factory(session=session, refuse=refusing, lose_once={19}, pause={30: 1.5}, map_every=2)
+    clf = tmp_path / "in.clf"
+    clf.write_text("".join(line for k, line in enumerate(open(ACES_300)) if k < 133))
+    readings = read_carmen(clf)
+    assert len(readings) == 60
+    out = tmp_path / "out"
+    proc = subprocess.run([sys.executable, "-m", "stormslam_gateway", "replay", str(clf), "--broker", broker_url,
+                           "--session", session, "--out", str(out), "--timeout", "20", "--resend-after", "0.3",
+                           "--linger", "5", "--no-progress"], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 1, proc.stderr
+    lines = proc.stderr.splitlines()
+    assert [line for line in lines if "cloud refused scan" in line] == [
+        f"stormslam: warning: cloud refused scan 20 (map_extent): {EXTENT}",
+        f"stormslam: warning: cloud refused scan 40 (beam_count): {BEAMS}"]
+    assert ("stormslam: warning: the cloud refused 22 scans: map_extent 20 (the first: scan 20), beam_count 2 "
+            "(the first: scan 40); they have no pose in the outputs") in lines
+    reason = f"22 scans refused by the cloud (map_extent, 20 scans: {EXTENT}; beam_count, 2 scans: {BEAMS})"
+    assert f"stormslam: partial run ({reason}); the outputs in {out} cover the 38 scans answered" in lines
+    run = json.loads((out / "run.json").read_text())
+    assert run["refused"] == {"map_extent": {"count": 20, "first": 20, "detail": EXTENT},
+                              "beam_count": {"count": 2, "first": 40, "detail": BEAMS}}
+    assert (run["sent"], run["answered"], run["dropped"]) == (60, 38, 0)
+    assert run["partial"] is True and run["reason"] == reason
+    assert run["elapsed_s"] < 15  # it did not wait for --timeout 20 after the refused last scans
+    assert run["resent"] > 0 and cloud.arrivals[19] > 1  # scans were sent again: never a refused one
+    assert all(cloud.arrivals[seq] == 1 for seq in range(60) if refusing(seq))
+    # the others' outputs as usual; a refused reading is in none of them
+    kept = [i for i in range(50) if not refusing(i)]
+    assert (out / "trajectory.tum").read_text().splitlines() == \
+        tum_lines(tmp_path, [readings[i] for i in kept], [smoothed(readings[i].odometry) for i in kept])
+    assert (out / "trajectory_online.tum").read_text().splitlines() == \
+        tum_lines(tmp_path, [readings[i] for i in kept], [readings[i].odometry for i in kept])
+    assert [int(row["reading"]) for row in csv.DictReader(open(out / "timings.csv"))] == kept
+
+
+def test_refusals_at_max_rate_are_counted_and_end_the_run_at_once(broker_url, cloud_factory):
+    session = f"t-refused-max-{time.time_ns()}"
+    cloud_factory(session=session, refuse=lambda seq: (wire.RefusalReason.MAP_EXTENT, EXTENT) if seq >= 50 else None)
+    result = replay(READINGS, options(broker_url, session, rate="max", timeout=10.0))
+    assert result.elapsed < 8  # not --timeout after the last reply
+    assert sorted(result.refusals) == list(range(50, 60)) and result.answered == 50
+    assert result.refused == {"map_extent": {"count": 10, "first": 50, "detail": EXTENT}}
+    assert result.dropped(final=True) == 0
+    assert result.partial == f"10 scans refused by the cloud (map_extent: {EXTENT})"
+
+
+def test_a_refusal_of_a_scan_answered_already_or_not_sent_is_ignored_and_counted(broker_url, cloud_factory):
+    session = f"t-stray-refusal-{time.time_ns()}"
+    # after answering scan 10 the cloud refuses scan 5 (answered), after 12 scan 50 (not sent yet)
+    cloud_factory(session=session, stray_refusals={10: 5, 12: 50})
+    result = replay(READINGS, options(broker_url, session, rate="lossless", window=1))
+    assert (result.answered, result.ignored, result.refusals) == (60, 2, {})
+    assert result.partial is None and 5 in result.poses and 50 in result.poses
+
+
+def test_a_run_whose_every_scan_is_refused_is_an_error(broker_url, cloud_factory):
+    session = f"t-all-refused-{time.time_ns()}"
+    cloud_factory(session=session, refuse=lambda seq: (wire.RefusalReason.MAP_EXTENT, EXTENT))
+    with pytest.raises(GatewayError, match=r"the cloud answered none of the 10 scans: 10 scans refused by the "
+                                           r"cloud \(map_extent: odometry"):
+        replay(READINGS[:10], options(broker_url, session, rate="lossless", timeout=10.0))

@@ -113,3 +113,50 @@ def test_too_long_trajectory_is_oversized():
     with pytest.raises(WireFormatError) as e:
         wire.TrajectoryReply("s", 0, np.arange(n, dtype=np.uint64), np.zeros((n, 3)))
     assert e.value.kind is ErrorKind.OVERSIZED
+
+
+DETAIL = "odometry (-0.136864, 1.00000e+07) lies outside the map's extent (maxMapExtent 2000.00 m: …)"
+
+
+def test_scan_refusal_round_trip_in_a_version_2_frame_of_type_6():
+    r = wire.ScanRefusal("s", 150, wire.RefusalReason.MAP_EXTENT, DETAIL)
+    data = wire.encode(r)
+    assert data[4:6] == b"\x02\x00" and data[6:8] == b"\x06\x00"
+    assert data[12:14 + 8 + 1] == b"\x01s" + (150).to_bytes(8, "little") + b"\x02"
+    assert wire.decode(data) == r
+    beams = wire.ScanRefusal("s", wire.MAX_COUNTER, wire.RefusalReason.BEAM_COUNT, "θ")
+    assert wire.decode(wire.encode(beams)) == beams and wire.encode(beams)[22] == 1
+
+
+@pytest.mark.parametrize("sequence,reason,detail", [
+    (2**63, wire.RefusalReason.MAP_EXTENT, DETAIL),
+    (-1, wire.RefusalReason.MAP_EXTENT, DETAIL),
+    (1, 2, DETAIL),  # the wire code, not a reason
+    (1, "map_extent", DETAIL),
+    (1, wire.RefusalReason.MAP_EXTENT, ""),
+    (1, wire.RefusalReason.MAP_EXTENT, "outside\nstormslam: warning: forged"),
+    (1, wire.RefusalReason.MAP_EXTENT, "\x1b[2Joutside"),
+    (1, wire.RefusalReason.MAP_EXTENT, "outside\x00"),
+    (1, wire.RefusalReason.MAP_EXTENT, "outside\x7f"),
+    (1, wire.RefusalReason.MAP_EXTENT, "outside\x9b2J"),  # C1 CSI
+    (1, wire.RefusalReason.MAP_EXTENT, "\t"),
+])
+def test_invalid_refusals_are_refused_before_encoding(sequence, reason, detail):
+    with pytest.raises(WireFormatError) as e:
+        wire.ScanRefusal("s", sequence, reason, detail)
+    assert e.value.kind is ErrorKind.INVALID_VALUE
+
+
+def test_a_refusal_detail_over_255_bytes_is_oversized():
+    assert wire.ScanRefusal("s", 0, wire.RefusalReason.BEAM_COUNT, "é" * 127 + "x").detail
+    with pytest.raises(WireFormatError) as e:
+        wire.ScanRefusal("s", 0, wire.RefusalReason.BEAM_COUNT, "é" * 128)
+    assert e.value.kind is ErrorKind.OVERSIZED
+
+
+def test_every_truncation_of_a_refusal_is_refused_as_truncated():
+    data = wire.encode(wire.ScanRefusal("s", 3, wire.RefusalReason.BEAM_COUNT, "360 beams"))
+    for cut in range(len(data)):
+        with pytest.raises(WireFormatError) as e:
+            wire.decode(data[:cut])
+        assert e.value.kind is ErrorKind.TRUNCATED

@@ -37,6 +37,9 @@ def fields(msg) -> dict:
                              "cells": p.cells.tolist()} for p in msg.patches]}
     if isinstance(msg, wire.MapAck):
         return {"session": msg.session, "step": msg.step, "whole_requested": msg.whole_requested}
+    if isinstance(msg, wire.ScanRefusal):
+        return {"session": msg.session, "sequence": msg.sequence, "reason": msg.reason.value,
+                "detail": msg.detail}
     if isinstance(msg, wire.TrajectoryReply):
         return {"session": msg.session, "step": msg.step, "sequences": msg.sequences.tolist(),
                 "poses": msg.poses.tolist()}

@@ -6,11 +6,12 @@ tests (slam-core WireGoldenVectorsTest) both check them. Regenerating must not c
 unless the format changes (then bump the version in docs/wire-format.md).
 
 Manifest entries: {"file", "description", "valid": true, "type": scan|pose_reply|map_reply|
-map_changes|map_ack|trajectory_reply|scan_file, "message" (or "frames" for scan_file): decoded
+map_changes|map_ack|scan_refusal|trajectory_reply|scan_file, "message" (or "frames" for scan_file): decoded
 fields, and "legacy": true for a version-1 map reply, which decodes but re-encodes in the
 version-2 layout} or {"file", "description", "valid": false, "type", "error": kind}. Doubles are JSON numbers (shortest round-trip form);
 float32 ranges are given as their IEEE-754 bit patterns ("ranges_bits") so NaN/inf and
-exact bits compare without ambiguity.
+exact bits compare without ambiguity. A scan refusal's "reason" is its name (beam_count,
+map_extent), not its wire code.
 """
 
 import json
@@ -62,6 +63,10 @@ def changes_fields(c: wire.MapChanges) -> dict:
 
 def ack_fields(a: wire.MapAck) -> dict:
     return {"session": a.session, "step": a.step, "whole_requested": a.whole_requested}
+
+
+def refusal_fields(r: wire.ScanRefusal) -> dict:
+    return {"session": r.session, "sequence": r.sequence, "reason": r.reason.value, "detail": r.detail}
 
 
 def patch(column, row, w, h, cells):
@@ -124,6 +129,11 @@ def raw_ack_body(session=b"s", step=5, flag=0, extra=b""):
     return name(session) + struct.pack("<QB", step, flag) + extra
 
 
+def raw_refusal_body(session=b"s", seq=150, reason=2, detail=b"odometry outside the map's extent",
+                     extra=b""):
+    return name(session) + struct.pack("<QB", seq, reason) + name(detail) + extra
+
+
 def raw_trajectory_body(session=b"s", step=4, n=None,
                         entries=((0, 1.0, 2.0, 0.5), (1, 1.5, 2.0, 0.25)), extra=b""):
     n = len(entries) if n is None else n
@@ -140,7 +150,7 @@ def main() -> None:
         (HERE / file).write_bytes(data)
         fields = {"scan": scan_fields, "pose_reply": pose_fields, "map_reply": map_fields,
                   "map_changes": changes_fields, "map_ack": ack_fields,
-                  "trajectory_reply": trajectory_fields}[kind](msg)
+                  "scan_refusal": refusal_fields, "trajectory_reply": trajectory_fields}[kind](msg)
         entries.append({"file": file, "description": description, "valid": True, "type": kind,
                         "message": fields, **({"legacy": True} if legacy else {})})
 
@@ -187,6 +197,20 @@ def main() -> None:
           wire.MapAck("aces-0001", 19))
     valid("map_ack_whole.bin", "version 2: the gateway asks for a whole map (largest step)", "map_ack",
           wire.MapAck("s", wire.MAX_COUNTER, whole_requested=True))
+    valid("scan_refusal_map_extent.bin",
+          "version 2: scan 150 refused, its odometry outside the map's extent (a teleport of 1e7 m)",
+          "scan_refusal",
+          wire.ScanRefusal("aces-0001", 150, wire.RefusalReason.MAP_EXTENT,
+                           "odometry (-0.136864, 1.00000e+07) lies outside the map's extent (maxMapExtent "
+                           "2000.00 m: x -2000.00 .. 2000.00, y -2000.00 .. 2000.00)"))
+    valid("scan_refusal_beam_count.bin",
+          "version 2: a scan refused for its beam count (largest sequence, multi-byte UTF-8 in the detail)",
+          "scan_refusal",
+          wire.ScanRefusal("Zürich-ü→λ", wire.MAX_COUNTER, wire.RefusalReason.BEAM_COUNT,
+                           "361 beams, the session's first scan had 360 (θ −1.5708 … 1.5708 rad)"))
+    longest = "≥" * 85  # 255 bytes: 85 three-byte characters
+    valid("scan_refusal_longest_detail.bin", "version 2: a refusal detail of 255 bytes, the longest allowed",
+          "scan_refusal", wire.ScanRefusal("s", 0, wire.RefusalReason.MAP_EXTENT, longest))
     valid("trajectory_reply.bin",
           "a trajectory of five poses: a gap in the sequences, the largest sequence, -0.0 and an "
           "angle of exactly pi", "trajectory_reply",
@@ -283,6 +307,42 @@ def main() -> None:
             header(5, raw_ack_body(extra=b"\x00"), version=2), E.TRAILING_BYTES)
     invalid("bad_map_ack_step.bin", "map ack step 2^63", "map_ack",
             header(5, raw_ack_body(step=2**63), version=2), E.INVALID_VALUE)
+    invalid("bad_scan_refusal_version_1.bin", "a scan refusal (type 6) in a version-1 frame", "scan_refusal",
+            header(6, raw_refusal_body(), version=1), E.UNKNOWN_TYPE)
+    invalid("bad_scan_refusal_reason_0.bin", "refusal reason 0", "scan_refusal",
+            header(6, raw_refusal_body(reason=0), version=2), E.INVALID_VALUE)
+    invalid("bad_scan_refusal_reason_3.bin", "refusal reason 3", "scan_refusal",
+            header(6, raw_refusal_body(reason=3), version=2), E.INVALID_VALUE)
+    invalid("bad_scan_refusal_empty_detail.bin", "an empty refusal detail", "scan_refusal",
+            header(6, raw_refusal_body(detail=b""), version=2), E.INVALID_VALUE)
+    invalid("bad_scan_refusal_newline.bin", "a line feed in the refusal detail (a forged log line)",
+            "scan_refusal",
+            header(6, raw_refusal_body(detail=b"outside\nstormslam: warning: forged"), version=2),
+            E.INVALID_VALUE)
+    invalid("bad_scan_refusal_escape.bin", "an ESC [2J (clear the terminal) in the refusal detail",
+            "scan_refusal", header(6, raw_refusal_body(detail=b"\x1b[2Joutside"), version=2), E.INVALID_VALUE)
+    invalid("bad_scan_refusal_delete.bin", "a DEL (U+007F) in the refusal detail", "scan_refusal",
+            header(6, raw_refusal_body(detail=b"outside\x7f"), version=2), E.INVALID_VALUE)
+    invalid("bad_scan_refusal_csi.bin", "a C1 CSI (U+009B, a terminal's cursor control) in the refusal detail",
+            "scan_refusal", header(6, raw_refusal_body(detail="outside\u009b2J".encode()), version=2),
+            E.INVALID_VALUE)
+    invalid("bad_scan_refusal_sequence.bin", "refusal sequence 2^63", "scan_refusal",
+            header(6, raw_refusal_body(seq=2**63), version=2), E.INVALID_VALUE)
+    invalid("bad_scan_refusal_utf8.bin", "refusal detail bytes ff fe", "scan_refusal",
+            header(6, raw_refusal_body(detail=b"outside \xff\xfe"), version=2), E.BAD_UTF8)
+    invalid("bad_scan_refusal_truncated.bin", "a refusal body that ends inside the sequence", "scan_refusal",
+            header(6, raw_refusal_body()[:6], version=2), E.TRUNCATED)
+    invalid("bad_scan_refusal_detail_length.bin", "a refusal detail length of 40 with 33 bytes left",
+            "scan_refusal", header(6, raw_refusal_body()[:11] + bytes([40]) + raw_refusal_body()[12:], version=2),
+            E.TRUNCATED)
+    invalid("bad_scan_refusal_trailing.bin", "a byte after the refusal detail", "scan_refusal",
+            header(6, raw_refusal_body(extra=b"\x00"), version=2), E.TRAILING_BYTES)
+    invalid("bad_scan_refusal_reason_0_trailing.bin",
+            "refusal reason 0 and a byte after the detail: the structural fault is reported first",
+            "scan_refusal", header(6, raw_refusal_body(reason=0, extra=b"\x00"), version=2), E.TRAILING_BYTES)
+    invalid("bad_scan_refusal_reason_0_utf8.bin",
+            "refusal reason 0 and a detail that is not UTF-8: the structural fault is reported first",
+            "scan_refusal", header(6, raw_refusal_body(reason=0, detail=b"\xc3"), version=2), E.BAD_UTF8)
     invalid("bad_trajectory_oversized.bin", "pose count 2097153 (only the count is present)",
             "trajectory_reply", header(4, raw_trajectory_body(n=wire.MAX_TRAJECTORY_POSES + 1, entries=())),
             E.OVERSIZED)

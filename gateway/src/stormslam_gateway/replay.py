@@ -3,8 +3,10 @@
 Rates: "lossless" keeps at most `window` scans unanswered (a pose reply for sequence s answers
 every scan up to s) and fails with a clear error when no reply comes for `timeout` seconds;
 "realtime" sends at the recording's pace (or `speed` times it) and the cloud drops what it cannot keep up with;
-"max" sends as fast as the broker confirms. Replies that do not decode, belong to another
-session or answer nothing outstanding are ignored and counted. Map replies are assembled
+"max" sends as fast as the broker confirms. A scan refusal ends its scan as a pose reply would,
+but releases only its own sequence: the scan is never sent again, has no pose in the outputs, and
+the run ends as partial. Replies that do not decode, belong to another session or answer nothing
+outstanding are ignored and counted. Map replies are assembled
 (maps.MapAssembler) and acknowledged, so the cloud sends the next map as its changes. After the last pose the replay
 lingers until a map reply and a trajectory reply at least as new as that pose have arrived.
 
@@ -74,6 +76,7 @@ class ReplayResult:
     map_bytes_log: list[int] = field(default_factory=list)  # frame size of every map reply, in order
     trajectory: wire.TrajectoryReply | None = None  # the smoothed path of the highest step
     last_step: int = -1  # highest filter step among the accepted pose replies
+    refusals: dict[int, wire.ScanRefusal] = field(default_factory=dict)  # sequence -> its refusal, as they came
     malformed: int = 0
     ignored: int = 0
     reconnects: int = 0  # broker connections lost and made again
@@ -96,9 +99,34 @@ class ReplayResult:
         return max(self.poses, default=-1)
 
     def dropped(self, final: bool = False) -> int:
-        """Sent readings without a pose: those before the latest answer (or all, at the end)."""
+        """Sent readings without a pose or a refusal: those before the latest answer (or all, at
+        the end)."""
         horizon = self.sent if final else self.last_answered + 1
-        return horizon - sum(1 for s in self.poses if s < horizon)
+        return (horizon - sum(1 for s in self.poses if s < horizon)
+                - sum(1 for s in self.refusals if s < horizon))
+
+    @property
+    def refused(self) -> dict[str, dict]:
+        """Per reason, in the order of their first refusals: {"count", "first" (its sequence),
+        "detail" (its detail)} — run.json's "refused"."""
+        out: dict[str, dict] = {}
+        for r in self.refusals.values():
+            entry = out.setdefault(r.reason.value, {"count": 0, "first": r.sequence, "detail": r.detail})
+            entry["count"] += 1
+        return out
+
+    def refusal_reason(self) -> str | None:
+        """Why a run with refused scans is partial, in one line: `N scans refused by the cloud
+        (REASON: first detail)`; several reasons each with its count."""
+        refused = self.refused
+        if not refused:
+            return None
+        if len(refused) == 1:
+            (reason, e), = refused.items()
+            why = f"{reason}: {e['detail']}"
+        else:
+            why = "; ".join(f"{reason}, {e['count']} scans: {e['detail']}" for reason, e in refused.items())
+        return f"{len(self.refusals)} scans refused by the cloud ({why})"
 
 
 class _Session:
@@ -113,6 +141,8 @@ class _Session:
                          {"sequence": a["sequence"], "stamp": readings[a["sequence"]].stamp,
                           "latency_ms": a["latency_ms"], "trace": dict(a["trace"])})
         self.result.sent = self.first = self.result.last_answered + 1
+        self.ended = self.first  # every scan below is answered (cumulatively) or refused
+        self.reasons: set[wire.RefusalReason] = set()  # of the refusals so far (each printed once)
         self.journal = (Journal(options.journal, options.session, append=bool(answers))
                         if options.journal else None)
         self.last_progress = time.monotonic()
@@ -136,8 +166,18 @@ class _Session:
     def _publish(self, i: int) -> None:
         self.broker.publish(wire.encode(wire.ScanFrame(self.opt.session, i, self.readings[i])), i)
 
-    def unanswered(self) -> range:
-        return range(self.result.last_answered + 1, self.result.sent)
+    def unanswered(self) -> list[int]:
+        """The scans sent that are neither answered nor refused (lossless: the window)."""
+        res = self.result
+        return [i for i in range(self.ended, res.sent) if i not in res.refusals]
+
+    def _advance(self) -> None:
+        """Moves `ended` past the scans a pose reply answers (every one up to its sequence) and
+        those refused."""
+        res = self.result
+        self.ended = max(self.ended, res.last_answered + 1)
+        while self.ended in res.refusals:
+            self.ended += 1
 
     def resend(self) -> None:
         """Sends the unanswered scans again (lossless): the cloud discards those it has taken."""
@@ -182,8 +222,9 @@ class _Session:
             w.flush()
         res = self.result
         elapsed = time.monotonic() - self.start
-        self.bar.set_postfix(answered=res.answered, dropped=res.dropped(), malformed=res.malformed,
-                             rate=f"{res.answered / elapsed if elapsed > 0 else 0:.1f}/s", refresh=False)
+        self.bar.set_postfix(answered=res.answered, refused=len(res.refusals), dropped=res.dropped(),
+                             malformed=res.malformed, rate=f"{res.answered / elapsed if elapsed > 0 else 0:.1f}/s",
+                             refresh=False)
 
     def _reply(self, now: float, body: bytes) -> None:
         res = self.result
@@ -196,12 +237,13 @@ class _Session:
         if msg.session != self.opt.session:
             res.ignored += 1
         elif isinstance(msg, wire.PoseReply):
-            if msg.sequence not in self.sent_at or msg.sequence in res.poses:
+            if msg.sequence not in self.sent_at or msg.sequence in res.poses or msg.sequence in res.refusals:
                 res.ignored += 1
                 return
             timing = {"sequence": msg.sequence, "stamp": self.readings[msg.sequence].stamp,
                       "latency_ms": (now - self.sent_at[msg.sequence]) * 1e3, "trace": dict(msg.timings)}
             self._accept(msg.sequence, msg.step, msg.pose, msg.covariance, timing)
+            self._advance()
             if self.outage:
                 log.warning("answered again %.1f s after the broker went (%.1f s after reconnecting)",
                             now - self.outage[0], now - self.outage[1])
@@ -212,11 +254,13 @@ class _Session:
                 res.map_bytes[msg.sequence] = self.unplaced_map_bytes
                 self.unplaced_map_bytes = 0
             counts = {"answered": res.answered, "dropped": res.dropped(), "sent": res.sent,
-                      "malformed": res.malformed}
+                      "malformed": res.malformed, "refused": len(res.refusals)}
             for w in self.opt.watchers:
                 w.pose(msg.sequence, msg.step, msg.pose, msg.covariance, res.timings[-1]["trace"],
                        self.readings[msg.sequence], counts)
             self.last_progress = now
+        elif isinstance(msg, wire.ScanRefusal):
+            self._refusal(now, msg)
         elif isinstance(msg, (wire.MapReply, wire.MapChanges)):
             self._map(msg, len(body))
         elif isinstance(msg, wire.TrajectoryReply):
@@ -228,6 +272,31 @@ class _Session:
                     w.trajectory(msg.poses.tolist())
         else:
             res.ignored += 1  # a scan frame on the reply queue
+
+    def _refusal(self, now: float, msg: wire.ScanRefusal) -> None:
+        """The end of a scan the cloud will never take: out of the window, never sent again; the
+        first refusal of each reason is printed (the detail holds no control characters)."""
+        res = self.result
+        if msg.sequence not in self.sent_at or msg.sequence in res.poses or msg.sequence in res.refusals:
+            res.ignored += 1
+            return
+        res.refusals[msg.sequence] = msg
+        if msg.reason not in self.reasons:
+            self.reasons.add(msg.reason)
+            log.warning("cloud refused scan %d (%s): %s", msg.sequence, msg.reason.value, msg.detail)
+        self._advance()
+        self.last_progress = now
+
+    def end_refusals(self) -> None:
+        """At the end: one line with the counts, and a run with refused scans marked partial."""
+        res = self.result
+        if not res.refusals:
+            return
+        log.warning("the cloud refused %d scans: %s; they have no pose in the outputs", len(res.refusals),
+                    ", ".join(f"{reason} {e['count']} (the first: scan {e['first']})"
+                              for reason, e in res.refused.items()))
+        why = res.refusal_reason()
+        res.partial = why if res.partial is None else f"{res.partial}; {why}"
 
     def _accept(self, sequence: int, step: int, pose: Pose, covariance, timing: dict) -> None:
         res = self.result
@@ -263,7 +332,7 @@ class _Session:
                 if reply is None or reply.step < res.last_step]
 
     def in_flight(self) -> int:
-        return self.result.sent - 1 - self.result.last_answered
+        return len(self.unanswered())
 
     def wait_for_reply(self, why: str) -> None:
         """Polls briefly; resends the unanswered scans after `resend_after` seconds without a
@@ -347,7 +416,8 @@ def _run(readings: list[LaserReading], options: ReplayOptions, drive) -> ReplayR
         finally:
             s.bar.close()
             if s.journal:
-                s.journal.close(complete=s.result.partial is None)
+                s.journal.close(complete=s.result.partial is None and not s.result.refusals)
+        s.end_refusals()
         s.result.elapsed = time.monotonic() - s.start
         s.result.reregistered = registration.reregistered if registration else 0
         return s.result
@@ -363,8 +433,8 @@ def _stream(s: _Session) -> None:
     for i in range(s.first, n):
         if opt.rate == "realtime" and i == s.first + 1:
             # the recording's clock starts when the cloud has answered the first scan: scans sent
-            # while a topology is still starting would only wait in the broker
-            while s.result.answered == 0:
+            # while a topology is still starting would only wait in the broker (or refused it)
+            while s.ended == s.first:
                 s.wait_for_reply("waiting for the first answer")
             t0_wall, t0_rec = time.monotonic(), s.readings[i].stamp
         if opt.rate == "lossless":
@@ -397,13 +467,15 @@ def _finish(s: _Session) -> None:
     """After the last scan: the last replies, then the final map and trajectory."""
     opt, n = s.opt, len(s.readings)
     s.last_progress = max(s.last_progress, time.monotonic())
-    while s.result.last_answered < n - 1:
+    while s.ended < n:  # every scan answered or refused
         if opt.rate == "lossless":
             s.wait_for_reply("waiting for the last replies")
         else:
             s.absorb(0.1)
             if time.monotonic() - s.last_progress > opt.timeout:
                 break  # realtime / max: what did not come back was dropped
+    if s.result.answered == 0 and s.result.refusals:
+        raise GatewayError(f"the cloud answered none of the {n} scans: {s.result.refusal_reason()}")
     if s.result.answered == 0:
         raise GatewayError(f"the cloud answered none of the {n} scans within {opt.timeout:g} s; "
                            f"is the topology consuming {scan_queue(opt.session)}?")
@@ -458,15 +530,17 @@ def smoothed_trajectory(readings: list[LaserReading], online: list[Pose],
 
 def write_outputs(directory: Path, readings: list[LaserReading], result: ReplayResult,
                   ros_bag: Path | None = None) -> list[str]:
-    """The run's outputs; of a partial run, those of the readings up to the last one answered."""
+    """The run's outputs; of a partial run, those of the readings up to the last one answered. A
+    refused reading has no pose: it is in none of them."""
     directory.mkdir(parents=True, exist_ok=True)
     if result.partial is not None:
         readings = readings[:result.last_answered + 1]
     online = trajectory(readings, result.poses)
     poses = smoothed_trajectory(readings, online, result.trajectory)
-    stamps = [r.stamp for r in readings]
-    write_tum(directory / "trajectory.tum", stamps, poses)
-    write_tum(directory / "trajectory_online.tum", stamps, online)
+    kept = [i for i in range(len(readings)) if i not in result.refusals]
+    stamps = [readings[i].stamp for i in kept]
+    write_tum(directory / "trajectory.tum", stamps, [poses[i] for i in kept])
+    write_tum(directory / "trajectory_online.tum", stamps, [online[i] for i in kept])
     rows = [dict(row, map_bytes=result.map_bytes.get(row["sequence"]))
             for row in sorted(result.timings, key=lambda row: row["sequence"])]
     write_timings(directory / "timings.csv", rows)
@@ -476,6 +550,7 @@ def write_outputs(directory: Path, readings: list[LaserReading], result: ReplayR
     else:
         log.warning("the cloud sent no map (or an empty one): no map.pgm written")
     if ros_bag is not None:
-        write_ros_bag(ros_bag, readings, poses, result.covariances, result.map)
+        covariances = {k: result.covariances[i] for k, i in enumerate(kept) if i in result.covariances}
+        write_ros_bag(ros_bag, [readings[i] for i in kept], [poses[i] for i in kept], covariances, result.map)
         written.append(str(ros_bag))
     return written

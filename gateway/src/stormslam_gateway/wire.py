@@ -2,13 +2,15 @@
 
 Every frame is a 12-byte header (magic "SSLM", u16 version, u16 type, u32 body length) and a
 body, all little-endian. Version 2 changed the map reply (whole, or the changes since a map the
-gateway acknowledged) and added the map acknowledgement; a frame is written with the oldest
-version whose layout it follows, so scans and pose and trajectory replies stay version 1. Constructing a message validates it, so nothing invalid is encoded and
+gateway acknowledged) and added the map acknowledgement and the scan refusal; a frame is written
+with the oldest version whose layout it follows, so scans and pose and trajectory replies stay
+version 1. Constructing a message validates it, so nothing invalid is encoded and
 every decoded message is valid. Any problem raises WireFormatError with a kind and a reason.
 """
 
 import enum
 import math
+import re
 import struct
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -27,6 +29,7 @@ TYPE_POSE_REPLY = 2
 TYPE_MAP_REPLY = 3
 TYPE_TRAJECTORY_REPLY = 4
 TYPE_MAP_ACK = 5  # version 2, gateway -> cloud
+TYPE_SCAN_REFUSAL = 6  # version 2, cloud -> gateway
 MAP_WHOLE, MAP_CHANGES = 0, 1  # version-2 map reply forms
 MAX_PATCH_SIDE = 0xFFFF
 HEADER = struct.Struct("<4sHHI")
@@ -38,6 +41,7 @@ MAX_TRAJECTORY_POSES = 2 * 1024 * 1024
 MAX_SESSION_BYTES = 64
 MAX_TIMINGS = 64
 MAX_TIMING_NAME_BYTES = 64
+MAX_REFUSAL_DETAIL_BYTES = 255
 MAX_FRAME_BYTES = 80 * 1024 * 1024
 MAX_COUNTER = 2**63 - 1  # step and sequence: u64 on the wire, below 2^63 (a Java long)
 
@@ -48,6 +52,8 @@ _MAP_FIXED = struct.Struct("<QIIdddB")  # the same and the form
 _CHANGES_FIXED = struct.Struct("<QiiI")  # base step, base column, base row, patch count
 _PATCH_HEADER = struct.Struct("<IIHH")  # column, row, width, height
 _ACK = struct.Struct("<QB")  # step, whole map requested
+_REFUSAL = struct.Struct("<QB")  # sequence, reason
+_CONTROL = re.compile("[\x00-\x1f\x7f-\x9f]")  # refused in a refusal's detail: a gateway prints it
 _TRAJECTORY_FIXED = struct.Struct("<QI")  # step, pose count
 _TRAJECTORY_ENTRY = np.dtype([("sequence", "<u8"), ("x", "<f8"), ("y", "<f8"), ("theta", "<f8")])  # 32 bytes
 
@@ -64,6 +70,17 @@ class ErrorKind(enum.Enum):
     BAD_UTF8 = "bad_utf8"
     TRAILING_BYTES = "trailing_bytes"
     INVALID_VALUE = "invalid_value"
+
+
+class RefusalReason(enum.Enum):
+    """Why the cloud refused a scan (scan refusal, type 6); the value is the name the docs, the
+    golden vectors and run.json use, REFUSAL_CODES the number on the wire."""
+    BEAM_COUNT = "beam_count"  # the scan's beam count is not the session's (its first scan's)
+    MAP_EXTENT = "map_extent"  # its odometry lies outside the map's extent (maxMapExtent)
+
+
+REFUSAL_CODES = {RefusalReason.BEAM_COUNT: 1, RefusalReason.MAP_EXTENT: 2}
+_REFUSAL_REASONS = {code: reason for reason, code in REFUSAL_CODES.items()}
 
 
 class WireFormatError(Exception):
@@ -232,6 +249,26 @@ class MapAck:
         _check_counter("step", self.step)
 
 
+@dataclass(frozen=True)
+class ScanRefusal:
+    """Cloud -> gateway (version 2), in place of a pose reply: the cloud will never take the scan
+    of `sequence` (it breaks a per-session limit); `detail` explains why, for a person."""
+    session: str
+    sequence: int
+    reason: RefusalReason
+    detail: str
+
+    def __post_init__(self):
+        _check_name("session", self.session, MAX_SESSION_BYTES)
+        _check_counter("sequence", self.sequence)
+        _invalid(isinstance(self.reason, RefusalReason),
+                 f"refusal reason {self.reason!r}, expected 1 (beam_count) or 2 (map_extent)")
+        _check_name("refusal detail", self.detail, MAX_REFUSAL_DETAIL_BYTES)
+        if control := _CONTROL.search(self.detail):
+            raise WireFormatError(ErrorKind.INVALID_VALUE,
+                                  f"refusal detail holds the control character U+{ord(control.group()):04X}")
+
+
 def _patch_inside(column, row, w, h, width, height) -> None:
     _invalid(column + w <= width and row + h <= height,
              f"patch at ({column}, {row}) of {w}x{h} leaves the {width}x{height} map")
@@ -278,7 +315,7 @@ class TrajectoryReply:
         return zip(self.sequences.tolist(), map(tuple, self.poses.tolist()))
 
 
-Message = ScanFrame | PoseReply | MapReply | TrajectoryReply | MapChanges | MapAck
+Message = ScanFrame | PoseReply | MapReply | TrajectoryReply | MapChanges | MapAck | ScanRefusal
 
 
 # ---------------------------------------------------------------- encoding
@@ -327,6 +364,10 @@ def encode(msg: Message) -> bytes:
     elif isinstance(msg, MapAck):
         body = _name_bytes(msg.session) + _ACK.pack(msg.step, int(msg.whole_requested))
         kind, version = TYPE_MAP_ACK, VERSION
+    elif isinstance(msg, ScanRefusal):
+        body = (_name_bytes(msg.session) + _REFUSAL.pack(msg.sequence, REFUSAL_CODES[msg.reason])
+                + _name_bytes(msg.detail))
+        kind, version = TYPE_SCAN_REFUSAL, VERSION
     elif isinstance(msg, TrajectoryReply):
         entries = np.empty(len(msg.sequences), dtype=_TRAJECTORY_ENTRY)
         entries["sequence"] = msg.sequences
@@ -390,7 +431,7 @@ def _read_header(buf: bytes | memoryview) -> tuple[int, int, int]:
     if not VERSION_1 <= version <= VERSION:
         raise WireFormatError(ErrorKind.UNKNOWN_VERSION,
                               f"version {version}, this reader knows {VERSION_1} to {VERSION}")
-    if not TYPE_SCAN <= kind <= (TYPE_TRAJECTORY_REPLY if version == VERSION_1 else TYPE_MAP_ACK):
+    if not TYPE_SCAN <= kind <= (TYPE_TRAJECTORY_REPLY if version == VERSION_1 else TYPE_SCAN_REFUSAL):
         raise WireFormatError(ErrorKind.UNKNOWN_TYPE, f"message type {kind} in version {version}")
     if HEADER_SIZE + length > MAX_FRAME_BYTES:
         raise WireFormatError(ErrorKind.OVERSIZED,
@@ -417,6 +458,8 @@ def decode(buf: bytes | memoryview) -> Message:
         return _decode_map_v1(cur, session) if version == VERSION_1 else _decode_map(cur, session)
     if kind == TYPE_MAP_ACK:
         return _decode_ack(cur, session)
+    if kind == TYPE_SCAN_REFUSAL:
+        return _decode_refusal(cur, session)
     return _decode_trajectory(cur, session)
 
 
@@ -481,6 +524,16 @@ def _decode_ack(cur: _Cursor, session: str) -> MapAck:
         raise WireFormatError(ErrorKind.TRAILING_BYTES, f"{cur.remaining} bytes after the map ack")
     _invalid(whole in (0, 1), f"map ack flag {whole}")
     return MapAck(session, step, bool(whole))
+
+
+def _decode_refusal(cur: _Cursor, session: str) -> ScanRefusal:
+    sequence, code = cur.unpack(_REFUSAL, "scan refusal fields")
+    detail = cur.name("refusal detail", MAX_REFUSAL_DETAIL_BYTES)
+    if cur.remaining:
+        raise WireFormatError(ErrorKind.TRAILING_BYTES, f"{cur.remaining} bytes after the refusal detail")
+    # the value rules (session, sequence, reason, detail, in that order) are the constructor's: an
+    # unknown reason code goes to it as the number, which it refuses
+    return ScanRefusal(session, sequence, _REFUSAL_REASONS.get(code, code), detail)
 
 
 def _whole_map(cur: _Cursor, session: str, step, width, height, resolution, ox, oy) -> MapReply:

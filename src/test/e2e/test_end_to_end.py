@@ -4,6 +4,7 @@ the Storm topology (local mode: embedded ZooKeeper, Qpid broker and LocalCluster
 byte. This is the README's main job. The serial core maps the bag itself (the launcher has the
 gateway convert it), and a bad input stops either mode with one line and exit status 2."""
 
+import json
 import os
 import subprocess
 from pathlib import Path
@@ -98,3 +99,73 @@ def test_with_registry_credentials_the_gateway_is_served_and_the_outputs_are_the
         assert (tmp_path / "local" / name).read_bytes() == (tmp_path / "serial" / name).read_bytes(), name
     for output in (local.stdout, local.stderr, *(p.read_bytes().decode("latin-1") for p in (tmp_path / "local").iterdir())):
         assert secret not in output
+
+
+JUMP = 150  # the first reading (sequence) whose odometry lies 1e7 m away: outside maxMapExtent
+
+
+def teleported(path: Path, keep: int | None = None) -> int:
+    """data/aces_300.clf with the odometry of every reading from JUMP on 1e7 m further in y (the
+    ODOM lines after reading JUMP-1 and the FLASER lines' poses and odometry), or its first
+    `keep` readings; returns the number of readings written."""
+    out, readings = [], 0
+    for line in (ROOT / "data" / "aces_300.clf").read_text().splitlines():
+        fields = line.split()
+        if fields and fields[0] == "FLASER":
+            if readings == keep:
+                break
+            n = int(fields[1])
+            if readings >= JUMP:
+                for k in (2 + n + 1, 2 + n + 4):  # y, odom_y
+                    fields[k] = f"{float(fields[k]) + 1e7:.6f}"
+            readings += 1
+            line = " ".join(fields)
+        elif fields and fields[0] == "ODOM" and readings >= JUMP:
+            fields[2] = f"{float(fields[2]) + 1e7:.6f}"
+            line = " ".join(fields)
+        out.append(line + "\n")
+    path.write_text("".join(out))
+    return readings
+
+
+@pytest.fixture(scope="module")
+def refused_run(tmp_path_factory):
+    """The local topology maps a log whose robot teleports 1e7 m at reading JUMP (lossless):
+    the cloud refuses every reading from there on. --step-timeout 30 gives the gateway --timeout
+    120 (4 step timeouts), far longer than the run needs."""
+    tmp = tmp_path_factory.mktemp("refused")
+    clf = tmp / "teleport.clf"
+    n = teleported(clf)
+    r = run("map", str(clf), "--step-timeout", "30", "--no-progress", "--out", str(tmp / "out"), timeout=600)
+    return r, tmp / "out", n
+
+
+def test_readings_outside_the_map_extent_are_refused_and_the_run_ends_partial_at_once(refused_run):
+    r, out, n = refused_run
+    assert r.returncode == 1, r.stdout + r.stderr
+    run_json = json.loads((out / "run.json").read_text())
+    assert set(run_json["refused"]) == {"map_extent"}, run_json
+    refused = run_json["refused"]["map_extent"]
+    assert (refused["count"], refused["first"]) == (n - JUMP, JUMP)
+    detail = refused["detail"]
+    assert detail and (run_json["sent"], run_json["answered"], run_json["dropped"]) == (n, JUMP, 0)
+    assert run_json["partial"] and run_json["reason"] == f"{n - JUMP} scans refused by the cloud (map_extent: {detail})"
+    console = (r.stdout + r.stderr).splitlines()
+    assert [line for line in console if "cloud refused scan" in line] == [
+        f"stormslam: warning: cloud refused scan {JUMP} (map_extent): {detail}"], r.stderr
+    assert (f"stormslam: warning: the cloud refused {n - JUMP} scans: map_extent {n - JUMP} (the first: scan "
+            f"{JUMP}); they have no pose in the outputs") in console, r.stderr
+    # the last refusals ended the run: it did not wait for the gateway's --timeout (120 s)
+    assert run_json["elapsed_s"] < 120
+    assert len((out / "trajectory.tum").read_text().splitlines()) == JUMP
+
+
+def test_a_run_with_refused_readings_maps_the_others_as_the_serial_core_maps_them(refused_run, tmp_path):
+    r, out, _ = refused_run
+    assert r.returncode == 1, r.stdout + r.stderr
+    before = tmp_path / "before.clf"
+    assert teleported(before, keep=JUMP) == JUMP
+    serial = run("map", str(before), "--serial", "--no-progress", "--out", str(tmp_path / "serial"), timeout=300)
+    assert serial.returncode == 0, serial.stdout + serial.stderr
+    for name in ("trajectory.tum", "map.pgm"):
+        assert (out / name).read_bytes() == (tmp_path / "serial" / name).read_bytes(), name

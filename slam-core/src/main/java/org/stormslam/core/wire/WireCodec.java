@@ -40,6 +40,9 @@ public final class WireCodec {
     if (message instanceof MapAck a) {
       return encodeAck(a);
     }
+    if (message instanceof ScanRefusal r) {
+      return encodeRefusal(r);
+    }
     return encodeTrajectory((TrajectoryReply) message);
   }
 
@@ -135,6 +138,17 @@ public final class WireCodec {
     return b.array();
   }
 
+  private static byte[] encodeRefusal(ScanRefusal r) {
+    byte[] session = utf8(r.session());
+    byte[] detail = utf8(r.detail());
+    ByteBuffer b = frame(WireFormat.VERSION, WireFormat.TYPE_SCAN_REFUSAL,
+        1 + session.length + 8 + 1 + 1 + detail.length);
+    putName(b, session);
+    b.putLong(r.sequence()).put((byte) r.reason().code());
+    putName(b, detail);
+    return b.array();
+  }
+
   private static byte[] encodeTrajectory(TrajectoryReply t) {
     byte[] session = utf8(t.session());
     int n = t.size();
@@ -209,6 +223,7 @@ public final class WireCodec {
         case WireFormat.TYPE_MAP_REPLY -> version == WireFormat.VERSION_1
             ? decodeMapBodyV1(in, session) : decodeMapBody(in, session);
         case WireFormat.TYPE_MAP_ACK -> decodeAckBody(in, session);
+        case WireFormat.TYPE_SCAN_REFUSAL -> decodeRefusalBody(in, session);
         default -> decodeTrajectoryBody(in, session);
       };
     } catch (IllegalArgumentException e) {
@@ -239,7 +254,7 @@ public final class WireCodec {
     }
     int type = b.getShort(p + 6) & 0xFFFF;
     int lastType =
-        version == WireFormat.VERSION_1 ? WireFormat.TYPE_TRAJECTORY_REPLY : WireFormat.TYPE_MAP_ACK;
+        version == WireFormat.VERSION_1 ? WireFormat.TYPE_TRAJECTORY_REPLY : WireFormat.TYPE_SCAN_REFUSAL;
     if (type < WireFormat.TYPE_SCAN || type > lastType) {
       throw new WireFormatException(Kind.UNKNOWN_TYPE, "message type " + type + " in version " + version);
     }
@@ -389,6 +404,17 @@ public final class WireCodec {
       throw new WireFormatException(Kind.INVALID_VALUE, "map ack flag " + whole);
     }
     return new MapAck(session, step, whole == 1);
+  }
+
+  private static ScanRefusal decodeRefusalBody(Body in, String session) throws WireFormatException {
+    long sequence = in.buf(8 + 1, "refusal fields").getLong();
+    int reason = in.b.get() & 0xFF;
+    String detail = in.name("refusal detail", WireFormat.MAX_REFUSAL_DETAIL_BYTES);
+    if (in.b.hasRemaining()) {
+      throw new WireFormatException(Kind.TRAILING_BYTES, in.b.remaining() + " bytes after the refusal");
+    }
+    // the rules (reason, detail, sequence) as the record checks them: invalid_value
+    return new ScanRefusal(session, sequence, ScanRefusal.Reason.of(reason), detail);
   }
 
   private static TrajectoryReply decodeTrajectoryBody(Body in, String session)

@@ -5,7 +5,7 @@ import org.stormslam.core.sensor.LaserParams;
 /**
  * Constants and bounds of the stormslam wire format (docs/wire-format.md). Version 2 changed the
  * map reply (a whole map or the changes since an acknowledged one) and added the map
- * acknowledgement; the other messages kept their version-1 layout and are still written as
+ * acknowledgement and the scan refusal; the other messages kept their version-1 layout and are still written as
  * version 1, so a version-1 reader reads them.
  */
 public final class WireFormat {
@@ -23,6 +23,8 @@ public final class WireFormat {
   public static final int TYPE_TRAJECTORY_REPLY = 4;
   /** Version 2: gateway to cloud, the map the gateway now holds (or a request for a whole one). */
   public static final int TYPE_MAP_ACK = 5;
+  /** Version 2: cloud to gateway, a scan that breaks a per-session limit is not taken. */
+  public static final int TYPE_SCAN_REFUSAL = 6;
   /** Version-2 map reply forms. */
   public static final int MAP_WHOLE = 0;
   public static final int MAP_CHANGES = 1;
@@ -38,6 +40,8 @@ public final class WireFormat {
   public static final int MAX_SESSION_BYTES = 64;
   public static final int MAX_TIMINGS = 64;
   public static final int MAX_TIMING_NAME_BYTES = 64;
+  /** A string's length is a u8. */
+  public static final int MAX_REFUSAL_DETAIL_BYTES = 255;
   public static final int MAX_FRAME_BYTES = 80 * 1024 * 1024;
 
   private WireFormat() {}

@@ -2,7 +2,7 @@ package org.stormslam.core.wire;
 
 /** A message of the wire format; every one belongs to a session. */
 public sealed interface WireMessage permits ScanFrame, PoseReply, MapReply, TrajectoryReply, MapChanges,
-    MapAck {
+    MapAck, ScanRefusal {
 
   String session();
 

@@ -33,7 +33,7 @@ class WireCodecFuzzTest {
   @FuzzTest
   void anyBody(FuzzedDataProvider data) {
     int version = data.consumeInt(WireFormat.VERSION_1, WireFormat.VERSION);
-    int type = data.consumeInt(WireFormat.TYPE_SCAN, WireFormat.TYPE_MAP_ACK);
+    int type = data.consumeInt(WireFormat.TYPE_SCAN, WireFormat.TYPE_SCAN_REFUSAL);
     byte[] body = data.consumeRemainingAsBytes();
     ByteBuffer frame = ByteBuffer.allocate(WireFormat.HEADER_SIZE + body.length)
         .order(ByteOrder.LITTLE_ENDIAN);

@@ -56,6 +56,33 @@ class WireCodecTest {
   }
 
   @Test
+  void aRefusalRoundTripsAsVersionTwo() throws Exception {
+    ScanRefusal r = new ScanRefusal("s", 150, ScanRefusal.Reason.MAP_EXTENT,
+        "odometry (0, 1e7) lies outside the map's extent, θ …");
+    byte[] frame = WireCodec.encode(r);
+    assertEquals(WireFormat.VERSION, frame[4]);
+    assertEquals(WireFormat.TYPE_SCAN_REFUSAL, frame[6]);
+    assertEquals(r, WireCodec.decode(frame));
+  }
+
+  @Test
+  void aRefusalsDetailIsMadeFitForOneLineOfTheWire() {
+    ScanRefusal r = ScanRefusal.of("s", 1, ScanRefusal.Reason.BEAM_COUNT, "two\nlines\u001b[2J");
+    assertEquals("two lines [2J", r.detail());
+    // 127 two-byte characters are 254 bytes: the 128th would pass the limit of 255
+    ScanRefusal cut = ScanRefusal.of("s", 1, ScanRefusal.Reason.BEAM_COUNT, "θ".repeat(200));
+    assertEquals("θ".repeat(127), cut.detail());
+    assertEquals("beam_count", ScanRefusal.of("s", 1, ScanRefusal.Reason.BEAM_COUNT, "").detail());
+    assertThrows(IllegalArgumentException.class,
+        () -> new ScanRefusal("s", 1, ScanRefusal.Reason.BEAM_COUNT, "a\tb"));
+    assertThrows(IllegalArgumentException.class,
+        () -> new ScanRefusal("s", 1, ScanRefusal.Reason.BEAM_COUNT, "a\u009bb"));
+    assertThrows(IllegalArgumentException.class,
+        () -> new ScanRefusal("s", 1, ScanRefusal.Reason.BEAM_COUNT, "x".repeat(256)));
+    assertThrows(IllegalArgumentException.class, () -> ScanRefusal.Reason.of(3));
+  }
+
+  @Test
   void unchangedLayoutsAreStillWrittenAsVersionOne() {
     assertEquals(WireFormat.VERSION_1, WireCodec.encode(scan(1f))[4]);
     assertEquals(WireFormat.VERSION, WireCodec.encode(
@@ -109,7 +136,8 @@ class WireCodecTest {
 
   @Test
   void everyTruncationIsRefused() {
-    for (WireMessage m : List.of(scan(1f, 2f), trajectory(new long[] {4}, Pose2D.ZERO))) {
+    for (WireMessage m : List.of(scan(1f, 2f), trajectory(new long[] {4}, Pose2D.ZERO),
+        new ScanRefusal("s", 3, ScanRefusal.Reason.MAP_EXTENT, "far"))) {
       byte[] frame = WireCodec.encode(m);
       for (int cut = 0; cut < frame.length; cut++) {
         byte[] part = Arrays.copyOf(frame, cut);

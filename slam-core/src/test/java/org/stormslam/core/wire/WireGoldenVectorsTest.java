@@ -94,6 +94,7 @@ class WireGoldenVectorsTest {
       case "map_reply" -> checkMap(fields, assertInstanceOf(MapReply.class, m));
       case "map_changes" -> checkChanges(fields, assertInstanceOf(MapChanges.class, m));
       case "map_ack" -> checkAck(fields, assertInstanceOf(MapAck.class, m));
+      case "scan_refusal" -> checkRefusal(fields, assertInstanceOf(ScanRefusal.class, m));
       case "trajectory_reply" -> checkTrajectory(fields, assertInstanceOf(TrajectoryReply.class, m));
       default -> throw new AssertionError("unknown vector type " + type);
     }
@@ -134,6 +135,13 @@ class WireGoldenVectorsTest {
     assertEquals(f.get("session"), a.session());
     assertEquals(num(f.get("step")).longValue(), a.step());
     assertEquals(f.get("whole_requested"), a.wholeRequested());
+  }
+
+  private static void checkRefusal(Map<String, Object> f, ScanRefusal r) {
+    assertEquals(f.get("session"), r.session());
+    assertEquals(num(f.get("sequence")).longValue(), r.sequence());
+    assertEquals(f.get("reason"), r.reason().wireName());
+    assertEquals(f.get("detail"), r.detail());
   }
 
   private static void assertCells(List<?> expected, byte[] cells) {

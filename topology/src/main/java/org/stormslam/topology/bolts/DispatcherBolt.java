@@ -15,6 +15,7 @@ import org.slf4j.LoggerFactory;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.ScanFrame;
+import org.stormslam.core.wire.ScanRefusal;
 import org.stormslam.core.wire.WireCodec;
 import org.stormslam.core.wire.WireFormatException;
 import org.stormslam.topology.checkpoint.CheckpointException;
@@ -148,6 +149,11 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
   @Override
   public void answer(PoseReply reply) {
     collector.emit(Streams.POSES, new Values(reply));
+  }
+
+  @Override
+  public void refuse(ScanRefusal refusal) {
+    collector.emit(Streams.POSES, new Values(refusal));
   }
 
   @Override

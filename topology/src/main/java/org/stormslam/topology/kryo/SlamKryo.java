@@ -14,6 +14,7 @@ import org.stormslam.core.sensor.LaserParams;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.wire.MapReply;
 import org.stormslam.core.wire.PoseReply;
+import org.stormslam.core.wire.ScanRefusal;
 import org.stormslam.core.wire.TrajectoryReply;
 import org.stormslam.topology.messages.AssignmentMessage;
 import org.stormslam.topology.messages.BestPathMessage;
@@ -37,7 +38,7 @@ public final class SlamKryo {
   /** Ids below this are Kryo's own defaults (primitives, String). */
   public static final int FIRST_ID = 100;
   /** The last registered id; ids FIRST_ID … LAST_ID are all taken. */
-  public static final int LAST_ID = 119;
+  public static final int LAST_ID = 120;
 
   /** Largest encoded message: the bound of the output buffer. */
   public static final int MAX_MESSAGE_BYTES = 256 << 20;
@@ -68,7 +69,8 @@ public final class SlamKryo {
       new Registration(TrajectoryReply.class, WireMessageSerializer.class, 116),
       new Registration(RewindMessage.class, RewindMessageSerializer.class, 117),
       new Registration(TaskCheckpoint.class, TaskCheckpointSerializer.class, 118),
-      new Registration(RejoinMessage.class, RejoinMessageSerializer.class, 119));
+      new Registration(RejoinMessage.class, RejoinMessageSerializer.class, 119),
+      new Registration(ScanRefusal.class, WireMessageSerializer.class, 120));
 
   /** Kryo writes a class id as the varint of id + 2 (0 is null, 1 a class by name). */
   static final int KRYO_ID_SHIFT = 2;

@@ -25,6 +25,8 @@ import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.wire.PoseReply.Timing;
 import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.ScanFrame;
+import org.stormslam.core.wire.ScanRefusal;
+import org.stormslam.core.wire.ScanRefusal.Reason;
 import org.stormslam.topology.checkpoint.Checkpoints.TakenScan;
 import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.kryo.SlamKryo;
@@ -71,6 +73,9 @@ public final class DispatchSession {
 
     /** The answer to one scan. */
     void answer(PoseReply reply);
+
+    /** The answer to a scan that breaks a per-session limit: it is not taken. */
+    void refuse(ScanRefusal refusal);
 
     /**
      * Every participant goes back to a checkpoint; sent to every ScanMatcher task before the
@@ -126,6 +131,11 @@ public final class DispatchSession {
     }
   };
   private final List<PoseReply> answerAgain = new ArrayList<>();
+  /**
+   * Refusals to send. Nothing else is kept of a refused scan: sent again, it is refused again
+   * (the limits depend only on the scan, the configuration and the session's first scan).
+   */
+  private final List<ScanRefusal> refusals = new ArrayList<>();
   /** The rewind under way: waiting for every live task to have gone back. */
   private RewindMessage rewinding;
   private long rewindingSince;
@@ -224,19 +234,22 @@ public final class DispatchSession {
     return current != null;
   }
 
-  /** A decoded scan of this session; an invalid or repeated one is rejected and counted. */
+  /**
+   * A decoded scan of this session; one that breaks a per-session limit is refused (answered
+   * with a {@link ScanRefusal}, counted), a repeated one answered again or discarded.
+   */
   public void scan(ScanFrame frame) {
     LaserParams l = frame.reading().laser();
     if (laser == null) {
       laser = l;
     } else if (laser.beamCount() != l.beamCount()) {
-      reject("scan " + frame.sequence() + " has " + l.beamCount()
+      refuse(frame, Reason.BEAM_COUNT, "the scan has " + l.beamCount()
           + " beams, the session's first had " + laser.beamCount());
       return;
     }
     Optional<String> outside = MapExtent.refusal(config, frame.reading());
     if (outside.isPresent()) {
-      reject("scan " + frame.sequence() + ": " + outside.get());
+      refuse(frame, Reason.MAP_EXTENT, outside.get());
       return;
     }
     if (frame.sequence() <= lastSequence) {
@@ -255,10 +268,12 @@ public final class DispatchSession {
     pending.add(frame);
   }
 
-  /** Counts and logs a scan that cannot be taken. */
-  private void reject(String why) {
+  /** Counts and logs a scan that cannot be taken, and tells the gateway why. */
+  private void refuse(ScanFrame frame, Reason reason, String why) {
     events.count("rejected");
-    LOG.warn("session {}: rejected: {}", session, why);
+    LOG.warn("session {}: rejected scan {} ({}): {}", session, frame.sequence(),
+        reason.wireName(), why);
+    refusals.add(ScanRefusal.of(session, frame.sequence(), reason, why));
   }
 
   public void ready(ReadyMessage m) {
@@ -380,6 +395,10 @@ public final class DispatchSession {
       out.answer(again);
     }
     answerAgain.clear();
+    for (ScanRefusal r : refusals) {
+      out.refuse(r);
+    }
+    refusals.clear();
     goBackIfDecided(out);
     if (rewinding != null) {
       if (!rewoundEverywhere()) {

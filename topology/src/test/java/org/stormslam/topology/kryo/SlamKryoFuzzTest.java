@@ -21,6 +21,7 @@ import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.wire.MapReply;
 import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.PoseReply.Timing;
+import org.stormslam.core.wire.ScanRefusal;
 import org.stormslam.core.wire.TrajectoryReply;
 import org.stormslam.topology.messages.AssignmentMessage;
 import org.stormslam.topology.messages.BestPathMessage;
@@ -98,7 +99,8 @@ class SlamKryoFuzzTest {
         new TrajectoryReply("s", 2, new long[] {9}, new Pose2D[] {pose}),
         new RewindMessage(7, "s", 2, 1, new int[] {0, 1}),
         new TaskCheckpoint(values, List.of(transfer)),
-        new RejoinMessage("s", RejoinMessage.scanMatcher(1)));
+        new RejoinMessage("s", RejoinMessage.scanMatcher(1)),
+        new ScanRefusal("s", 9, ScanRefusal.Reason.BEAM_COUNT, "3 beams, the session's 4"));
     return messages.stream().map(m -> SlamKryo.encode(KRYO, m));
   }
 

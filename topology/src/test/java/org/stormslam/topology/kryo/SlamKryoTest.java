@@ -29,6 +29,7 @@ import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.wire.MapReply;
 import org.stormslam.core.wire.PoseReply.Timing;
 import org.stormslam.core.wire.PoseReply;
+import org.stormslam.core.wire.ScanRefusal;
 import org.stormslam.core.wire.TrajectoryReply;
 import org.stormslam.topology.messages.AssignmentMessage;
 import org.stormslam.topology.messages.BestPathMessage;
@@ -231,6 +232,10 @@ class SlamKryoTest {
     RejoinMessage rejoin = new RejoinMessage("s-1", RejoinMessage.scanMatcher(2));
     assertEquals(rejoin, roundTrip(rejoin, RejoinMessage.class));
     covered.add(RejoinMessage.class);
+
+    ScanRefusal refusal = new ScanRefusal("s-1", 231, ScanRefusal.Reason.MAP_EXTENT, "far away");
+    assertEquals(refusal, roundTrip(refusal, ScanRefusal.class));
+    covered.add(ScanRefusal.class);
 
     TaskCheckpoint part = new TaskCheckpoint(
         new ParticleValuesMessage("s-1", 19, 2, List.of(rooted)),

@@ -22,6 +22,7 @@ import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;
 import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.ScanFrame;
+import org.stormslam.core.wire.ScanRefusal;
 import org.stormslam.core.wire.WireCodec;
 import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.testing.SerialReference;
@@ -31,8 +32,8 @@ import org.stormslam.topology.testing.WireGateway;
 
 /**
  * What the topology does with what comes from outside: bad frames (undecodable, truncated,
- * unknown version, another session's, another beam count, a scan again) are rejected and the
- * run goes on exactly as without them; in real-time mode scans that arrive while the tasks are
+ * unknown version, another session's, another beam count, a scan again) are rejected — the scan
+ * of another beam count with a refusal — and the run goes on exactly as without them; in real-time mode scans that arrive while the tasks are
  * busy are dropped, the latest is kept. One topology serves the tests' sessions one after the
  * other, as it serves gateways that come and go.
  */
@@ -77,6 +78,13 @@ class DispatcherInputTest {
     Replies replies = WireGateway.replay(stack.amqpUrl(), zk, session, readings, "lossless", 2,
         junk, Duration.ofSeconds(120));
     SerialReference.run(TestConfigs.acesExcerpt(), readings).assertSameAs(replies);
+    // of the bad frames, only the one of another beam count breaks a per-session limit: the
+    // others the cloud cannot attribute to a scan of this session (or has answered already)
+    assertEquals(1, replies.refusals().size(), "refusals: " + replies.refusals());
+    ScanRefusal refusal = replies.refusals().get(0);
+    assertEquals(List.of(session, 10_001L, ScanRefusal.Reason.BEAM_COUNT),
+        List.of(refusal.session(), refusal.sequence(), refusal.reason()));
+    assertTrue(refusal.detail().startsWith("the scan has 90 beams"), refusal.detail());
   }
 
   @Test

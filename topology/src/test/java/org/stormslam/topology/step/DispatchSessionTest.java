@@ -14,11 +14,14 @@ import org.junit.jupiter.api.Test;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.filter.UpdateGate;
 import org.stormslam.core.geometry.Pose2D;
+import org.stormslam.core.sensor.LaserParams;
 import org.stormslam.core.input.LogReaders;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;
 import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.ScanFrame;
+import org.stormslam.core.wire.ScanRefusal;
+import org.stormslam.core.wire.ScanRefusal.Reason;
 import org.stormslam.topology.messages.ReadingMessage;
 import org.stormslam.topology.messages.ReadyMessage;
 import org.stormslam.topology.messages.RewindMessage;
@@ -33,6 +36,7 @@ class DispatchSessionTest {
   private static final class Sent implements DispatchSession.Out {
     final List<ReadingMessage> readings = new ArrayList<>();
     final List<PoseReply> answers = new ArrayList<>();
+    final List<ScanRefusal> refusals = new ArrayList<>();
 
     @Override
     public void odometry(String session, int readingIndex, long sequence, LaserReading r) {}
@@ -45,6 +49,11 @@ class DispatchSessionTest {
     @Override
     public void answer(PoseReply reply) {
       answers.add(reply);
+    }
+
+    @Override
+    public void refuse(ScanRefusal refusal) {
+      refusals.add(refusal);
     }
 
     @Override
@@ -117,23 +126,61 @@ class DispatchSessionTest {
     assertEquals(new Pose2D(2, 0, 0), last.pose());
   }
 
-  @Test
-  void aScanOutsideTheMapsExtentIsRejectedAndCountedAndTheSessionGoesOn() throws Exception {
-    Map<String, Long> counted = new ConcurrentHashMap<>();
+  /** A lossless session whose first step is done, its answer in {@code sent}. */
+  private static DispatchSession afterTheFirstStep(Map<String, Long> counted, Sent sent) {
     DispatchSession d = session(false, counted);
-    Sent sent = new Sent();
     d.scan(new ScanFrame(SESSION, 0, readings.get(0)));
     d.drain(sent);
     completeStep(d, sent, 0);
+    return d;
+  }
+
+  @Test
+  void aScanOutsideTheMapsExtentIsRefusedAndCountedAndTheSessionGoesOn() throws Exception {
+    Map<String, Long> counted = new ConcurrentHashMap<>();
+    Sent sent = new Sent();
+    DispatchSession d = afterTheFirstStep(counted, sent);
     LaserReading r = readings.get(1);
     Pose2D far = new Pose2D(r.odometry().x() + 1e7, r.odometry().y(), r.odometry().theta());
-    d.scan(new ScanFrame(SESSION, 1, new LaserReading(r.stamp(), far, r.laser(), r.ranges())));
+    ScanFrame farScan = new ScanFrame(SESSION, 1, new LaserReading(r.stamp(), far, r.laser(), r.ranges()));
+    d.scan(farScan);
     d.drain(sent);
     assertEquals(1L, counted.get("rejected"));
     assertEquals(1, sent.readings.size(), "nothing of it reached a task");
+    assertEquals(1, sent.answers.size(), "no pose for it");
+    ScanRefusal refusal = sent.refusals.get(0);
+    assertEquals(List.of(SESSION, 1L, Reason.MAP_EXTENT),
+        List.of(refusal.session(), refusal.sequence(), refusal.reason()));
+    assertTrue(refusal.detail().contains("outside the map's extent"), refusal.detail());
+    d.scan(farScan);
+    d.drain(sent);
+    assertEquals(List.of(refusal, refusal), sent.refusals, "sent again, refused again");
     d.scan(new ScanFrame(SESSION, 1, readings.get(1)));
     d.drain(sent);
     assertEquals(2, sent.answers.size(), "the same scan within the extent is taken");
+  }
+
+  @Test
+  void aScanWithAnotherBeamCountThanTheSessionsFirstIsRefused() throws Exception {
+    Map<String, Long> counted = new ConcurrentHashMap<>();
+    Sent sent = new Sent();
+    DispatchSession d = afterTheFirstStep(counted, sent);
+    LaserReading r = readings.get(1);
+    LaserParams l = r.laser();
+    LaserParams fewer = new LaserParams(l.beamCount() - 1, l.angleMin(), l.angleIncrement(),
+        l.rangeMin(), l.rangeMax(), l.mounting());
+    float[] ranges = java.util.Arrays.copyOf(r.ranges(), l.beamCount() - 1);
+    d.scan(new ScanFrame(SESSION, 1, new LaserReading(r.stamp(), r.odometry(), fewer, ranges)));
+    d.drain(sent);
+    assertEquals(1L, counted.get("rejected"));
+    assertEquals(1, sent.refusals.size());
+    ScanRefusal refusal = sent.refusals.get(0);
+    assertEquals(Reason.BEAM_COUNT, refusal.reason());
+    assertEquals("the scan has " + (l.beamCount() - 1) + " beams, the session's first had "
+        + l.beamCount(), refusal.detail());
+    d.scan(new ScanFrame(SESSION, 2, readings.get(2)));
+    d.drain(sent);
+    assertEquals(2, sent.answers.size(), "the next scan is taken");
   }
 
   /** The gate's motion noise for {@code to}, had {@code from} been processed. */

@@ -31,6 +31,7 @@ import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;
 import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.ScanFrame;
+import org.stormslam.core.wire.ScanRefusal;
 import org.stormslam.topology.checkpoint.Checkpoints;
 import org.stormslam.topology.checkpoint.RedisCheckpointStore;
 import org.stormslam.topology.messages.ReadingMessage;
@@ -304,6 +305,11 @@ class StepProtocolEqualsSerialTest {
       @Override
       public void answer(PoseReply reply) {
         run.answers.put(reply.sequence(), reply);
+      }
+
+      @Override
+      public void refuse(ScanRefusal refusal) {
+        throw new AssertionError("a scan of the log was refused: " + refusal);
       }
 
       @Override

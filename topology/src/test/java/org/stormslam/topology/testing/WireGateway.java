@@ -5,6 +5,7 @@ import com.rabbitmq.client.Connection;
 import com.rabbitmq.client.ConnectionFactory;
 import java.nio.charset.StandardCharsets;
 import java.time.Duration;
+import java.util.ArrayList;
 import java.util.HashMap;
 import java.util.List;
 import java.util.Map;
@@ -22,6 +23,7 @@ import org.stormslam.core.wire.MapDiff;
 import org.stormslam.core.wire.MapReply;
 import org.stormslam.core.wire.PoseReply;
 import org.stormslam.core.wire.ScanFrame;
+import org.stormslam.core.wire.ScanRefusal;
 import org.stormslam.core.wire.TrajectoryReply;
 import org.stormslam.core.wire.WireCodec;
 import org.stormslam.core.wire.WireMessage;
@@ -37,7 +39,8 @@ import org.stormslam.core.wire.WireMessage;
 public final class WireGateway {
 
   /** Everything the topology answered. */
-  public record Replies(Map<Long, PoseReply> poses, MapReply map, TrajectoryReply trajectory) {}
+  public record Replies(Map<Long, PoseReply> poses, MapReply map, TrajectoryReply trajectory,
+      List<ScanRefusal> refusals) {}
 
   /** Lossless: how long without a reply before the unanswered scans are sent again. */
   public static final Duration RESEND_AFTER = Duration.ofSeconds(4);
@@ -67,6 +70,7 @@ public final class WireGateway {
    */
   public static final class Progress {
     final Map<Long, PoseReply> poses = new TreeMap<>();
+    final List<ScanRefusal> refusals = new ArrayList<>();
     final Map<Long, OccupancyMap> assembled = new HashMap<>();
     MapReply map;
     TrajectoryReply trajectory;
@@ -159,6 +163,8 @@ public final class WireGateway {
           channel.basicPublish("", acks, null, WireCodec.encode(new MapAck(session, c.step(), false)));
         } else if (m instanceof TrajectoryReply r) {
           trajectory = r;
+        } else if (m instanceof ScanRefusal r) {
+          progress.refusals.add(r);
         }
       }
       zk.delete().forPath(znode);
@@ -170,7 +176,7 @@ public final class WireGateway {
         channel.queueDelete(replies);
         channel.queueDelete(acks);
       }
-      return new Replies(poses, map, trajectory);
+      return new Replies(poses, map, trajectory, List.copyOf(progress.refusals));
     }
   }
 }
