@@ -16,11 +16,14 @@ from hypothesis import HealthCheck, settings
 
 # The property tests (test_fuzz_*.py): few examples and derandomized (the same examples every
 # run, so never flaky) by default and in CI; tools/fuzz.sh selects "fuzz": random, and
-# STORMSLAM_FUZZ_EXAMPLES examples per property. The deadline is a hang guard, not a speed check.
+# STORMSLAM_FUZZ_EXAMPLES examples per property. The deadline is a hang guard, not a speed check:
+# 60 s per example, as the Java targets' per-input timeout. (At 5 s, an example that takes 0.7 ms
+# took 7.9 s in a budget run at nice 19 while a cluster run held both cores, and was reported.)
+HANG_GUARD_MS = 60_000
 settings.register_profile("ci", max_examples=100, derandomize=True, database=None,
-                          deadline=5000, suppress_health_check=[HealthCheck.too_slow])
+                          deadline=HANG_GUARD_MS, suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("fuzz", max_examples=int(os.environ.get("STORMSLAM_FUZZ_EXAMPLES", "20000")),
-                          deadline=5000, suppress_health_check=[HealthCheck.too_slow])
+                          deadline=HANG_GUARD_MS, suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 REPO = Path(__file__).resolve().parents[2]
