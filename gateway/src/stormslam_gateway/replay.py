@@ -237,7 +237,7 @@ class _Session:
         if msg.session != self.opt.session:
             res.ignored += 1
         elif isinstance(msg, wire.PoseReply):
-            if msg.sequence not in self.sent_at or msg.sequence in res.poses or msg.sequence in res.refusals:
+            if not self._open(msg.sequence):
                 res.ignored += 1
                 return
             timing = {"sequence": msg.sequence, "stamp": self.readings[msg.sequence].stamp,
@@ -273,11 +273,16 @@ class _Session:
         else:
             res.ignored += 1  # a scan frame on the reply queue
 
+    def _open(self, sequence: int) -> bool:
+        """Whether a scan was sent and is neither answered nor refused: what a reply may end."""
+        res = self.result
+        return sequence in self.sent_at and sequence not in res.poses and sequence not in res.refusals
+
     def _refusal(self, now: float, msg: wire.ScanRefusal) -> None:
         """The end of a scan the cloud will never take: out of the window, never sent again; the
         first refusal of each reason is printed (the detail holds no control characters)."""
         res = self.result
-        if msg.sequence not in self.sent_at or msg.sequence in res.poses or msg.sequence in res.refusals:
+        if not self._open(msg.sequence):
             res.ignored += 1
             return
         res.refusals[msg.sequence] = msg
