@@ -10,6 +10,7 @@ import time
 
 from conftest import ACES_300
 from fake_cloud import FakeCloud
+from stormslam_gateway import wire
 from stormslam_gateway.carmen import read_carmen
 from stormslam_gateway.replay import ReplayOptions, replay
 
@@ -213,38 +214,61 @@ def _journaled(out) -> int:
     return len(path.read_text().splitlines()) - 1 if path.exists() else 0
 
 
-def test_a_killed_gateway_resumed_ends_with_the_outputs_of_an_uninterrupted_run(broker_url, tmp_path):
+def _whole_and_resumed(broker_url, tmp_path, kill_after, **cloud):
+    """The first 260 lines of ACES_300 replayed whole, and replayed again killed (SIGKILL) once
+    `kill_after` journal entries are written and resumed: per run, (exit status, run.json, the
+    outputs' bytes), and the log."""
     log = tmp_path / "in.clf"
     log.write_text("".join(ACES_300.read_text().splitlines(keepends=True)[:260]))
-    outputs = {}
-    for name, kill_after in (("whole", None), ("resumed", 25)):
+    runs = {}
+    for name, kill in (("whole", None), ("resumed", kill_after)):
         session = f"t-resume-{name}-{time.time_ns()}"
         out = tmp_path / name
-        cloud = start_cloud(broker_url, session, delay=0.01, map_every=10)
+        fake = start_cloud(broker_url, session, delay=0.01, map_every=10, **cloud)
         try:
-            if kill_after is None:
-                subprocess.run(_replay_command(log, broker_url, out, "--session", session), check=True,
-                               timeout=120, capture_output=True)
-            else:
+            if kill is not None:
                 first = subprocess.Popen(_replay_command(log, broker_url, out, "--session", session),
                                          stderr=subprocess.DEVNULL)
-                assert _wait_for(lambda: _journaled(out) >= kill_after, 60), "answers journaled"
+                assert _wait_for(lambda: _journaled(out) >= kill, 60), "answers journaled"
                 first.kill()  # SIGKILL: no outputs, no goodbye; its queues stay on the broker
                 first.wait(10)
                 assert not (out / "run.json").exists()
                 p = subprocess.run(_replay_command(log, broker_url, out, "--resume", session), timeout=120,
                                    capture_output=True, text=True)
-                assert p.returncode == 0, p.stderr
                 assert f"resuming session {session} after its" in p.stderr
-                assert not (out / "answers.jsonl").exists(), "a complete run leaves no journal"
+            else:
+                p = subprocess.run(_replay_command(log, broker_url, out, "--session", session),
+                                   timeout=120, capture_output=True, text=True)
         finally:
-            cloud.stop()
-        outputs[name] = {f: (out / f).read_bytes() for f in ("trajectory.tum", "trajectory_online.tum",
-                                                                "map.pgm")}
-        assert json.loads((out / "run.json").read_text())["partial"] is False
-    for f, whole in outputs["whole"].items():
-        assert outputs["resumed"][f] == whole, f"{f} of the resumed run differs"
-    assert len(outputs["whole"]["trajectory.tum"].splitlines()) == len(read_carmen(log))
+            fake.stop()
+        runs[name] = (p.returncode, json.loads((out / "run.json").read_text()),
+                      {f: (out / f).read_bytes() for f in ("trajectory.tum", "trajectory_online.tum", "map.pgm")},
+                      fake, out)
+    return runs, log
+
+
+def test_a_killed_gateway_resumed_ends_with_the_outputs_of_an_uninterrupted_run(broker_url, tmp_path):
+    runs, log = _whole_and_resumed(broker_url, tmp_path, kill_after=25)
+    for name, (rc, run, _, _, out) in runs.items():
+        assert rc == 0 and run["partial"] is False, name
+        assert not (out / "answers.jsonl").exists(), "a complete run leaves no journal"
+    for f, whole in runs["whole"][2].items():
+        assert runs["resumed"][2][f] == whole, f"{f} of the resumed run differs"
+    assert len(runs["whole"][2]["trajectory.tum"].splitlines()) == len(read_carmen(log))
+
+
+def test_a_resumed_gateway_keeps_the_refusals_of_the_run_it_resumes(broker_url, tmp_path):
+    # scans 20-29 refused, the gateway killed after 40 journal entries (answers and refusals):
+    # the resumed run sends none of them again and ends as the uninterrupted run does
+    runs, _ = _whole_and_resumed(broker_url, tmp_path, kill_after=40,
+                                 refuse=lambda seq: (wire.RefusalReason.MAP_EXTENT, "outside") if 20 <= seq < 30
+                                 else None)
+    (rc_whole, whole, whole_out, _, _), (rc, resumed, resumed_out, cloud, _) = runs["whole"], runs["resumed"]
+    assert rc_whole == rc == 1  # partial: scans refused
+    assert resumed["refused"] == whole["refused"] == {"map_extent": {"count": 10, "first": 20, "detail": "outside"}}
+    assert resumed["reason"] == whole["reason"]
+    assert resumed_out == whole_out
+    assert all(cloud.arrivals[seq] == 1 for seq in range(20, 30))
 
 
 def test_resume_needs_the_interrupted_runs_journal(broker_url, tmp_path):

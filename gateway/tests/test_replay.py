@@ -82,6 +82,17 @@ def test_max_rate_with_a_cloud_that_drops(broker_url, cloud_factory):
     assert poses[2] == pytest.approx(want)
 
 
+def test_max_rate_sends_the_second_scan_once_the_first_is_answered(broker_url, cloud_factory):
+    # a cloud still starting (here: 2 s on its first scan) would only find the rest waiting in
+    # the broker, to drop all but the newest; they are sent after the first answer instead
+    session = f"t-max-start-{time.time_ns()}"
+    cloud_factory(session=session, pause={0: 2.0})
+    result = replay(READINGS[:20], options(broker_url, session, rate="max"))
+    latency = {t["sequence"]: t["latency_ms"] for t in result.timings}
+    assert result.answered == 20 and latency[0] >= 2000
+    assert latency[1] < latency[0] / 2  # sent after the 2 s pause, not before it
+
+
 def test_realtime_keeps_the_recording_pace(broker_url, cloud_factory):
     session = f"t-rt-{time.time_ns()}"
     cloud_factory(session=session)

@@ -128,14 +128,14 @@ def _report(args, readings, result, session: str) -> None:
     maps, map_bytes = result.map_replies
     run = {"session": session, "input": str(getattr(args, "input", "live")), "rate": args.rate,
            "sent": result.sent, "answered": result.answered, "refused": result.refused,
-           "dropped": result.dropped(final=True), "malformed": result.malformed, "ignored": result.ignored,
+           "dropped": result.dropped(final=True), "steps": result.last_step + 1, "malformed": result.malformed, "ignored": result.ignored,
            "reconnects": result.reconnects,
            "resent": result.resent, "reregistered": result.reregistered, "map_replies": maps,
            "map_bytes": map_bytes, "elapsed_s": round(result.elapsed, 3),
            "partial": result.partial is not None, "reason": result.partial, "outputs": written}
     (args.out / "run.json").write_text(json.dumps(run, indent=2) + "\n")
     print(f"sent {result.sent}, answered {result.answered}, refused {len(result.refusals)}, "
-          f"dropped {result.dropped(final=True)}, malformed replies {result.malformed}, ignored {result.ignored}, "
+          f"dropped {result.dropped(final=True)}, processed {result.last_step + 1}, malformed replies {result.malformed}, ignored {result.ignored}, "
           f"{maps} map replies of {map_bytes} bytes ({map_bytes / max(maps, 1):.0f} per map), "
           f"{result.answered / max(result.elapsed, 1e-9):.1f} replies/s; wrote {', '.join(written)}, "
           f"run.json to {args.out}", file=sys.stderr)

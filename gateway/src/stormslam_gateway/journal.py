@@ -1,5 +1,5 @@
-"""The answers journal: every pose reply a replay accepts, one JSON line each, appended and flushed
-as it arrives, in `OUT/answers.jsonl` — so that a gateway killed or cut off mid-run can be started
+"""The answers journal: every pose reply a replay accepts and every scan refusal, one JSON line
+each, appended and flushed as it arrives, in `OUT/answers.jsonl` — so that a gateway killed or cut off mid-run can be started
 again with `--resume SESSION` and go on from the last answered reading (docs/gateway-protocol.md,
 "Resuming a session"). A complete replay deletes it. Floats are written as Python's repr: read back
 they are the same doubles, so the resumed run's outputs equal an uninterrupted run's."""
@@ -29,6 +29,11 @@ class Journal:
         self._write({"sequence": sequence, "step": step, "pose": list(pose), "covariance": list(covariance),
                      "latency_ms": timing["latency_ms"], "trace": list(timing["trace"].items())})
 
+    def refusal(self, msg) -> None:
+        """A scan refusal (wire.ScanRefusal): a resumed run must neither send that scan again nor
+        give it a pose, as the uninterrupted run does not."""
+        self._write({"refused": msg.sequence, "reason": msg.reason.value, "detail": msg.detail})
+
     def close(self, complete: bool) -> None:
         self.file.close()
         if complete:
@@ -36,7 +41,8 @@ class Journal:
 
 
 def load(directory: Path, session: str) -> list[dict]:
-    """The answers a previous replay of `session` into `directory` journaled, in arrival order; a
+    """The answers and refusals (entries with "refused") a previous replay of `session` into
+    `directory` journaled, in arrival order; a
     GatewayError when there is none (or it is another session's). A last line cut short by a kill
     is left out."""
     path = directory / NAME

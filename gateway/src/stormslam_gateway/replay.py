@@ -3,9 +3,9 @@
 Rates: "lossless" keeps at most `window` scans unanswered (a pose reply for sequence s answers
 every scan up to s) and fails with a clear error when no reply comes for `timeout` seconds;
 "realtime" sends at the recording's pace (or `speed` times it) and the cloud drops what it cannot keep up with;
-"max" sends as fast as the broker confirms. A scan refusal ends its scan as a pose reply would,
-but releases only its own sequence: the scan is never sent again, has no pose in the outputs, and
-the run ends as partial. Replies that do not decode, belong to another session or answer nothing
+"max" sends as fast as the broker confirms; both send the second scan only once the first is
+answered. A scan refusal ends its scan as a pose reply would, but releases only its own
+sequence: the scan is never sent again, has no pose in the outputs, and the run ends as partial. Replies that do not decode, belong to another session or answer nothing
 outstanding are ignored and counted. Map replies are assembled
 (maps.MapAssembler) and acknowledged, so the cloud sends the next map as its changes. After the last pose the replay
 lingers until a map reply and a trajectory reply at least as new as that pose have arrived.
@@ -132,18 +132,24 @@ class ReplayResult:
 class _Session:
     """The replay loop's state: what was sent when, and what came back."""
 
-    def __init__(self, readings, options: ReplayOptions, broker: Broker, answers: list[dict] = ()):
+    def __init__(self, readings, options: ReplayOptions, broker: Broker, journaled: list[dict] = ()):
         self.readings, self.opt, self.broker = readings, options, broker
         self.result = ReplayResult()
         self.sent_at: dict[int, float] = {}
-        for a in answers:  # a resumed session: what was answered before
+        self.reasons: set[wire.RefusalReason] = set()  # of the refusals so far (each printed once)
+        for a in journaled:  # a resumed session: what was answered and refused before
+            if "refused" in a:
+                msg = wire.ScanRefusal(options.session, a["refused"], wire.RefusalReason(a["reason"]), a["detail"])
+                self.result.refusals[msg.sequence] = msg
+                self.reasons.add(msg.reason)
+                continue
             self._accept(a["sequence"], a["step"], tuple(a["pose"]), tuple(a["covariance"]),
                          {"sequence": a["sequence"], "stamp": readings[a["sequence"]].stamp,
                           "latency_ms": a["latency_ms"], "trace": dict(a["trace"])})
-        self.result.sent = self.first = self.result.last_answered + 1
-        self.ended = self.first  # every scan below is answered (cumulatively) or refused
-        self.reasons: set[wire.RefusalReason] = set()  # of the refusals so far (each printed once)
-        self.journal = (Journal(options.journal, options.session, append=bool(answers))
+        self.ended = 0
+        self._advance()  # every scan below is answered (cumulatively) or refused
+        self.result.sent = self.first = self.ended
+        self.journal = (Journal(options.journal, options.session, append=bool(journaled))
                         if options.journal else None)
         self.last_progress = time.monotonic()
         self.last_resend = 0.0
@@ -286,6 +292,8 @@ class _Session:
             res.ignored += 1
             return
         res.refusals[msg.sequence] = msg
+        if self.journal:
+            self.journal.refusal(msg)
         if msg.reason not in self.reasons:
             self.reasons.add(msg.reason)
             log.warning("cloud refused scan %d (%s): %s", msg.sequence, msg.reason.value, msg.detail)
@@ -402,15 +410,17 @@ def _run(readings: list[LaserReading], options: ReplayOptions, drive) -> ReplayR
     broker = _first_connection(options, sq, rq)
     registration = None
     try:
-        answers = journal.load(options.journal, options.session) if options.resume else []
-        if answers:
-            log.warning("resuming session %s after its %d answered readings (the last: %d)", options.session,
-                        len(answers), answers[-1]["sequence"])
+        journaled = journal.load(options.journal, options.session) if options.resume else []
+        if journaled:
+            answered = [a["sequence"] for a in journaled if "refused" not in a]
+            log.warning("resuming session %s after its %d answered readings (the last: %s) and %d refused",
+                        options.session, len(answered), max(answered, default="none"),
+                        len(journaled) - len(answered))
         if options.zk:
             registration = Registration(options.zk, record(options.session, redact(options.broker_url), sq, rq,
                                                            options.rate), options.connect_timeout,
                                         take_over=options.resume, digest=options.zk_digest)
-        s = _Session(readings, options, broker, answers)
+        s = _Session(readings, options, broker, journaled)
         try:
             drive(s)
         except (GatewayError, KeyboardInterrupt) as e:
@@ -436,9 +446,12 @@ def _stream(s: _Session) -> None:
     opt, n = s.opt, len(s.readings)
     t0_wall, t0_rec = time.monotonic(), s.readings[s.first].stamp
     for i in range(s.first, n):
-        if opt.rate == "realtime" and i == s.first + 1:
-            # the recording's clock starts when the cloud has answered the first scan: scans sent
-            # while a topology is still starting would only wait in the broker (or refused it)
+        if i in s.result.refusals:
+            continue  # refused before a --resume: the cloud will never take it
+        if opt.rate != "lossless" and i == s.first + 1:
+            # the recording's clock (at max rate, the stream) starts when the cloud has answered
+            # the first scan: scans sent while a topology is still starting would only wait in
+            # the broker, to be dropped unprocessed when it is ready
             while s.ended == s.first:
                 s.wait_for_reply("waiting for the first answer")
             t0_wall, t0_rec = time.monotonic(), s.readings[i].stamp

@@ -56,6 +56,14 @@ def test_every_reading_has_a_pose_and_a_timing_trace(distributed):
     assert len(rows) == 7374
 
 
+def test_the_run_says_how_many_readings_the_filter_processed_as_the_serial_core_does(distributed, serial):
+    # serial timings.csv: a row per reading, the step's columns empty where the gate skipped it
+    processed = sum(1 for row in (serial / "timings.csv").read_text().splitlines()[1:]
+                    if row.split(",")[2])
+    run_json = json.loads((distributed / "run.json").read_text())
+    assert run_json["steps"] == processed and 400 < processed < 7374, (run_json["steps"], processed)
+
+
 def test_the_map_is_a_map(distributed):
     pgm = (distributed / "map.pgm").read_bytes()
     assert pgm.startswith(b"P5")
