@@ -19,11 +19,8 @@
 #       ACES log); DIR: out/faults/worker-kill. A cluster this script started is taken down
 #       at the end (--keep: left up).
 #
-# Which worker holds what: a worker JVM is the process whose first org.apache.storm.* argument
-# is the main class org.apache.storm.daemon.worker.Worker (its log writer, whose command line
-# carries the same options, has org.apache.storm.LogWriter first); its -Dstorm.id,
-# -Dworker.port and -Dworkers.artifacts name its worker.log, where Storm lists the executors it
-# loads ("Loading executor tasks DispatcherBolt:[2, 2]").
+# Which worker holds what: tools/faults/workers.sh (the worker JVMs of a topology, their logs,
+# the components they loaded: "Loading executor tasks DispatcherBolt:[2, 2]").
 #
 # The timings come from the logs, to the log's millisecond: detected = the supervisor's slot
 # leaving its running state after the kill (to relaunch the worker), restarted = the new
@@ -37,7 +34,8 @@ set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 STORMSLAM="$ROOT/stormslam"
-WORKER_MAIN=org.apache.storm.daemon.worker.Worker
+# shellcheck source=tools/faults/workers.sh
+source "$ROOT/tools/faults/workers.sh"
 # RabbitMQ's loopback-only account, as tools/ci-services.sh sets it up (tools/cluster-check.sh)
 export STORMSLAM_BROKER_URL="${STORMSLAM_BROKER_URL:-amqp://guest:guest@127.0.0.1:5672/%2F}"
 
@@ -48,44 +46,6 @@ now() { date +%s.%N; }
 secs() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.1f", b - a }'; }
 # a log line's "YYYY-MM-DD HH:MM:SS.mmm" as epoch seconds
 log_epoch() { date -d "$(cut -c1-23 <<<"$1")" +%s.%N; }
-
-# pid of each live worker JVM (never a log writer) of topology NAME
-worker_jvms() { # NAME
-  local pid first
-  for pid in $(pgrep -f "$WORKER_MAIN" || true); do
-    first="$(tr '\0' '\n' <"/proc/$pid/cmdline" 2>/dev/null | grep -m1 '^org\.apache\.storm\.' || true)"
-    [[ "$first" == "$WORKER_MAIN" ]] || continue
-    [[ "$(jvm_prop "$pid" storm.id)" == "$1"-* ]] && echo "$pid"
-  done
-  return 0
-}
-jvm_prop() { # PID NAME: the value of -DNAME=...
-  tr '\0' '\n' <"/proc/$1/cmdline" 2>/dev/null | sed -n "s/^-D$2=//p" | head -1
-}
-worker_log() { # PID
-  echo "$(jvm_prop "$1" workers.artifacts)/$(jvm_prop "$1" storm.id)/$(jvm_prop "$1" worker.port)/worker.log"
-}
-components() { # WORKER_LOG: the components whose executors it loaded, one a line
-  sed -n 's/.*Loading executor tasks \([A-Za-z]*\):.*/\1/p' "$1" | grep -v '^__' | sort -u
-}
-
-# the worker JVM to kill: WHICH of topology NAME
-pick_worker() { # NAME WHICH
-  local pid log c
-  for pid in $(worker_jvms "$1"); do
-    log="$(worker_log "$pid")"
-    [[ -f "$log" ]] || continue
-    c="$(components "$log" | tr '\n' ' ')"
-    case "$2" in
-      any) ;;
-      dispatcher) [[ " $c" == *" DispatcherBolt "* ]] || continue ;;
-      scanmatcher) [[ " $c" == *" ScanMatcherBolt "* && " $c" != *" DispatcherBolt "* ]] || continue ;;
-    esac
-    echo "$pid $log $c"
-    return 0
-  done
-  return 1
-}
 
 wait_for() { # SECONDS COMMAND...: until it succeeds; 1 on timeout
   local deadline
