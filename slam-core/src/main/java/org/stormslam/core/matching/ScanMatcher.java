@@ -160,7 +160,8 @@ public final class ScanMatcher {
     double cx = guess.x();
     double cy = guess.y();
     double ct = guess.theta();
-    double current = score(grid, beams, cx, cy, ct);
+    visitedCount = 0;
+    double current = scoreOnce(grid, beams, cx, cy, ct);
     double best = -1;
     double l = lstep;
     double a = astep;
@@ -195,7 +196,7 @@ public final class ScanMatcher {
           case 4 -> t += a;
           default -> t -= a;
         }
-        double sc = score(grid, beams, x, y, t);
+        double sc = scoreOnce(grid, beams, x, y, t);
         if (sc > current) {
           current = sc;
           bx = x;
@@ -214,6 +215,39 @@ public final class ScanMatcher {
       return new Match(guess, current, used);
     }
     return new Match(new Pose2D(cx, cy, Pose2D.normalizeAngle(ct)), current, used);
+  }
+
+  /*
+   * The poses this match has scored, as raw bits, with their scores. After a halving the climber
+   * often steps onto a pose it scored at the larger step (x + l/2 + l/2 lands on x + l, bit for
+   * bit, more often than not): about 5% of its calls on ACES and Simbad. Such a call returns the
+   * remembered score and still counts as an evaluation, so the cut-off and the evaluation counts
+   * are the reference's and every output stays the same.
+   */
+  private static final int VISITED = 64;
+  private final long[] visitedPoses = new long[3 * VISITED];
+  private final double[] visitedScores = new double[VISITED];
+  private int visitedCount;
+
+  private double scoreOnce(PatchedGrid grid, BeamSet beams, double x, double y, double t) {
+    long bx = Double.doubleToRawLongBits(x);
+    long by = Double.doubleToRawLongBits(y);
+    long bt = Double.doubleToRawLongBits(t);
+    for (int k = 0; k < visitedCount; k++) {
+      if (visitedPoses[3 * k] == bx && visitedPoses[3 * k + 1] == by
+          && visitedPoses[3 * k + 2] == bt) {
+        evaluations++;
+        return visitedScores[k];
+      }
+    }
+    double sc = score(grid, beams, x, y, t);
+    if (visitedCount < VISITED) {
+      visitedPoses[3 * visitedCount] = bx;
+      visitedPoses[3 * visitedCount + 1] = by;
+      visitedPoses[3 * visitedCount + 2] = bt;
+      visitedScores[visitedCount++] = sc;
+    }
+    return sc;
   }
 
   private boolean cutOff(long start) {
