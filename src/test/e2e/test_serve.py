@@ -1,7 +1,7 @@
 """`./stormslam serve`: one long-lived local topology maps the sessions that gateways register, one
-after another — each session's outputs equal the serial core's, byte for byte, also the second
-one (nothing of the first is left in the tasks), also when four gateways come at once — and a
-SIGTERM stops it in order."""
+after another and several at once — each session's outputs equal the serial core's, byte for
+byte, also the second one (nothing of the first is left in the tasks), also when four gateways
+come at once — and a SIGTERM stops it in order."""
 
 import os
 import signal
@@ -58,8 +58,8 @@ def test_sessions_one_after_another_each_equal_the_serial_core(served, tmp_path)
 
 
 def test_four_gateways_at_once_are_each_answered_with_their_own_sessions_map(served, tmp_path):
-    # the topology serves one session at a time, oldest registration first: the others wait
-    # (their scans in their own queues) and none sees another's data
+    # the topology serves the four at once (--sessions 4, the default), each with its own filter:
+    # none waits for another, none sees another's data
     serial = tmp_path / "serial"
     r = run("map", INPUT, "--serial", "--particles", "10", "--no-progress", "--out", str(serial), timeout=600)
     assert r.returncode == 0, r.stdout + r.stderr

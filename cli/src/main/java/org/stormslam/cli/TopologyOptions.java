@@ -42,6 +42,13 @@ public final class TopologyOptions {
           + " --resume within it goes on with the same filter (default: ${DEFAULT-VALUE})")
   int sessionGraceSeconds;
 
+  @Option(names = "--sessions", paramLabel = "N",
+      defaultValue = "" + LaserScanSpout.DEFAULT_MAX_SESSIONS,
+      description = "sessions served at once, each with its own filter in every task; a gateway"
+          + " beyond them waits, its scans in its own queue, until one ends"
+          + " (default: ${DEFAULT-VALUE})")
+  int sessions;
+
   @Option(names = "--zk", paramLabel = "CONNECT",
       description = "a running ZooKeeper, e.g. 127.0.0.1:2181 (map: default embedded; submit:"
           + " where gateways register)")
@@ -165,14 +172,19 @@ public final class TopologyOptions {
 
   /**
    * The Storm configuration these options add to the topology's: the checkpoints
-   * ({@link #checkpointConf}) and how long a gone gateway's session is kept.
+   * ({@link #checkpointConf}), how long a gone gateway's session is kept and how many sessions
+   * are served at once.
    */
   public Map<String, Object> stormConf(boolean cluster) {
     if (sessionGraceSeconds < 0) {
       throw new UsageException("--session-grace " + sessionGraceSeconds + ": 0 or more");
     }
+    if (sessions < 1) {
+      throw new UsageException("--sessions " + sessions + ": at least 1");
+    }
     Map<String, Object> conf = checkpointConf(cluster);
     conf.put(LaserScanSpout.KEY_END_GRACE_MS, sessionGraceSeconds * 1000L);
+    conf.put(LaserScanSpout.KEY_MAX_SESSIONS, sessions);
     return conf;
   }
 

@@ -26,6 +26,9 @@ import org.stormslam.topology.spout.LaserScanSpout;
  * Dispatcher + ResamplingBolt → MapBuildingBolt → MapSendBolt → gateway   (maps, trajectory)
  * </pre>
  *
+ * Every bolt keeps a state per session ({@code bolts.SessionStates}): the
+ * spout serves several sessions at once, and its word that one is over reaches them all.
+ *
  * The dispatcher/ScanMatcher/resampler loop is a cycle: Storm runs it, and no tuple is
  * anchored, so Storm's acker never tracks it; the step protocol (session, step, timeouts)
  * replaces Storm's replay.
@@ -39,6 +42,7 @@ public final class SlamTopology {
     b.setSpout(Components.SPOUT, new LaserScanSpout(), 1);
     b.setBolt(Components.DISPATCHER, new DispatcherBolt(), 1)
         .globalGrouping(Components.SPOUT)
+        .globalGrouping(Components.SPOUT, Streams.ENDS)
         .globalGrouping(Components.SCAN_MATCHER, Streams.READY)
         .globalGrouping(Components.RESAMPLER, Streams.OUTCOMES)
         .globalGrouping(Components.RESAMPLER, Streams.REWINDS)
@@ -55,11 +59,14 @@ public final class SlamTopology {
     b.setBolt(Components.MAP_BUILDER, new MapBuildingBolt(), 1)
         .globalGrouping(Components.DISPATCHER, Streams.READINGS)
         .globalGrouping(Components.DISPATCHER, Streams.ODOMETRY)
-        .globalGrouping(Components.RESAMPLER, Streams.PATHS);
+        .globalGrouping(Components.RESAMPLER, Streams.PATHS)
+        .globalGrouping(Components.SPOUT, Streams.ENDS);
     b.setBolt(Components.BEST_PARTICLE_SEND, new BestParticleSendBolt(), 1)
-        .globalGrouping(Components.DISPATCHER, Streams.POSES);
+        .globalGrouping(Components.DISPATCHER, Streams.POSES)
+        .globalGrouping(Components.SPOUT, Streams.ENDS);
     b.setBolt(Components.MAP_SEND, new MapSendBolt(), 1)
-        .globalGrouping(Components.MAP_BUILDER, Streams.MAPS);
+        .globalGrouping(Components.MAP_BUILDER, Streams.MAPS)
+        .globalGrouping(Components.SPOUT, Streams.ENDS);
     return b.createTopology();
   }
 

@@ -12,6 +12,9 @@ public final class BestParticleSendBolt extends ReplySendBolt {
 
   @Override
   public void execute(Tuple t) {
+    if (ended(t)) {
+      return;
+    }
     WireMessage reply = (WireMessage) t.getValueByField(Streams.MESSAGE);
     publish(reply.session(), reply);
   }

@@ -26,6 +26,7 @@ import org.stormslam.topology.messages.ReadingMessage;
 import org.stormslam.topology.messages.ReadyMessage;
 import org.stormslam.topology.messages.RejoinMessage;
 import org.stormslam.topology.messages.RewindMessage;
+import org.stormslam.topology.messages.SessionMessage;
 import org.stormslam.topology.messages.StepOutcome;
 import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.spout.LaserScanSpout;
@@ -34,9 +35,10 @@ import org.stormslam.topology.step.DispatchSession;
 /**
  * Decodes the gateway's scans and hands them to the session's {@link DispatchSession} (gate,
  * broadcast to every ScanMatcher task, wait for all ready + the resampler's outcome, answer);
- * a tick a second checks the step timeout. One session at a time: a scan of another session
- * starts it — or, when the session has begun without this bolt (its worker was restarted),
- * resumes it from the checkpoint store.
+ * a tick a second checks the step timeouts. Each session has its own: the first scan of a
+ * session starts it — or, when the session has begun without this bolt (its worker was
+ * restarted), resumes it from the checkpoint store — and the spout's word that it is over ends
+ * it.
  */
 public final class DispatcherBolt extends BaseRichBolt implements DispatchSession.Out {
 
@@ -45,7 +47,7 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
   private transient OutputCollector collector;
   private transient TopologySettings settings;
   private transient int scanMatchers;
-  private transient DispatchSession state;
+  private transient SessionStates<DispatchSession> sessions;
   private transient Counters counters;
   private transient Checkpoints checkpoints;
   private transient RestartFault restartFault;
@@ -60,55 +62,74 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
         "rewinds", "resumed", "rejoins", "checkpoint_errors");
     this.checkpoints = Checkpoints.fromStormConf(conf);
     this.restartFault = RestartFault.of(conf, "dispatcher");
+    this.sessions = new SessionStates<>(conf, "dispatcher", state -> { });
   }
 
   @Override
   public void execute(Tuple t) {
     if (TupleUtils.isTick(t)) {
-      if (state != null) {
-        state.checkTimeout(System.nanoTime(), this);
+      long now = System.nanoTime();
+      for (DispatchSession state : sessions.all()) {
+        state.checkTimeout(now, this);
+        state.drain(this);
       }
-    } else if (t.getSourceComponent().equals(Components.SPOUT)) {
-      scan(t.getStringByField(LaserScanSpout.SESSION), t.getStringByField(LaserScanSpout.RATE),
-          t.getBinaryByField(LaserScanSpout.FRAME));
-    } else if (state == null) {
+      return;
+    }
+    if (t.getSourceComponent().equals(Components.SPOUT)) {
+      if (t.getSourceStreamId().equals(Streams.ENDS)) {
+        DispatchSession ended = sessions.get(t.getString(0));
+        if (ended != null) {
+          LOG.info("session {} ends after {} steps", ended.session(), ended.steps());
+          sessions.end(ended.session());
+        }
+        return;
+      }
+      DispatchSession state = scan(t.getStringByField(LaserScanSpout.SESSION),
+          t.getStringByField(LaserScanSpout.RATE), t.getBinaryByField(LaserScanSpout.FRAME));
+      if (state != null) {
+        state.drain(this);
+      }
+      return;
+    }
+    SessionMessage m = (SessionMessage) t.getValueByField(Streams.MESSAGE);
+    DispatchSession state = sessions.get(m.session());
+    if (state == null) {
       counters.inc("stale");
-    } else if (t.getSourceStreamId().equals(Streams.READY)) {
-      state.ready((ReadyMessage) t.getValueByField(Streams.MESSAGE));
-    } else if (t.getSourceStreamId().equals(Streams.OUTCOMES)) {
-      state.outcome((StepOutcome) t.getValueByField(Streams.MESSAGE));
-    } else if (t.getSourceStreamId().equals(Streams.REWINDS)) {
-      state.rewind((RewindMessage) t.getValueByField(Streams.MESSAGE));
-    } else if (t.getSourceStreamId().equals(Streams.REJOINS)) {
-      state.rejoin((RejoinMessage) t.getValueByField(Streams.MESSAGE));
+      return;
     }
-    if (state != null) {
-      state.drain(this);
+    if (m instanceof ReadyMessage r) {
+      state.ready(r);
+    } else if (m instanceof StepOutcome o) {
+      state.outcome(o);
+    } else if (m instanceof RewindMessage r) {
+      state.rewind(r);
+    } else if (m instanceof RejoinMessage r) {
+      state.rejoin(r);
     }
+    state.drain(this);
   }
 
-  private void scan(String session, String rate, byte[] bytes) {
+  /** Takes a scan into its session's state (started or resumed here); that state, or null. */
+  private DispatchSession scan(String session, String rate, byte[] bytes) {
     ScanFrame frame;
     try {
       frame = WireCodec.decodeScan(bytes);
     } catch (WireFormatException e) {
       reject(session, "undecodable scan (" + e.kind() + "): " + e.getMessage());
-      return;
+      return null;
     }
     if (!frame.session().equals(session)) {
       reject(session, "scan of session " + frame.session() + " on the queue of " + session);
-      return;
+      return null;
     }
+    DispatchSession state = sessions.get(session);
     if (state != null && restartFault.due(state.steps())) {
       LOG.warn("fault injection: state of session {} lost at step {}", state.session(),
           state.steps());
+      sessions.lose(session);
       state = null;
     }
-    if (state == null || !state.session().equals(session)) {
-      if (state != null) {
-        LOG.info("session {} ends after {} steps; serving {}", state.session(), state.steps(),
-            session);
-      }
+    if (state == null) {
       boolean realtime = !"lossless".equals(rate);
       if (checkpoints != null && checkpoints.hasSession(session)) {
         try {
@@ -119,15 +140,16 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
           counters.inc("checkpoint_errors");
           LOG.error("session {}: cannot resume from the checkpoint store: {}", session,
               e.getMessage());
-          state = null;
-          return;
+          return null;
         }
       } else {
         state = new DispatchSession(session, realtime, settings.slam(), settings.stepTimeout(),
             scanMatchers, counters::inc, checkpoints);
       }
+      sessions.put(session, state);
     }
     state.scan(frame);
+    return state;
   }
 
   private void reject(String session, String why) {

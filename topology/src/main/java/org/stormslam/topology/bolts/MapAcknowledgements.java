@@ -18,9 +18,9 @@ import org.stormslam.topology.broker.TransportException;
 import org.stormslam.topology.settings.TopologySettings;
 
 /**
- * The map send bolt's session state: the {@link MapStream} that decides between a whole map and
- * the changes, fed by the gateway's acknowledgements ({@link QueueSource#acks}; the broker's thread
- * only queues them, this class reads them on the executor). A bad acknowledgement is counted
+ * The map send bolt's state of one session: the {@link MapStream} that decides between a whole
+ * map and the changes, fed by the gateway's acknowledgements ({@link QueueSource#acks}; the
+ * broker's thread only queues them, this class reads them on the executor). A bad acknowledgement is counted
  * and logged, and changes nothing.
  */
 final class MapAcknowledgements implements AutoCloseable {
@@ -32,22 +32,30 @@ final class MapAcknowledgements implements AutoCloseable {
   private final TopologySettings settings;
   private final Counters counters;
   private final BlockingQueue<byte[]> inbox = new LinkedBlockingQueue<>(1024);
-  private String session;
-  private MapStream stream;
+  private final String session;
+  private final MapStream stream;
   private QueueSource source;
   /** When a source the broker closed (a restart) is tried again next. */
   private long reopenAt;
 
-  MapAcknowledgements(TopologySettings settings, Counters counters) {
+  /** Consumes the session's acknowledgements (when its gateway sends any). */
+  MapAcknowledgements(TopologySettings settings, Counters counters, String session) {
     this.settings = settings;
     this.counters = counters;
+    this.session = session;
+    this.stream = new MapStream(session);
+    try {
+      source = QueueSource.acks(settings.amqpUrl(), session, settings.stepTimeout(), inbox);
+    } catch (TransportException e) {
+      LOG.warn("session {}: no map acknowledgements, maps go whole: {}", session, e.getMessage());
+    }
+    if (source == null) {
+      LOG.info("session {}: the gateway acknowledges no maps; every map goes whole", session);
+    }
   }
 
-  /** What to send for a newly built map. */
+  /** What to send for a newly built map of the session. */
   WireMessage next(MapReply map) {
-    if (!map.session().equals(session)) {
-      start(map.session());
-    }
     drain();
     WireMessage out = stream.next(map);
     counters.inc(out instanceof MapChanges ? "changes" : "whole");
@@ -56,30 +64,12 @@ final class MapAcknowledgements implements AutoCloseable {
 
   /** The newest map, whole, if the gateway asked for it since; else null. */
   MapReply resend() {
-    if (stream == null) {
-      return null;
-    }
     drain();
     MapReply again = stream.resend();
     if (again != null) {
       counters.inc("resent");
     }
     return again;
-  }
-
-  private void start(String id) {
-    close();
-    inbox.clear();
-    session = id;
-    stream = new MapStream(id);
-    try {
-      source = QueueSource.acks(settings.amqpUrl(), id, settings.stepTimeout(), inbox);
-    } catch (TransportException e) {
-      LOG.warn("session {}: no map acknowledgements, maps go whole: {}", id, e.getMessage());
-    }
-    if (source == null) {
-      LOG.info("session {}: the gateway acknowledges no maps; every map goes whole", id);
-    }
   }
 
   /**

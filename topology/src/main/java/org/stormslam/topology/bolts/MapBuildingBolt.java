@@ -56,7 +56,7 @@ public final class MapBuildingBolt extends BaseRichBolt {
   private transient OutputCollector collector;
   private transient SlamConfig config;
   private transient Counters counters;
-  private transient Session session;
+  private transient SessionStates<Session> sessions;
   private transient Checkpoints checkpoints;
   private transient RestartFault restartFault;
 
@@ -68,6 +68,7 @@ public final class MapBuildingBolt extends BaseRichBolt {
         "registered", "restored");
     this.checkpoints = Checkpoints.fromStormConf(conf);
     this.restartFault = RestartFault.of(conf, RejoinMessage.MAP_BUILDER);
+    this.sessions = new SessionStates<>(conf, "map builder", session -> { });
   }
 
   private static final class Session {
@@ -92,29 +93,31 @@ public final class MapBuildingBolt extends BaseRichBolt {
   @Override
   public void execute(Tuple t) {
     if (TupleUtils.isTick(t)) {
-      if (session != null && session.pathStep > session.builtStep && !session.changedSinceTick) {
-        build();
-      }
-      if (session != null) {
+      for (Session session : sessions.all()) {
+        if (session.pathStep > session.builtStep && !session.changedSinceTick) {
+          build(session);
+        }
         session.changedSinceTick = false;
       }
       return;
     }
     switch (t.getSourceStreamId()) {
+      case Streams.ENDS -> sessions.end(t.getString(0));
       case Streams.ODOMETRY -> odometry(t.getStringByField("session"),
           t.getIntegerByField("readingIndex"), t.getLongByField("sequence"),
           t.getDoubleByField("stamp"), (Pose2D) t.getValueByField("odometry"));
       case Streams.READINGS -> {
         ReadingMessage m = (ReadingMessage) t.getValueByField(Streams.MESSAGE);
-        if (current(m.session(), m.readingIndex() == 0)) {
+        Session session = current(m.session(), m.readingIndex() == 0);
+        if (session != null) {
           session.processed.put(m.readingIndex(), m.reading());
         }
       }
       case Streams.PATHS -> {
         BestPathMessage m = (BestPathMessage) t.getValueByField(Streams.MESSAGE);
-        if (session != null && restartFault.due(m.step())) {
-          LOG.warn("fault injection: state of session {} lost at step {}", session.id, m.step());
-          session = null;
+        if (sessions.get(m.session()) != null && restartFault.due(m.step())) {
+          LOG.warn("fault injection: state of session {} lost at step {}", m.session(), m.step());
+          sessions.lose(m.session());
         }
         path(m);
       }
@@ -123,23 +126,25 @@ public final class MapBuildingBolt extends BaseRichBolt {
   }
 
   /**
-   * Whether a message of {@code id} belongs to the session served; a new one starts at 0, one
-   * that has begun without this bolt is restored from the checkpoint store.
+   * The state of session {@code id}, or null: a new one starts at 0, one that has begun
+   * without this bolt is restored from the checkpoint store.
    */
-  private boolean current(String id, boolean first) {
-    if (session != null && session.id.equals(id)) {
-      return true;
+  private Session current(String id, boolean first) {
+    Session session = sessions.get(id);
+    if (session != null) {
+      return session;
     }
     if (first) {
       session = new Session(id, config);
-      return true;
+      sessions.put(id, session);
+      return session;
     }
     if (checkpoints != null && checkpoints.hasSession(id)
         && checkpoints.attempt("map builder", id, () -> restore(id))) {
-      return true;
+      return sessions.get(id);
     }
     counters.inc("stale");
-    return false;
+    return null;
   }
 
   private void restore(String id) {
@@ -151,15 +156,16 @@ public final class MapBuildingBolt extends BaseRichBolt {
         restored.processed.put(s.index(), s.reading());
       }
     }
-    session = restored;
+    sessions.put(id, restored);
     counters.inc("restored");
     LOG.warn("session {}: taken up again from its log of {} scans; asking for the whole path",
-        id, session.odometry.size());
+        id, restored.odometry.size());
     collector.emit(Streams.REJOINS, new Values(new RejoinMessage(id, RejoinMessage.MAP_BUILDER)));
   }
 
   private void odometry(String id, int index, long sequence, double stamp, Pose2D odometry) {
-    if (!current(id, index == 0)) {
+    Session session = current(id, index == 0);
+    if (session == null) {
       return;
     }
     if (index != session.odometry.size()) {
@@ -171,8 +177,8 @@ public final class MapBuildingBolt extends BaseRichBolt {
   }
 
   private void path(BestPathMessage m) {
-    if (!current(m.session(), m.step() == 0) || m.step() <= session.pathStep
-        || m.keep() > session.path.size()) {
+    Session session = current(m.session(), m.step() == 0);
+    if (session == null || m.step() <= session.pathStep || m.keep() > session.path.size()) {
       counters.inc("stale");
       return;
     }
@@ -189,11 +195,11 @@ public final class MapBuildingBolt extends BaseRichBolt {
     session.changedSinceTick = true;
     double stamp = path.get(path.size() - 1).stamp();
     if (stamp - session.lastMapStamp >= config.get(Parameter.map_update_interval)) {
-      build();
+      build(session);
     }
   }
 
-  private void build() {
+  private void build(Session session) {
     List<Pose2D> poses = new ArrayList<>(session.path.size());
     List<LaserReading> readings = new ArrayList<>(session.path.size());
     for (TrajectoryNode node : session.path) {

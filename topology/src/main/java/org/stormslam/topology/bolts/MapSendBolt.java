@@ -17,28 +17,45 @@ import org.stormslam.core.wire.TrajectoryReply;
  */
 public final class MapSendBolt extends ReplySendBolt {
 
-  private transient MapAcknowledgements acks;
+  private transient Counters counters;
+  private transient SessionStates<MapAcknowledgements> acks;
 
   @Override
   public void prepare(Map<String, Object> conf, TopologyContext context, OutputCollector out) {
     super.prepare(conf, context, out);
-    acks = new MapAcknowledgements(settings(), new Counters(context, "mapsend", "acks",
-        "bad_acks", "whole", "changes", "resent"));
+    counters = new Counters(context, "mapsend", "acks", "bad_acks", "whole", "changes", "resent");
+    acks = new SessionStates<>(conf, "mapsend", MapAcknowledgements::close);
   }
 
   @Override
   public void execute(Tuple t) {
     if (TupleUtils.isTick(t)) {
-      MapReply again = acks.resend();
-      if (again != null) {
-        publish(again.session(), again);
+      for (MapAcknowledgements session : acks.all()) {
+        MapReply again = session.resend();
+        if (again != null) {
+          publish(again.session(), again);
+        }
       }
+      return;
+    }
+    if (ended(t)) {
       return;
     }
     MapReply map = (MapReply) t.getValueByField("map");
     TrajectoryReply trajectory = (TrajectoryReply) t.getValueByField("trajectory");
-    publish(map.session(), acks.next(map));
+    MapAcknowledgements session = acks.get(map.session());
+    if (session == null) {
+      session = new MapAcknowledgements(settings(), counters, map.session());
+      acks.put(map.session(), session);
+    }
+    publish(map.session(), session.next(map));
     publish(trajectory.session(), trajectory);
+  }
+
+  @Override
+  void end(String sessionId) {
+    super.end(sessionId);
+    acks.end(sessionId);
   }
 
   @Override
@@ -48,7 +65,7 @@ public final class MapSendBolt extends ReplySendBolt {
 
   @Override
   public void cleanup() {
-    acks.close();
+    acks.closeAll();
     super.cleanup();
   }
 }

@@ -5,6 +5,7 @@ import org.apache.storm.task.OutputCollector;
 import org.apache.storm.task.TopologyContext;
 import org.apache.storm.topology.OutputFieldsDeclarer;
 import org.apache.storm.topology.base.BaseRichBolt;
+import org.apache.storm.tuple.Tuple;
 import org.apache.storm.utils.Utils;
 import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
@@ -13,6 +14,7 @@ import org.stormslam.core.wire.WireMessage;
 import org.stormslam.topology.broker.BrokerOutages;
 import org.stormslam.topology.broker.ReplyPublisher;
 import org.stormslam.topology.broker.TransportException;
+import org.stormslam.topology.ids.Streams;
 import org.stormslam.topology.settings.TopologySettings;
 
 /**
@@ -31,14 +33,30 @@ abstract class ReplySendBolt extends BaseRichBolt {
 
   private transient TopologySettings settings;
   private transient Counters counters;
-  private transient String session;
-  private transient ReplyPublisher publisher;
+  /** A publisher per session, to its reply queue. */
+  private transient SessionStates<ReplyPublisher> publishers;
 
   @Override
   public void prepare(Map<String, Object> conf, TopologyContext context, OutputCollector out) {
     this.settings = TopologySettings.fromStormConf(conf);
     this.counters = new Counters(context, context.getThisComponentId(), "sent", "failed");
+    this.publishers = new SessionStates<>(conf, context.getThisComponentId(),
+        ReplyPublisher::close);
     BrokerOutages.report(context);
+  }
+
+  /** The spout's word that a session is over: its publisher is closed. */
+  final boolean ended(Tuple t) {
+    if (!t.getSourceStreamId().equals(Streams.ENDS)) {
+      return false;
+    }
+    end(t.getString(0));
+    return true;
+  }
+
+  /** Frees what this bolt held for the session. */
+  void end(String sessionId) {
+    publishers.end(sessionId);
   }
 
   final TopologySettings settings() {
@@ -49,11 +67,11 @@ abstract class ReplySendBolt extends BaseRichBolt {
     byte[] frame = WireCodec.encode(reply);
     long deadline = System.nanoTime() + 2 * settings.stepTimeout().toNanos();
     while (true) {
+      ReplyPublisher publisher = publishers.get(sessionId);
       try {
-        if (publisher == null || !sessionId.equals(session)) {
-          close();
+        if (publisher == null) {
           publisher = ReplyPublisher.open(settings.amqpUrl(), sessionId, settings.stepTimeout());
-          session = sessionId;
+          publishers.put(sessionId, publisher);
         }
         publisher.publish(frame);
         counters.inc("sent");
@@ -65,7 +83,7 @@ abstract class ReplySendBolt extends BaseRichBolt {
           counters.inc("failed");
           LOG.warn("session {}: {} not delivered: {}", sessionId,
               reply.getClass().getSimpleName(), e.getMessage());
-          close();
+          publishers.end(sessionId);
           return;
         }
         Utils.sleep(BROKER_RETRY_MS);
@@ -73,16 +91,9 @@ abstract class ReplySendBolt extends BaseRichBolt {
     }
   }
 
-  private void close() {
-    if (publisher != null) {
-      publisher.close();
-      publisher = null;
-    }
-  }
-
   @Override
   public void cleanup() {
-    close();
+    publishers.closeAll();
   }
 
   @Override

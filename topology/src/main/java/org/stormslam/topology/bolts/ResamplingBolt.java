@@ -40,7 +40,7 @@ public final class ResamplingBolt extends BaseRichBolt {
   private transient ParticleTransport.Opener transports;
   private transient Counters counters;
   private transient Checkpoints checkpoints;
-  private transient ResamplerSession session;
+  private transient SessionStates<ResamplerSession> sessions;
   private transient RestartFault restartFault;
 
   @Override
@@ -53,46 +53,53 @@ public final class ResamplingBolt extends BaseRichBolt {
         "broker_errors", "tasks_lost", "rewinds", "checkpoint_errors");
     this.checkpoints = Checkpoints.fromStormConf(conf);
     this.restartFault = RestartFault.of(conf, "resampler");
+    // closing a session frees its queues; ending it (the spout's word) also its checkpoints
+    this.sessions = new SessionStates<>(conf, "resampler", ResamplerSession::close);
   }
 
   @Override
   public void execute(Tuple t) {
     if (TupleUtils.isTick(t)) {
-      if (session != null) {
-        emit(session.checkTimeout(System.nanoTime()));
+      long now = System.nanoTime();
+      for (ResamplerSession session : sessions.all()) {
+        emit(session.checkTimeout(now));
       }
       return;
     }
     if (t.getSourceStreamId().equals(Streams.REWINDS)) {
       RewindMessage r = (RewindMessage) t.getValueByField(Streams.MESSAGE);
-      if (session == null || !session.id().equals(r.session())) {
+      ResamplerSession session = sessions.get(r.session());
+      if (session == null && checkpoints != null && checkpoints.hasSession(r.session())) {
         // a resampler that lost the session (its worker was restarted) takes it up again
         // from the checkpoint the rewind names
-        if (checkpoints == null || !checkpoints.hasSession(r.session())
-            || !startSession(r.session())) {
-          counters.inc("stale");
-          return;
-        }
+        session = startSession(r.session());
+      }
+      if (session == null) {
+        counters.inc("stale");
+        return;
       }
       session.rewind(r);
       return;
     }
     if (t.getSourceStreamId().equals(Streams.ENDS)) {
-      if (session != null && session.id().equals(t.getString(0))) {
+      ResamplerSession session = sessions.get(t.getString(0));
+      if (session != null) {
         // the tasks have the same word: nothing of the session is used any more
+        sessions.lose(session.id());
         session.end();
-        session = null;
       }
       return;
     }
     TaskStepReport r = (TaskStepReport) t.getValueByField(Streams.MESSAGE);
+    ResamplerSession session = sessions.get(r.session());
     if (session != null && restartFault.due(r.step())) {
       LOG.warn("fault injection: state of session {} lost at step {}", session.id(), r.step());
-      session.close();
+      sessions.end(session.id());
       session = null;
     }
-    if (session == null || !session.id().equals(r.session())) {
-      if (r.step() != 0 || !startSession(r.session())) {
+    if (session == null) {
+      session = r.step() == 0 ? startSession(r.session()) : null;
+      if (session == null) {
         counters.inc("stale");
         return;
       }
@@ -111,28 +118,23 @@ public final class ResamplingBolt extends BaseRichBolt {
     });
   }
 
-  private boolean startSession(String id) {
-    if (session != null) {
-      // the tasks have left it already: they report for the new session only after that
-      session.end();
-      session = null;
-    }
+  /** The session's resampler, opened; null when it cannot be. */
+  private ResamplerSession startSession(String id) {
     try {
-      session = ResamplerSession.open(id, taskCount, settings.slam(), transports,
+      ResamplerSession session = ResamplerSession.open(id, taskCount, settings.slam(), transports,
           settings.stepTimeout(), counters::inc, checkpoints);
-      return true;
+      sessions.put(id, session);
+      return session;
     } catch (TransportException e) {
       counters.inc("broker_errors");
       LOG.error("cannot serve session {}: {}", id, e.getMessage());
-      return false;
+      return null;
     }
   }
 
   @Override
   public void cleanup() {
-    if (session != null) {
-      session.close();
-    }
+    sessions.closeAll();
   }
 
   @Override

@@ -1,6 +1,8 @@
 package org.stormslam.topology.bolts;
 
+import java.util.HashSet;
 import java.util.Map;
+import java.util.Set;
 import org.apache.storm.task.OutputCollector;
 import org.apache.storm.task.TopologyContext;
 import org.apache.storm.topology.OutputFieldsDeclarer;
@@ -50,11 +52,11 @@ public final class ScanMatcherBolt extends BaseRichBolt {
   private transient ParticleTransport.Opener transports;
   private transient Checkpoints checkpoints;
   private transient Counters counters;
-  private transient TaskPartition partition;
+  private transient SessionStates<TaskPartition> partitions;
   private transient long silentFromStep;
   private transient RestartFault restartFault;
-  /** The session this task asked to rejoin (once, until it is taken in). */
-  private transient String rejoinAsked;
+  /** The sessions this task asked to rejoin (once each, until it is taken in). */
+  private transient Set<String> rejoinAsked;
 
   @Override
   public void prepare(Map<String, Object> conf, TopologyContext context, OutputCollector out) {
@@ -70,6 +72,8 @@ public final class ScanMatcherBolt extends BaseRichBolt {
         "stale", "undecodable", "timeouts", "substituted", "restored", "rejoins",
         "checkpoint_errors");
     this.restartFault = RestartFault.of(conf, participant());
+    this.partitions = new SessionStates<>(conf, "task " + taskId, TaskPartition::close);
+    this.rejoinAsked = new HashSet<>();
     this.silentFromStep = Long.MAX_VALUE;
     if (conf.get(SILENT_TASK) instanceof String f && f.startsWith(taskId + ":")) {
       silentFromStep = Long.parseLong(f.substring(f.indexOf(':') + 1));
@@ -80,10 +84,8 @@ public final class ScanMatcherBolt extends BaseRichBolt {
   @Override
   public void execute(Tuple t) {
     if (t.getSourceStreamId().equals(Streams.ENDS)) {
-      if (partition != null && partition.session().equals(t.getString(0))) {
-        partition.close();
-        partition = null;
-      }
+      partitions.end(t.getString(0));
+      rejoinAsked.remove(t.getString(0));
       return;
     }
     if (t.getSourceStreamId().equals(Streams.REWINDS)) {
@@ -94,18 +96,20 @@ public final class ScanMatcherBolt extends BaseRichBolt {
     if (m.step() >= silentFromStep) {
       return;
     }
+    TaskPartition partition = partitions.get(m.session());
     if (partition != null && restartFault.due(m.step())) {
       LOG.warn("task {}: fault injection: state of session {} lost at step {}", taskId,
           partition.session(), m.step());
-      partition.close();
+      partitions.end(m.session());
       partition = null;
     }
-    if (partition == null || !partition.session().equals(m.session())) {
+    if (partition == null) {
       if (m.step() != 0) {
         askToRejoin(m.session());
         return;
       }
-      if (!join(m.session())) {
+      partition = join(m.session());
+      if (partition == null) {
         return;
       }
     }
@@ -116,7 +120,7 @@ public final class ScanMatcherBolt extends BaseRichBolt {
       counters.inc("stale");
       return;
     }
-    rejoinAsked = null;
+    rejoinAsked.remove(m.session());
     collector.emit(Streams.REPORTS, new Values(partition.update(m)));
     collector.emit(Streams.READY, new Values(partition.migrate(m.step())));
   }
@@ -130,15 +134,17 @@ public final class ScanMatcherBolt extends BaseRichBolt {
     if (r.abortedStep() >= silentFromStep) {
       return;
     }
-    if ((partition == null || !partition.session().equals(r.session()))
-        && (checkpoints == null || !checkpoints.hasSession(r.session())
-            || !join(r.session()))) {
+    TaskPartition partition = partitions.get(r.session());
+    if (partition == null && checkpoints != null && checkpoints.hasSession(r.session())) {
+      partition = join(r.session());
+    }
+    if (partition == null) {
       counters.inc("stale");
       return;
     }
     partition.rewind(r);
     if (!partition.isLive()) {
-      rejoinAsked = null; // a rewind without this task: ask again
+      rejoinAsked.remove(r.session()); // a rewind without this task: ask again
     }
     collector.emit(Streams.REWINDS, new Values(r));
   }
@@ -149,8 +155,7 @@ public final class ScanMatcherBolt extends BaseRichBolt {
       counters.inc("stale");
       return;
     }
-    if (!session.equals(rejoinAsked)) {
-      rejoinAsked = session;
+    if (rejoinAsked.add(session)) {
       counters.inc("rejoins");
       LOG.warn("task {}: not taking part in session {}: asking to be taken in again", taskId,
           session);
@@ -162,26 +167,23 @@ public final class ScanMatcherBolt extends BaseRichBolt {
     return RejoinMessage.scanMatcher(taskId);
   }
 
-  private boolean join(String session) {
-    if (partition != null) {
-      partition.close();
-      partition = null;
-    }
+  /** This task's part of the session, opened (or opened again); null when it cannot be. */
+  private TaskPartition join(String session) {
     try {
-      partition = TaskPartition.open(session, taskId, taskCount, settings.slam(), updater,
-          transports, settings.stepTimeout(), counters::inc, checkpoints);
-      return true;
+      TaskPartition partition = TaskPartition.open(session, taskId, taskCount, settings.slam(),
+          updater, transports, settings.stepTimeout(), counters::inc, checkpoints);
+      partitions.put(session, partition);
+      return partition;
     } catch (TransportException e) {
+      partitions.end(session);
       LOG.error("task {}: cannot serve session {}: {}", taskId, session, e.getMessage());
-      return false;
+      return null;
     }
   }
 
   @Override
   public void cleanup() {
-    if (partition != null) {
-      partition.close();
-    }
+    partitions.closeAll();
   }
 
   @Override

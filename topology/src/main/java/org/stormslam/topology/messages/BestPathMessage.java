@@ -10,7 +10,7 @@ import org.stormslam.core.geometry.Pose2D;
  * share all but a short tail, so this stays small.
  */
 public record BestPathMessage(
-    String session, long step, int keep, int[] readingIndices, double[] stamps, Pose2D[] poses) {
+    String session, long step, int keep, int[] readingIndices, double[] stamps, Pose2D[] poses) implements SessionMessage {
 
   public BestPathMessage {
     MessageChecks.session(session);

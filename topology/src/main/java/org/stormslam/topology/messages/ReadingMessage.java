@@ -14,7 +14,7 @@ public record ReadingMessage(
     int readingIndex,
     LaserReading reading,
     Pose2D previousOdometry,
-    Pose2D motionNoise) {
+    Pose2D motionNoise) implements SessionMessage {
 
   public ReadingMessage {
     MessageChecks.session(session);

@@ -9,7 +9,7 @@ package org.stormslam.topology.messages;
  * @param completed false when the task gave up waiting (timeout) and kept its particles
  */
 public record ReadyMessage(
-    String session, long step, int taskId, double exchangeMs, long bytesSent, boolean completed) {
+    String session, long step, int taskId, double exchangeMs, long bytesSent, boolean completed) implements SessionMessage {
 
   public ReadyMessage {
     MessageChecks.session(session);

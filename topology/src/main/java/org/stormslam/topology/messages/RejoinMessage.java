@@ -7,7 +7,7 @@ package org.stormslam.topology.messages;
  *
  * @param participant who asks, for the log: {@code scanmatcher-T} or {@code mapbuilder}
  */
-public record RejoinMessage(String session, String participant) {
+public record RejoinMessage(String session, String participant) implements SessionMessage {
 
   /** The map builder's name as a participant. */
   public static final String MAP_BUILDER = "mapbuilder";

@@ -15,7 +15,7 @@ import java.util.concurrent.ThreadLocalRandom;
  *     reach it; two rewinds of the same steps (a second fault) are told apart by it
  */
 public record RewindMessage(long id, String session, long abortedStep, long toStep,
-    int[] liveTasks) {
+    int[] liveTasks) implements SessionMessage {
 
   /** A rewind with a new id (random: it only has to differ from every other rewind's). */
   public RewindMessage(String session, long abortedStep, long toStep, int[] liveTasks) {

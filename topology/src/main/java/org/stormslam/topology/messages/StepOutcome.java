@@ -12,7 +12,7 @@ import org.stormslam.core.wire.PoseReply.Timing;
  * waits for their ready only). The dispatcher completes the trace and answers the gateway.
  */
 public record StepOutcome(String session, long step, Pose2D bestPose, double[] covariance,
-    List<Timing> timings, int[] liveTasks) {
+    List<Timing> timings, int[] liveTasks) implements SessionMessage {
 
   public StepOutcome {
     MessageChecks.session(session);

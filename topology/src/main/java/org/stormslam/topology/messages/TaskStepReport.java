@@ -22,7 +22,7 @@ public record TaskStepReport(
     double scanMatchMs,
     double mapUpdateMs,
     double computeMs,
-    double gcMs) {
+    double gcMs) implements SessionMessage {
 
   public TaskStepReport {
     MessageChecks.session(session);

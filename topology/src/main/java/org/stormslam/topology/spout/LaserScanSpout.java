@@ -1,6 +1,9 @@
 package org.stormslam.topology.spout;
 
 import com.codahale.metrics.Gauge;
+import java.util.ArrayList;
+import java.util.Iterator;
+import java.util.List;
 import java.util.Map;
 import java.util.Optional;
 import java.util.concurrent.BlockingQueue;
@@ -25,12 +28,14 @@ import org.stormslam.topology.ids.Streams;
 import org.stormslam.topology.settings.TopologySettings;
 
 /**
- * Consumes the scans of one gateway session at a time and passes the frames on unchanged
- * (the dispatcher decodes them). With ZooKeeper it finds sessions in the {@link
- * GatewayDirectory}: it serves the oldest registered gateway until its znode disappears, then
- * the next; with the registry's credentials in the worker's environment ({@link ZkDigest}) only
- * gateways that hold them. Records it ignores are the metric {@code <component>.ignored_records}.
- * Without ZooKeeper, it serves the configured session, losslessly.
+ * Consumes the scans of up to {@link #KEY_MAX_SESSIONS} gateway sessions at once and passes the
+ * frames on unchanged (the dispatcher decodes them), taking them from the sessions in turn so
+ * that none waits behind another's backlog. With ZooKeeper it finds sessions in the {@link
+ * GatewayDirectory}: it serves every registered gateway, the oldest registrations first when
+ * more are registered than it may serve, each until its znode disappears; with the registry's
+ * credentials in the worker's environment ({@link ZkDigest}) only gateways that hold them.
+ * Records it ignores are the metric {@code <component>.ignored_records}. Without ZooKeeper, it
+ * serves the configured session, losslessly.
  */
 public final class LaserScanSpout extends BaseRichSpout {
 
@@ -42,6 +47,8 @@ public final class LaserScanSpout extends BaseRichSpout {
 
   /** How often, at most, a broker that refused us is tried again. */
   private static final long RETRY_NANOS = 2_000_000_000L;
+  /** How often, at least, the gateways are looked at while scans keep coming. */
+  private static final long FOLLOW_NANOS = 100_000_000L;
 
   /**
    * How long a gateway must stay gone before its session is ended everywhere (the topology
@@ -51,18 +58,50 @@ public final class LaserScanSpout extends BaseRichSpout {
   public static final String KEY_END_GRACE_MS = "stormslam.session.end.grace.ms";
   private static final long DEFAULT_END_GRACE_MS = 10_000;
 
+  /**
+   * How many sessions the topology serves at once (the topology setting
+   * {@code stormslam.sessions.max}, default 4): each holds its particles' maps in every task.
+   * A gateway beyond it waits, its scans in its own queue, until a session ends.
+   */
+  public static final String KEY_MAX_SESSIONS = "stormslam.sessions.max";
+  public static final int DEFAULT_MAX_SESSIONS = 4;
+
+  /** A session being served: its gateway, its scans as they arrive, and whether it went away. */
+  private static final class Served {
+    final Gateway gateway;
+    final BlockingQueue<byte[]> frames = new LinkedBlockingQueue<>(1024);
+    QueueSource source;
+    /** When its gateway went away (System.nanoTime), or -1 while it is registered. */
+    long goneAt = -1;
+
+    Served(Gateway gateway) {
+      this.gateway = gateway;
+    }
+
+    String session() {
+      return gateway.session();
+    }
+
+    void closeSource() {
+      if (source != null) {
+        source.close();
+        source = null;
+      }
+    }
+  }
+
   private transient SpoutOutputCollector collector;
   private transient TopologySettings settings;
   private transient CuratorFramework zk;
   private transient GatewayDirectory directory;
-  private transient BlockingQueue<byte[]> frames;
-  private transient QueueSource source;
-  private transient Gateway serving;
+  /** The sessions served, in the order they were taken (a few: found by a walk). */
+  private transient List<Served> serving;
+  /** Where the next turn of taking a frame starts: each session gets one in turn. */
+  private transient int turn;
+  private transient int maxSessions;
   private transient long nextAttempt;
+  private transient long followedAt;
   private transient long endGraceNanos;
-  /** A session whose gateway went away, and when: ended once the grace has passed. */
-  private transient String ending;
-  private transient long goneAt;
 
   @Override
   public void open(Map<String, Object> conf, TopologyContext context,
@@ -70,8 +109,14 @@ public final class LaserScanSpout extends BaseRichSpout {
     this.collector = out;
     BrokerOutages.report(context);
     this.settings = TopologySettings.fromStormConf(conf);
+    this.serving = new ArrayList<>();
     this.endGraceNanos = ((Number) conf.getOrDefault(KEY_END_GRACE_MS, DEFAULT_END_GRACE_MS))
         .longValue() * 1_000_000L;
+    this.maxSessions = ((Number) conf.getOrDefault(KEY_MAX_SESSIONS, DEFAULT_MAX_SESSIONS))
+        .intValue();
+    if (maxSessions < 1) {
+      throw new IllegalArgumentException(KEY_MAX_SESSIONS + " must be at least 1: " + maxSessions);
+    }
     if (settings.zkConnect() != null) {
       int timeoutMs = (int) settings.stepTimeout().toMillis();
       Optional<ZkDigest> digest = ZkDigest.fromEnvironment();
@@ -88,104 +133,128 @@ public final class LaserScanSpout extends BaseRichSpout {
 
   @Override
   public void nextTuple() {
-    if (frames != null) {
-      byte[] frame = frames.poll();
+    // the gateways are looked at whenever no scan waits, and at least every FOLLOW_NANOS
+    // while scans keep coming (so that a gone one is ended and a new one taken meanwhile)
+    if (!emitOne() || System.nanoTime() - followedAt >= FOLLOW_NANOS) {
+      follow();
+    }
+  }
+
+  /** Emits the next waiting scan, the sessions taking turns; whether there was one. */
+  private boolean emitOne() {
+    for (int k = 0, n = serving.size(); k < n; k++) {
+      Served s = serving.get((turn + k) % n);
+      byte[] frame = s.frames.poll();
       if (frame != null) {
-        collector.emit(new Values(serving.session(), serving.rate(), frame));
-        return;
+        turn = (turn + k + 1) % n;
+        collector.emit(new Values(s.session(), s.gateway.rate(), frame));
+        return true;
       }
     }
-    follow();
+    return false;
   }
 
   /**
-   * Keeps serving the current session while its gateway is there — and while it is briefly
-   * gone (a ZooKeeper restart or session expiry deletes its znode until it registers again):
-   * its scans are consumed on through the end grace. Then, or at once when another gateway
-   * waits, the session ends and the next is taken.
+   * Keeps serving each session while its gateway is there — and while it is briefly gone (a
+   * ZooKeeper restart or session expiry deletes its znode until it registers again): its scans
+   * are consumed on through the end grace. Then, or at once when the served sessions are as
+   * many as may be and another gateway waits, the session ends; a waiting gateway is taken as
+   * soon as there is room.
    */
   private void follow() {
     long now = System.nanoTime();
-    if (serving != null && directory != null) {
-      boolean present = directory.contains(serving.session());
-      if (!present && ending == null) {
-        LOG.info("the gateway of session {} is gone: the session ends unless it is back within"
-            + " {} ms", serving.session(), endGraceNanos / 1_000_000);
-        ending = serving.session();
-        goneAt = now;
-      } else if (present && serving.session().equals(ending)) {
-        LOG.info("the gateway of session {} is back after {} ms", ending,
-            (now - goneAt) / 1_000_000);
-        ending = null;
-        // a gateway that ended early deleted its queues and declared them again on resuming:
-        // consume the new scan queue (the scans taken from the old one are kept)
-        closeSource();
+    followedAt = now;
+    for (Iterator<Served> it = serving.iterator(); it.hasNext(); ) {
+      Served s = it.next();
+      if (directory != null) {
+        boolean present = directory.contains(s.session());
+        if (!present && s.goneAt < 0) {
+          LOG.info("the gateway of session {} is gone: the session ends unless it is back"
+              + " within {} ms", s.session(), endGraceNanos / 1_000_000);
+          s.goneAt = now;
+        } else if (present && s.goneAt >= 0) {
+          LOG.info("the gateway of session {} is back after {} ms", s.session(),
+              (now - s.goneAt) / 1_000_000);
+          s.goneAt = -1;
+          // a gateway that ended early deleted its queues and declared them again on
+          // resuming: consume the new scan queue (the scans taken from the old one are kept)
+          s.closeSource();
+        }
       }
-    }
-    if (ending != null && (now - goneAt >= endGraceNanos || anotherWaits())) {
-      stop();
-      end();
-    }
-    if (serving != null && source != null && source.isOpen()) {
-      return;
+      if (s.goneAt >= 0 && (now - s.goneAt >= endGraceNanos || full() && anotherWaits())) {
+        s.closeSource();
+        it.remove();
+        end(s.session());
+      }
     }
     if (now < nextAttempt) {
       return;
     }
-    Gateway next = next();
-    if (next == null) {
-      return;
+    for (Served s : serving) {
+      if ((s.source == null || !s.source.isOpen()) && s.goneAt < 0 && !consume(s)) {
+        return;
+      }
     }
-    if (next.session().equals(ending)) {
-      ending = null;
-    }
-    BlockingQueue<byte[]> taken =
-        serving != null && serving.session().equals(next.session()) ? frames : null;
-    stop();
-    frames = taken != null ? taken : new LinkedBlockingQueue<>(1024);
-    try {
-      source = QueueSource.scans(settings.amqpUrl(), next.scanQueue(), settings.stepTimeout(),
-          frames);
-      serving = next;
-      LOG.info("serving session {} ({})", next.session(), next.rate());
-    } catch (TransportException e) {
-      LOG.warn("cannot serve session {}: {}", next.session(), e.getMessage());
-      frames = null;
-      nextAttempt = System.nanoTime() + RETRY_NANOS;
+    for (Gateway g : waiting()) {
+      if (full()) {
+        return;
+      }
+      Served s = new Served(g);
+      if (!consume(s)) {
+        return;
+      }
+      serving.add(s);
+      LOG.info("serving session {} ({}){}", g.session(), g.rate(),
+          serving.size() > 1 ? "; " + serving.size() + " sessions at once" : "");
     }
   }
 
-  /** Whether a gateway other than the one that went away is registered. */
+  /** Opens (or opens again, after the broker closed it) the session's scan queue. */
+  private boolean consume(Served s) {
+    s.closeSource();
+    try {
+      s.source = QueueSource.scans(settings.amqpUrl(), s.gateway.scanQueue(),
+          settings.stepTimeout(), s.frames);
+      return true;
+    } catch (TransportException e) {
+      LOG.warn("cannot serve session {}: {}", s.session(), e.getMessage());
+      nextAttempt = System.nanoTime() + RETRY_NANOS;
+      return false;
+    }
+  }
+
+  private boolean full() {
+    return serving.size() >= maxSessions;
+  }
+
+  /** Whether a registered gateway is not served (it waits for room). */
   private boolean anotherWaits() {
-    return directory.gateways().stream().anyMatch(g -> !g.session().equals(ending));
+    return !waiting().isEmpty();
+  }
+
+  /** The registered gateways not served, oldest registration first. */
+  private List<Gateway> waiting() {
+    if (directory == null) {
+      String s = settings.session();
+      return served(s) ? List.of()
+          : List.of(new Gateway(s, QueueSource.scanQueue(s), "lossless", 0));
+    }
+    return directory.gateways().stream().filter(g -> !served(g.session())).toList();
+  }
+
+  private boolean served(String session) {
+    return serving.stream().anyMatch(s -> s.session().equals(session));
   }
 
   /** The session is over: its participants free what it held (queues, checkpoints, particles). */
-  private void end() {
-    LOG.info("session {} is over", ending);
-    collector.emit(Streams.ENDS, new Values(ending));
-    ending = null;
-  }
-
-  private Gateway next() {
-    if (directory == null) {
-      String s = settings.session();
-      return new Gateway(s, QueueSource.scanQueue(s), "lossless", 0);
-    }
-    return directory.gateways().stream().findFirst().orElse(null);
+  private void end(String session) {
+    LOG.info("session {} is over", session);
+    collector.emit(Streams.ENDS, new Values(session));
   }
 
   private void stop() {
-    closeSource();
-    serving = null;
-    frames = null;
-  }
-
-  private void closeSource() {
-    if (source != null) {
-      source.close();
-      source = null;
-    }
+    serving.forEach(Served::closeSource);
+    serving.clear();
   }
 
   /** A deactivated (or dying) topology stops consuming: another may serve the session. */

@@ -4,9 +4,15 @@ import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertTrue;
 
 import java.time.Duration;
+import java.util.ArrayList;
 import java.util.Arrays;
 import java.util.List;
 import java.util.Map;
+import java.util.concurrent.CountDownLatch;
+import java.util.concurrent.ExecutorService;
+import java.util.concurrent.Executors;
+import java.util.concurrent.Future;
+import java.util.concurrent.TimeUnit;
 import org.apache.curator.framework.CuratorFramework;
 import org.apache.curator.framework.CuratorFrameworkFactory;
 import org.apache.curator.retry.RetryNTimes;
@@ -34,8 +40,9 @@ import org.stormslam.topology.testing.WireGateway;
  * What the topology does with what comes from outside: bad frames (undecodable, truncated,
  * unknown version, another session's, another beam count, a scan again) are rejected — the scan
  * of another beam count with a refusal — and the run goes on exactly as without them; in real-time mode scans that arrive while the tasks are
- * busy are dropped, the latest is kept. One topology serves the tests' sessions one after the
- * other, as it serves gateways that come and go.
+ * busy are dropped, the latest is kept. One topology serves the tests' sessions, one after the
+ * other and several at once, as it serves gateways that come and go: each session has its own
+ * filter, none waits for another.
  */
 class DispatcherInputTest {
 
@@ -85,6 +92,50 @@ class DispatcherInputTest {
     assertEquals(List.of(session, 10_001L, ScanRefusal.Reason.BEAM_COUNT),
         List.of(refusal.session(), refusal.sequence(), refusal.reason()));
     assertTrue(refusal.detail().startsWith("the scan has 90 beams"), refusal.detail());
+  }
+
+  @Test
+  void sessionsAtOnceAreEachMappedAsTheSerialCoreMapsThem() throws Exception {
+    ExecutorService gateways = Executors.newFixedThreadPool(3);
+    try {
+      List<Future<Replies>> sessions = new ArrayList<>();
+      for (int k = 0; k < 3; k++) {
+        String session = "at-once-" + k + "-" + System.nanoTime();
+        sessions.add(gateways.submit(() -> WireGateway.replay(stack.amqpUrl(), zk, session,
+            readings, 2, Duration.ofSeconds(180))));
+      }
+      SerialReference serial = SerialReference.run(TestConfigs.acesExcerpt(), readings);
+      for (Future<Replies> session : sessions) {
+        serial.assertSameAs(session.get(240, TimeUnit.SECONDS));
+      }
+    } finally {
+      gateways.shutdownNow();
+    }
+  }
+
+  @Test
+  void aSessionThatStandsStillHoldsNoOtherUp() throws Exception {
+    // the first gateway stops sending after 40 scans, still registered (a robot standing still):
+    // a second is served to its end meanwhile, then the first goes on
+    CountDownLatch paused = new CountDownLatch(1);
+    CountDownLatch resume = new CountDownLatch(1);
+    ExecutorService gateway = Executors.newSingleThreadExecutor();
+    try {
+      Future<Replies> standing = gateway.submit(() -> WireGateway.replay(stack.amqpUrl(), zk,
+          "standing-" + System.nanoTime(), readings, "lossless", 2, Map.of(),
+          Duration.ofSeconds(180), new WireGateway.Progress().pauseBefore(40, paused, resume),
+          -1));
+      assertTrue(paused.await(180, TimeUnit.SECONDS), "the first session reached its pause");
+      Replies moving = WireGateway.replay(stack.amqpUrl(), zk, "moving-" + System.nanoTime(),
+          readings, 2, Duration.ofSeconds(120));
+      resume.countDown();
+      SerialReference serial = SerialReference.run(TestConfigs.acesExcerpt(), readings);
+      serial.assertSameAs(moving);
+      serial.assertSameAs(standing.get(180, TimeUnit.SECONDS));
+    } finally {
+      resume.countDown();
+      gateway.shutdownNow();
+    }
   }
 
   @Test

@@ -11,6 +11,7 @@ import java.util.List;
 import java.util.Map;
 import java.util.TreeMap;
 import java.util.concurrent.BlockingQueue;
+import java.util.concurrent.CountDownLatch;
 import java.util.concurrent.LinkedBlockingQueue;
 import java.util.concurrent.TimeUnit;
 import org.apache.curator.framework.CuratorFramework;
@@ -75,6 +76,21 @@ public final class WireGateway {
     MapReply map;
     TrajectoryReply trajectory;
     long lastStep = -1;
+    int pauseBefore = -1;
+    CountDownLatch paused;
+    CountDownLatch resume;
+
+    /**
+     * Once every scan before {@code sequence} is answered, the gateway sends nothing more —
+     * registered all the while, as a robot standing still — and counts {@code paused} down
+     * until {@code resume} is counted down.
+     */
+    public Progress pauseBefore(int sequence, CountDownLatch paused, CountDownLatch resume) {
+      this.pauseBefore = sequence;
+      this.paused = paused;
+      this.resume = resume;
+      return this;
+    }
   }
 
   /**
@@ -116,7 +132,18 @@ public final class WireGateway {
       while (stopAfter >= 0 ? !poses.containsKey(stopAfter)
           : !poses.containsKey(readings.size() - 1L) || map == null || map.step() < lastStep
               || trajectory == null || trajectory.step() < lastStep) {
-        if (sent < readings.size() && (!lossless || sent - answered - 1 < window)) {
+        if (sent == progress.pauseBefore && answered == sent - 1) {
+          progress.pauseBefore = -1;
+          progress.paused.countDown();
+          if (!progress.resume.await(timeout.toNanos(), TimeUnit.NANOSECONDS)) {
+            throw new AssertionError("session " + session + " paused for longer than " + timeout);
+          }
+          deadline = System.nanoTime() + timeout.toNanos();
+          lastReply = System.nanoTime();
+          continue;
+        }
+        if (sent < readings.size() && sent != progress.pauseBefore
+            && (!lossless || sent - answered - 1 < window)) {
           for (byte[] junk : junkBefore.getOrDefault(sent, List.of())) {
             channel.basicPublish("", scans, null, junk);
           }
