@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# A soak: sessions one after another through one long-lived topology for MINUTES, lossless,
-# optionally with faults injected at random (seeded) intervals of 2–6 minutes.
-#   tools/soak.sh MINUTES [--cluster] [--input LOG] [--faults] [--seed N] [--timeout S] [--out DIR]
+# A soak: sessions one after another through one long-lived topology for MINUTES, lossless
+# (or, with --rate realtime|max [--speed X], overloaded), optionally with faults injected at
+# random (seeded) intervals of 2–6 minutes.
+#   tools/soak.sh MINUTES [--cluster] [--input LOG] [--rate R] [--speed X] [--faults] [--seed N]
+#                 [--timeout S] [--out DIR]
 # Local (default): the topology is `./stormslam serve` (p = 2) on this machine; --faults restarts
 # the broker (stop_app, 5 s, start_app). --cluster: the topology is submitted (p = 2, 2 workers)
 # to the pseudo-distributed cluster, which the soak brings up itself (`./stormslam cluster up
@@ -10,10 +12,12 @@
 # JVMs (tools/faults/workers.sh), which the supervisor relaunches and the topology recovers from
 # its Redis checkpoints.
 # Every minute one row: minute, sessions completed, scans answered, scans lost (a reading a
-# session's run.json does not count as answered; must be 0), sessions whose trajectory.tum or
-# map.pgm differs from the serial core's on the same log (every session maps it with the same
-# seed, so each must equal it byte for byte, faults or not; must be 0), the topology's heap after a full GC
-# and its RSS (cluster: summed over its worker JVMs). The heap is measured between two sessions
+# session's run.json does not count as answered; lossless: must be 0; real time: the dropped),
+# readings processed (the sessions' filter steps), sessions whose trajectory.tum or map.pgm
+# differs from the serial core's on the same log (every session maps it with the same seed, so
+# each must equal it byte for byte, faults or not; lossless only: must be 0), the topology's
+# heap after a full GC now (mid-session: the session's state and what waits for the tasks) and
+# between sessions, and its RSS (cluster: summed over its worker JVMs). The heap is judged between two sessions
 # (the last one over, the next not begun), where the live data is the topology's own and no
 # session's: a leak is what grows there. At the end the verdict on the two figures the README
 # reports: scans lost, sessions differing, and the heap after GC against its value after the first 5 minutes
@@ -24,16 +28,18 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 usage() {
-  echo "usage: tools/soak.sh MINUTES [--cluster] [--input LOG] [--faults] [--seed N] [--timeout S] [--out DIR]" >&2
+  echo "usage: tools/soak.sh MINUTES [--cluster] [--input LOG] [--rate R] [--speed X] [--faults] [--seed N] [--timeout S] [--out DIR]" >&2
   exit 2
 }
 [[ $# -ge 1 && "$1" =~ ^[0-9]+$ && "$1" -ge 1 ]] || usage
 MINUTES=$1; shift
-INPUT="$ROOT/data/aces_300.clf"; FAULTS=0; SEED=1; OUT="$ROOT/out/soak"; CLUSTER=0; TIMEOUT=30
+INPUT="$ROOT/data/aces_300.clf"; FAULTS=0; SEED=1; OUT="$ROOT/out/soak"; CLUSTER=0; TIMEOUT=30; RATE=lossless; SPEED=1
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --cluster) CLUSTER=1; shift ;;
     --input) INPUT="$2"; shift 2 ;;
+    --rate) RATE="$2"; shift 2 ;;
+    --speed) SPEED="$2"; shift 2 ;;
     --faults) FAULTS=1; shift ;;
     --seed) SEED="$2"; shift 2 ;;
     --timeout) TIMEOUT="$2"; shift 2 ;;
@@ -41,6 +47,7 @@ while [[ $# -gt 0 ]]; do
     *) usage ;;
   esac
 done
+[[ "$RATE" =~ ^(lossless|realtime|max)$ ]] || usage
 PORT=5680
 ZK_PORT=2185
 BROKER="amqp://guest:guest@127.0.0.1:$PORT/%2F"  # a private node on loopback: RabbitMQ's guest
@@ -94,9 +101,11 @@ else
   topology_log() { cat "$OUT/serve.log"; }
   say "serving (JVM $JVM)"
 fi
-"$ROOT/stormslam" map "$INPUT" --serial --out "$OUT/serial" --no-progress >"$OUT/serial.log" 2>&1 ||
-  { say "the serial reference failed: see $OUT/serial.log"; exit 1; }
-say "sessions of $(basename "$INPUT") for $MINUTES min$( ((FAULTS)) && echo ', faults injected')"
+if [[ "$RATE" == lossless ]]; then
+  "$ROOT/stormslam" map "$INPUT" --serial --out "$OUT/serial" --no-progress >"$OUT/serial.log" 2>&1 ||
+    { say "the serial reference failed: see $OUT/serial.log"; exit 1; }
+fi
+say "sessions of $(basename "$INPUT") ($RATE$([[ "$RATE" == realtime ]] && echo " ×$SPEED")) for $MINUTES min$( ((FAULTS)) && echo ', faults injected')"
 
 # heap used after a full GC (MB) and RSS (MB) of the topology's JVMs, summed
 heap_after_gc() {
@@ -134,14 +143,14 @@ inject_fault() {
 RANDOM=$SEED
 start=$(date +%s); end=$((start + MINUTES * 60)); next_row=$((start + 60))
 next_fault=$((start + 120 + RANDOM % 240))
-sessions=0; answered=0; lost=0; differing=0; faults=0; kills=0; minute=0; heap5=""; heap="-"
-echo "minute,sessions,answered,lost,differing,faults,heap_after_gc_mb,rss_mb" > "$OUT/soak.csv"
+sessions=0; answered=0; lost=0; processed=0; differing=0; faults=0; kills=0; minute=0; heap5=""; heap="-"
+echo "minute,sessions,answered,lost,processed,differing,faults,heap_now_mb,heap_after_gc_mb,rss_mb" > "$OUT/soak.csv"
 readings=""
 while (( $(date +%s) < end )); do
   n=$((sessions + 1)); dir="$OUT/sessions/$n"
   # the gateway in the background, so that rows and faults keep their times
   "$ROOT/stormslam" replay "$INPUT" --broker "$BROKER" --zk "$ZK" --out "$dir" --no-progress \
-    --timeout "$TIMEOUT" >"$dir.log" 2>&1 &
+    --timeout "$TIMEOUT" --rate "$RATE" --speed "$SPEED" >"$dir.log" 2>&1 &
   gw=$!
   while kill -0 "$gw" 2>/dev/null; do
     now=$(date +%s)
@@ -151,17 +160,17 @@ while (( $(date +%s) < end )); do
     fi
     if ((now >= next_row)); then
       minute=$((minute + 1)); next_row=$((next_row + 60))
-      echo "$minute,$sessions,$answered,$lost,$differing,$faults,$heap,$(rss)" | tee -a "$OUT/soak.csv"
+      echo "$minute,$sessions,$answered,$lost,$processed,$differing,$faults,$(heap_after_gc),$heap,$(rss)" | tee -a "$OUT/soak.csv"
     fi
     sleep 1
   done
   wait "$gw" || say "session $n: the gateway exited $? (log: $dir.log)"
   if [[ -f "$dir/run.json" ]]; then
-    read -r got total session < <("$ROOT/.venv/bin/python" -c \
-      'import json, sys; r = json.load(open(sys.argv[1])); print(r["answered"], r["sent"], r["session"])' "$dir/run.json")
+    read -r got total steps session < <("$ROOT/.venv/bin/python" -c \
+      'import json, sys; r = json.load(open(sys.argv[1])); print(r["answered"], r["sent"], r["steps"], r["session"])' "$dir/run.json")
     readings=${readings:-$total}
-    answered=$((answered + got)); lost=$((lost + readings - got))
-    for f in trajectory.tum map.pgm; do
+    answered=$((answered + got)); lost=$((lost + readings - got)); processed=$((processed + steps))
+    [[ "$RATE" != lossless ]] || for f in trajectory.tum map.pgm; do
       cmp -s "$dir/$f" "$OUT/serial/$f" || { differing=$((differing + 1)); say "session $n: $f differs from the serial core's"; break; }
     done
     for _ in $(seq 60); do topology_log | grep -q "session $session is over" && break; sleep 0.25; done
@@ -174,12 +183,12 @@ while (( $(date +%s) < end )); do
   sessions=$n
 done
 h=$heap
-echo "end,$sessions,$answered,$lost,$differing,$faults,$h,$(rss)" | tee -a "$OUT/soak.csv"
+echo "end,$sessions,$answered,$lost,$processed,$differing,$faults,-,$h,$(rss)" | tee -a "$OUT/soak.csv"
 verdict=0
-((lost == 0)) || { say "LOST $lost scans"; verdict=1; }
+[[ "$RATE" != lossless ]] || ((lost == 0)) || { say "LOST $lost scans"; verdict=1; }
 ((differing == 0)) || { say "$differing sessions differ from the serial core"; verdict=1; }
 if [[ -n "$heap5" ]]; then
   awk -v a="$heap5" -v b="$h" 'BEGIN { d = (b - a) / a * 100; printf "soak: heap after GC %.1f MB at 5 min, %.1f MB at the end (%+.1f%%)\n", a, b, d; exit (d > 10) }' >&2 || verdict=1
 fi
-say "$sessions sessions, $answered scans answered, $lost lost, $differing differing, $faults faults ($kills worker kills) in $MINUTES min (table: $OUT/soak.csv)"
+say "$sessions sessions, $answered scans answered, $lost $([[ "$RATE" == lossless ]] && echo lost || echo dropped), $processed processed, $differing differing, $faults faults ($kills worker kills) in $MINUTES min (table: $OUT/soak.csv)"
 exit $verdict
