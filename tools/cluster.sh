@@ -16,7 +16,7 @@
 #                                            replay, outputs, kill): ./stormslam map --cluster
 #   tools/cluster.sh submit [--name N] [--parallelism P] [--workers W] [--config F]
 #                    [--particles N] [--seed S] [--set K=V] [--zk C] [--session ID] [--step-timeout S]
-#                    [--session-grace S] [--sessions N] [--no-wait]             submit the shaded topology jar (broker URL from
+#                    [--session-grace S] [--sessions N] [--max-scan-rate R] [--no-wait]             submit the shaded topology jar (broker URL from
 #                                            STORMSLAM_BROKER_URL) and wait until it runs
 #   tools/cluster.sh build                   build (if stale) and check the shaded jar
 #   tools/cluster.sh status                  daemons, slots, topologies, the sessions' checkpoints
@@ -433,7 +433,7 @@ cmd_submit() {
       --name) name="${2:?}"; shift 2 ;;
       --zk) zk="${2:?}"; shift 2 ;;
       --no-wait) wait=0; shift ;;
-      --parallelism | --workers | --config | --particles | --seed | --set | --session | --step-timeout | --session-grace | --sessions)
+      --parallelism | --workers | --config | --particles | --seed | --set | --session | --step-timeout | --session-grace | --sessions | --max-scan-rate)
         args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
       *) die "submit: unknown option $1" ;;
     esac

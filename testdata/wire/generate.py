@@ -11,7 +11,7 @@ fields, and "legacy": true for a version-1 map reply, which decodes but re-encod
 version-2 layout} or {"file", "description", "valid": false, "type", "error": kind}. Doubles are JSON numbers (shortest round-trip form);
 float32 ranges are given as their IEEE-754 bit patterns ("ranges_bits") so NaN/inf and
 exact bits compare without ambiguity. A scan refusal's "reason" is its name (beam_count,
-map_extent), not its wire code.
+map_extent, scan_rate), not its wire code.
 """
 
 import json
@@ -208,6 +208,10 @@ def main() -> None:
           "scan_refusal",
           wire.ScanRefusal("Zürich-ü→λ", wire.MAX_COUNTER, wire.RefusalReason.BEAM_COUNT,
                            "361 beams, the session's first scan had 360 (θ −1.5708 … 1.5708 rad)"))
+    valid("scan_refusal_scan_rate.bin", "version 2: a scan refused for the session's scan rate",
+          "scan_refusal",
+          wire.ScanRefusal("aces-0001", 5000, wire.RefusalReason.SCAN_RATE,
+                           "the session sends more than 2000 scans a second (the topology's --max-scan-rate)"))
     longest = "≥" * 85  # 255 bytes: 85 three-byte characters
     valid("scan_refusal_longest_detail.bin", "version 2: a refusal detail of 255 bytes, the longest allowed",
           "scan_refusal", wire.ScanRefusal("s", 0, wire.RefusalReason.MAP_EXTENT, longest))
@@ -311,8 +315,8 @@ def main() -> None:
             header(6, raw_refusal_body(), version=1), E.UNKNOWN_TYPE)
     invalid("bad_scan_refusal_reason_0.bin", "refusal reason 0", "scan_refusal",
             header(6, raw_refusal_body(reason=0), version=2), E.INVALID_VALUE)
-    invalid("bad_scan_refusal_reason_3.bin", "refusal reason 3", "scan_refusal",
-            header(6, raw_refusal_body(reason=3), version=2), E.INVALID_VALUE)
+    invalid("bad_scan_refusal_reason_4.bin", "refusal reason 4", "scan_refusal",
+            header(6, raw_refusal_body(reason=4), version=2), E.INVALID_VALUE)
     invalid("bad_scan_refusal_empty_detail.bin", "an empty refusal detail", "scan_refusal",
             header(6, raw_refusal_body(detail=b""), version=2), E.INVALID_VALUE)
     invalid("bad_scan_refusal_newline.bin", "a line feed in the refusal detail (a forged log line)",

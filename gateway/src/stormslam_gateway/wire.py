@@ -77,9 +77,10 @@ class RefusalReason(enum.Enum):
     golden vectors and run.json use, REFUSAL_CODES the number on the wire."""
     BEAM_COUNT = "beam_count"  # the scan's beam count is not the session's (its first scan's)
     MAP_EXTENT = "map_extent"  # its odometry lies outside the map's extent (maxMapExtent)
+    SCAN_RATE = "scan_rate"  # the session sends faster than the topology's --max-scan-rate
 
 
-REFUSAL_CODES = {RefusalReason.BEAM_COUNT: 1, RefusalReason.MAP_EXTENT: 2}
+REFUSAL_CODES = {RefusalReason.BEAM_COUNT: 1, RefusalReason.MAP_EXTENT: 2, RefusalReason.SCAN_RATE: 3}
 _REFUSAL_REASONS = {code: reason for reason, code in REFUSAL_CODES.items()}
 
 
@@ -262,7 +263,7 @@ class ScanRefusal:
         _check_name("session", self.session, MAX_SESSION_BYTES)
         _check_counter("sequence", self.sequence)
         _invalid(isinstance(self.reason, RefusalReason),
-                 f"refusal reason {self.reason!r}, expected 1 (beam_count) or 2 (map_extent)")
+                 f"refusal reason {self.reason!r}, expected 1 (beam_count), 2 (map_extent) or 3 (scan_rate)")
         _check_name("refusal detail", self.detail, MAX_REFUSAL_DETAIL_BYTES)
         if control := _CONTROL.search(self.detail):
             raise WireFormatError(ErrorKind.INVALID_VALUE,

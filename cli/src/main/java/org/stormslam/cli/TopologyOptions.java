@@ -6,6 +6,7 @@ import java.time.Duration;
 import java.util.HashMap;
 import java.util.Map;
 import org.stormslam.core.config.SlamConfig;
+import org.stormslam.topology.bolts.DispatcherBolt;
 import org.stormslam.topology.broker.TransportException;
 import org.stormslam.topology.checkpoint.CheckpointException;
 import org.stormslam.topology.checkpoint.Checkpoints;
@@ -48,6 +49,12 @@ public final class TopologyOptions {
           + " beyond them waits, its scans in its own queue, until one ends"
           + " (default: ${DEFAULT-VALUE})")
   int sessions;
+
+  @Option(names = "--max-scan-rate", paramLabel = "SCANS",
+      defaultValue = "" + DispatcherBolt.DEFAULT_MAX_SCAN_RATE,
+      description = "the most scans a second one session may send; the ones beyond are refused"
+          + " (scan_rate) (default: ${DEFAULT-VALUE})")
+  int maxScanRate;
 
   @Option(names = "--zk", paramLabel = "CONNECT",
       description = "a running ZooKeeper, e.g. 127.0.0.1:2181 (map: default embedded; submit:"
@@ -173,7 +180,7 @@ public final class TopologyOptions {
   /**
    * The Storm configuration these options add to the topology's: the checkpoints
    * ({@link #checkpointConf}), how long a gone gateway's session is kept and how many sessions
-   * are served at once.
+   * are served at once, and how fast one may send.
    */
   public Map<String, Object> stormConf(boolean cluster) {
     if (sessionGraceSeconds < 0) {
@@ -182,9 +189,13 @@ public final class TopologyOptions {
     if (sessions < 1) {
       throw new UsageException("--sessions " + sessions + ": at least 1");
     }
+    if (maxScanRate < 1) {
+      throw new UsageException("--max-scan-rate " + maxScanRate + ": at least 1");
+    }
     Map<String, Object> conf = checkpointConf(cluster);
     conf.put(LaserScanSpout.KEY_END_GRACE_MS, sessionGraceSeconds * 1000L);
     conf.put(LaserScanSpout.KEY_MAX_SESSIONS, sessions);
+    conf.put(DispatcherBolt.KEY_MAX_SCAN_RATE, maxScanRate);
     return conf;
   }
 

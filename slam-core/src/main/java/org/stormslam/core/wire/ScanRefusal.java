@@ -14,7 +14,9 @@ public record ScanRefusal(String session, long sequence, Reason reason, String d
     /** The scan's beam count is not the session's (its first scan's). */
     BEAM_COUNT(1, "beam_count"),
     /** Its odometry lies outside the map's extent ({@code maxMapExtent}). */
-    MAP_EXTENT(2, "map_extent");
+    MAP_EXTENT(2, "map_extent"),
+    /** The session sends scans faster than the topology's per-session limit. */
+    SCAN_RATE(3, "scan_rate");
 
     private final int code;
     private final String wireName;

@@ -79,7 +79,7 @@ class WireCodecTest {
         () -> new ScanRefusal("s", 1, ScanRefusal.Reason.BEAM_COUNT, "a\u009bb"));
     assertThrows(IllegalArgumentException.class,
         () -> new ScanRefusal("s", 1, ScanRefusal.Reason.BEAM_COUNT, "x".repeat(256)));
-    assertThrows(IllegalArgumentException.class, () -> ScanRefusal.Reason.of(3));
+    assertThrows(IllegalArgumentException.class, () -> ScanRefusal.Reason.of(4));
   }
 
   @Test

@@ -31,6 +31,7 @@ import org.stormslam.topology.messages.StepOutcome;
 import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.spout.LaserScanSpout;
 import org.stormslam.topology.step.DispatchSession;
+import org.stormslam.topology.step.ScanRate;
 
 /**
  * Decodes the gateway's scans and hands them to the session's {@link DispatchSession} (gate,
@@ -44,10 +45,19 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
 
   private static final Logger LOG = LoggerFactory.getLogger(DispatcherBolt.class);
 
+  /**
+   * The most scans a second one session may send (the topology setting {@code
+   * stormslam.session.max.scan.rate}, default 2000: a 40 Hz laser 50 times over; the gateway's
+   * {@code --rate max} sends ~700 a second here); the ones beyond are refused.
+   */
+  public static final String KEY_MAX_SCAN_RATE = "stormslam.session.max.scan.rate";
+  public static final int DEFAULT_MAX_SCAN_RATE = 2000;
+
   private transient OutputCollector collector;
   private transient TopologySettings settings;
   private transient int scanMatchers;
   private transient SessionStates<DispatchSession> sessions;
+  private transient double maxScanRate;
   private transient Counters counters;
   private transient Checkpoints checkpoints;
   private transient RestartFault restartFault;
@@ -63,6 +73,8 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
     this.checkpoints = Checkpoints.fromStormConf(conf);
     this.restartFault = RestartFault.of(conf, "dispatcher");
     this.sessions = new SessionStates<>(conf, "dispatcher", state -> { });
+    this.maxScanRate = ((Number) conf.getOrDefault(KEY_MAX_SCAN_RATE, DEFAULT_MAX_SCAN_RATE))
+        .doubleValue();
   }
 
   @Override
@@ -146,9 +158,9 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
         state = new DispatchSession(session, realtime, settings.slam(), settings.stepTimeout(),
             scanMatchers, counters::inc, checkpoints);
       }
-      sessions.put(session, state);
+      sessions.put(session, state.limitScanRate(new ScanRate(maxScanRate)));
     }
-    state.scan(frame);
+    state.scan(frame, System.nanoTime());
     return state;
   }
 

@@ -133,7 +133,8 @@ public final class DispatchSession {
   private final List<PoseReply> answerAgain = new ArrayList<>();
   /**
    * Refusals to send. Nothing else is kept of a refused scan: sent again, it is refused again
-   * (the limits depend only on the scan, the configuration and the session's first scan).
+   * (the limits depend only on the scan, the configuration and the session's first scan — and,
+   * for the scan rate, on when it arrives).
    */
   private final List<ScanRefusal> refusals = new ArrayList<>();
   /** The rewind under way: waiting for every live task to have gone back. */
@@ -144,6 +145,8 @@ public final class DispatchSession {
   /** Real time: the newest gate-selected scan waiting for the step in flight, or null. */
   private Selected waiting;
   private LaserParams laser;
+  /** The session's scan-rate limit, or null: none. */
+  private ScanRate rate;
   private long lastSequence = -1;
   private int nextReadingIndex;
   private long step;
@@ -234,11 +237,28 @@ public final class DispatchSession {
     return current != null;
   }
 
-  /**
-   * A decoded scan of this session; one that breaks a per-session limit is refused (answered
-   * with a {@link ScanRefusal}, counted), a repeated one answered again or discarded.
-   */
+  /** Refuses the scans that arrive faster than {@code rate} allows (a per-session limit). */
+  public DispatchSession limitScanRate(ScanRate rate) {
+    this.rate = rate;
+    return this;
+  }
+
+  /** {@link #scan(ScanFrame, long)} now. */
   public void scan(ScanFrame frame) {
+    scan(frame, System.nanoTime());
+  }
+
+  /**
+   * A decoded scan of this session, arrived at {@code nowNanos}; one that breaks a per-session
+   * limit is refused (answered with a {@link ScanRefusal}, counted), a repeated one answered
+   * again or discarded.
+   */
+  public void scan(ScanFrame frame, long nowNanos) {
+    if (rate != null && !rate.admit(nowNanos)) {
+      refuse(frame, Reason.SCAN_RATE, "the session sends more than " + (long) rate.perSecond()
+          + " scans a second (the topology's --max-scan-rate)");
+      return;
+    }
     LaserParams l = frame.reading().laser();
     if (laser == null) {
       laser = l;

@@ -183,6 +183,27 @@ class DispatchSessionTest {
     assertEquals(2, sent.answers.size(), "the next scan is taken");
   }
 
+  @Test
+  void scansFasterThanTheSessionsRateLimitAreRefused() throws Exception {
+    Map<String, Long> counted = new ConcurrentHashMap<>();
+    Sent sent = new Sent();
+    DispatchSession d = afterTheFirstStep(counted, sent).limitScanRate(new ScanRate(2));
+    long t = 1_000_000_000L;
+    for (int seq = 1; seq <= 3; seq++) {
+      d.scan(new ScanFrame(SESSION, seq, readings.get(seq)), t);
+    }
+    d.drain(sent);
+    assertEquals(1L, counted.get("rejected"));
+    ScanRefusal refusal = sent.refusals.get(0);
+    assertEquals(List.of(3L, Reason.SCAN_RATE), List.of(refusal.sequence(), refusal.reason()));
+    assertEquals("the session sends more than 2 scans a second (the topology's --max-scan-rate)",
+        refusal.detail());
+    d.scan(new ScanFrame(SESSION, 3, readings.get(3)), t + 500_000_000L);
+    d.drain(sent);
+    assertEquals(1, sent.refusals.size(), "half a second later it is within the limit");
+    assertEquals(4, sent.answers.size(), "the first step's scan and scans 1 to 3 answered");
+  }
+
   /** The gate's motion noise for {@code to}, had {@code from} been processed. */
   private static Pose2D noiseOf(int from, int to) {
     UpdateGate g = new UpdateGate(CONFIG);
