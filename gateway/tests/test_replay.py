@@ -194,6 +194,21 @@ def test_cli_replay_end_to_end(broker_url, cloud_factory, tmp_path):
     assert "cloud refused" not in proc.stderr and f"answered {n}, refused 0, dropped 0" in proc.stderr
 
 
+def test_cli_replay_overloaded_says_what_was_dropped_and_processed(broker_url, cloud_factory, tmp_path):
+    session = f"t-cli-max-{time.time_ns()}"
+    cloud_factory(session=session, drop=lambda seq: seq % 5 == 2, map_every=5)
+    clf = tmp_path / "in.clf"
+    clf.write_text("".join(line for k, line in enumerate(open(ACES_300)) if k < 80))
+    proc = subprocess.run([sys.executable, "-m", "stormslam_gateway", "replay", str(clf), "--broker", broker_url,
+                           "--session", session, "--out", str(tmp_path / "out"), "--timeout", "3",
+                           "--linger", "0.3", "--rate", "max"], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    run = json.loads((tmp_path / "out" / "run.json").read_text())
+    assert run["dropped"] > 0
+    assert (f"stormslam: warning: overloaded: {run['dropped']} scans dropped unanswered" in proc.stderr
+            and f"the filter processed {run['steps']} readings" in proc.stderr), proc.stderr
+
+
 def test_output_ros_bag(broker_url, cloud_factory, tmp_path):
     from rosbags.highlevel import AnyReader
     session = f"t-bag-{time.time_ns()}"

@@ -139,6 +139,11 @@ def _report(args, readings, result, session: str) -> None:
           f"{maps} map replies of {map_bytes} bytes ({map_bytes / max(maps, 1):.0f} per map), "
           f"{result.answered / max(result.elapsed, 1e-9):.1f} replies/s; wrote {', '.join(written)}, "
           f"run.json to {args.out}", file=sys.stderr)
+    if args.rate != "lossless" and (dropped := result.dropped(final=True)):
+        print(f"stormslam: warning: overloaded: {dropped} scans dropped unanswered (the cloud keeps only the "
+              f"newest of the readings its update gate selects while it is busy); the filter processed "
+              f"{result.last_step + 1} readings, fewer than a lossless run, and the map is that of a filter "
+              f"updating less often (lossless: --rate lossless)", file=sys.stderr)
     if result.partial is not None:
         raise PartialRun(f"partial run ({result.partial}); the outputs in {args.out} cover the "
                          f"{result.answered} scans answered")
