@@ -1,5 +1,6 @@
 """The command line: convert, and bad input giving one clear line on stderr and exit status 2."""
 
+import re
 import subprocess
 import sys
 
@@ -86,10 +87,13 @@ def test_replay_unreachable_broker(tmp_path):
     assert "secret" not in proc.stderr
 
 
-def test_session_ids_are_unique_and_safe(tmp_path):
+def test_session_ids_are_unique_safe_and_not_to_be_guessed(tmp_path):
     from stormslam_gateway.session import check_session, new_session
     ids = {new_session(tmp_path / "my bag.v2.bag") for _ in range(3)}
     assert len(ids) == 3 and all(check_session(s) and s.startswith("my_bag_v2-") for s in ids)
+    # 64 random bits after the readable part, also for the longest stem
+    longest = new_session(tmp_path / ("x" * 100 + ".bag"))
+    assert check_session(longest) and re.fullmatch(r"x{28}-\d{8}T\d{6}-[0-9a-f]{16}", longest)
 
 
 def test_replay_unreachable_zookeeper(broker_url, tmp_path):

@@ -1,8 +1,7 @@
 """Session ids and the broker/ZooKeeper names derived from them (docs/gateway-protocol.md)."""
 
-import itertools
-import os
 import re
+import secrets
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -10,15 +9,14 @@ from .errors import GatewayError
 
 _ALLOWED = re.compile(r"[A-Za-z0-9_-]{1,64}")
 ZK_ROOT = "/stormslam/gateways"
-_CALLS = itertools.count()
 
 
 def new_session(input_path: Path) -> str:
-    """`<input stem>-<UTC start yyyymmddThhmmss>-<pid>`, plus `-<n>` for the n-th further
-    session of the same process: readable, and unique per run on a host."""
-    stem = re.sub(r"[^A-Za-z0-9_-]", "_", input_path.stem or input_path.name)[:32] or "input"
-    n = next(_CALLS)
-    return f"{stem}-{datetime.now(timezone.utc):%Y%m%dT%H%M%S}-{os.getpid()}" + (f"-{n}" if n else "")
+    """`<input stem>-<UTC start yyyymmddThhmmss>-<16 random hex digits>`: readable, unique, and
+    not to be guessed (the queue names derive from it: a client of the broker that cannot read
+    the registry cannot find another session's queues by trying names)."""
+    stem = re.sub(r"[^A-Za-z0-9_-]", "_", input_path.stem or input_path.name)[:28] or "input"
+    return f"{stem}-{datetime.now(timezone.utc):%Y%m%dT%H%M%S}-{secrets.token_hex(8)}"
 
 
 def check_session(session: str) -> str:
