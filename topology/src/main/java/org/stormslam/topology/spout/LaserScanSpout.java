@@ -195,6 +195,9 @@ public final class LaserScanSpout extends BaseRichSpout {
         return;
       }
     }
+    if (full()) {
+      return; // no room: the directory need not be read
+    }
     for (Gateway g : waiting()) {
       if (full()) {
         return;
