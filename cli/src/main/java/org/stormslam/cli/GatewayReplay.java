@@ -3,10 +3,12 @@ package org.stormslam.cli;
 import java.io.IOException;
 import java.io.PrintWriter;
 import java.nio.file.Path;
+import java.security.SecureRandom;
 import java.time.ZoneOffset;
 import java.time.ZonedDateTime;
 import java.time.format.DateTimeFormatter;
 import java.util.ArrayList;
+import java.util.HexFormat;
 import java.util.List;
 import java.util.Map;
 import java.util.concurrent.TimeUnit;
@@ -94,13 +96,18 @@ public final class GatewayReplay {
     files.drawTrajectoryIfAsked();
   }
 
-  /** {@code <input stem>-<UTC time>-<pid>}, as the gateway names sessions. */
+  /**
+   * {@code <input stem, 28 characters at most>-<UTC time>-<16 random hex digits>}, as the
+   * gateway names sessions: the queue names derive from it and are not to be guessed.
+   */
   static String sessionId(Path input) {
     String stem = input.getFileName().toString().replaceFirst("\\.[^.]*$", "")
         .replaceAll("[^A-Za-z0-9_-]", "_");
+    stem = stem.isEmpty() ? "input" : stem.substring(0, Math.min(stem.length(), 28));
     String time = ZonedDateTime.now(ZoneOffset.UTC)
         .format(DateTimeFormatter.ofPattern("yyyyMMdd'T'HHmmss"));
-    String id = stem + "-" + time + "-" + ProcessHandle.current().pid();
-    return id.length() <= 64 ? id : id.substring(id.length() - 64);
+    return stem + "-" + time + "-" + HexFormat.of().toHexDigits(RANDOM.nextLong());
   }
+
+  private static final SecureRandom RANDOM = new SecureRandom();
 }
