@@ -10,3 +10,4 @@ xmax: 15
 ymax: 15
 improvedProposal: 0          # the paper ran the reference's proposal (its timings compare with that)
 correlativeScore: 0          # nor a correlative window search: the reference's hill climb alone
+resampleThreshold: 0.5       # and the reference's resampling threshold

@@ -54,7 +54,10 @@ public enum Parameter {
   linearUpdate("process a reading after this much travel (m)", 1.0, 0, 1e6, false),
   angularUpdate("process a reading after this much rotation (rad)", 0.5, 0, 1e6, false),
   temporalUpdate("process a reading after this many seconds; negative = off", -1, -1, 1e9, false),
-  resampleThreshold("resample when Neff < resampleThreshold * particles", 0.5, 0, 1, false),
+  odometryTimeOffset("the odometry given with a scan was measured this many seconds after the"
+      + " scan (negative: before); the filter moves it to the scan's time", 0, -1, 1, false),
+  resampleThreshold("resample when Neff < resampleThreshold * particles (the reference: 0.5)", 0.7,
+      0, 1, false),
   occ_thresh("published map: occupied when hits/visits exceeds this", 0.25, 0, 1, false),
   map_update_interval("seconds of log time between published maps", 5.0, 0, 1e9, false);
 

@@ -209,6 +209,10 @@ public final class SlamConfig {
     return get(Parameter.temporalUpdate);
   }
 
+  public double odometryTimeOffset() {
+    return get(Parameter.odometryTimeOffset);
+  }
+
   public double resampleThreshold() {
     return get(Parameter.resampleThreshold);
   }

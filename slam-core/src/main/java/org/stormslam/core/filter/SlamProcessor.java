@@ -24,6 +24,7 @@ import org.stormslam.core.sensor.LaserReading;
 public final class SlamProcessor implements AutoCloseable {
 
   private final SlamConfig config;
+  private final OdometryPairing pairing;
   private final UpdateGate gate;
   private final ParallelUpdate updater;
   private final FilterStep filterStep;
@@ -44,6 +45,7 @@ public final class SlamProcessor implements AutoCloseable {
   /** A processor whose particle updates run on {@code threads} threads (≥ 1); close it after. */
   public SlamProcessor(SlamConfig config, int threads) {
     this.config = config.validated();
+    this.pairing = new OdometryPairing(this.config);
     this.gate = new UpdateGate(config);
     this.updater = new ParallelUpdate(this.config, threads);
     this.filterStep = new FilterStep(this.config);
@@ -57,12 +59,13 @@ public final class SlamProcessor implements AutoCloseable {
    * Feeds the next reading; a result when the gate let it through, else empty. A reading outside
    * the map's extent ({@link MapExtent}) is refused: an IllegalArgumentException naming it.
    */
-  public Optional<StepResult> process(LaserReading reading) {
-    MapExtent.refusal(config, reading).ifPresent(why -> {
+  public Optional<StepResult> process(LaserReading given) {
+    MapExtent.refusal(config, given).ifPresent(why -> {
       throw new IllegalArgumentException(String.format(Locale.ROOT, "reading %d at %.6f s: %s",
-          readingIndex + 1, reading.stamp(), why));
+          readingIndex + 1, given.stamp(), why));
     });
     readingIndex++;
+    LaserReading reading = pairing.pair(given);
     odometry.add(new StampedPose(reading.stamp(), reading.odometry()));
     if (!gate.accept(reading)) {
       return Optional.empty();

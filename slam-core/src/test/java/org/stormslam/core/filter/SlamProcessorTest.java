@@ -163,10 +163,11 @@ class SlamProcessorTest {
     assertEquals(false, defaults.reports().get(0).resampled(), "never on the first reading");
     for (StepReport r : defaults.reports()) {
       assertTrue(r.neff() >= 1 - 1e-9 && r.neff() <= 30 + 1e-9, "neff " + r.neff());
+      double threshold = SlamConfig.defaults().resampleThreshold() * 30;
       if (r.resampled()) {
-        assertTrue(r.neff() < 0.5 * 30, "resampled at neff " + r.neff());
+        assertTrue(r.neff() < threshold, "resampled at neff " + r.neff());
       } else if (r.readingIndex() > 0) {
-        assertTrue(r.neff() >= 0.5 * 30, "not resampled at neff " + r.neff());
+        assertTrue(r.neff() >= threshold, "not resampled at neff " + r.neff());
       }
     }
   }
@@ -205,8 +206,8 @@ class SlamProcessorTest {
   }
 
   /**
-   * Measured with the current code (ROS defaults, seed 42): translation 0.0495 ± 0.0465 m,
-   * rotation 2.03 ± 2.15°, over the 36 relations of {@code data/aces.relations} that fall in
+   * Measured with the current code (the defaults, seed 42): translation 0.0513 ± 0.0480 m,
+   * rotation 2.04 ± 2.24°, over the 36 relations of {@code data/aces.relations} that fall in
    * the 300 s of the log. The bounds leave a margin for deliberate small changes, not for a
    * broken filter (published GMapping on all of ACES: 0.060 m).
    */

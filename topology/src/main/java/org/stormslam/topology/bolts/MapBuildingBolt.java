@@ -17,6 +17,7 @@ import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
 import org.stormslam.core.config.Parameter;
 import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.filter.OdometryPairing;
 import org.stormslam.core.filter.Trajectories;
 import org.stormslam.core.filter.TrajectoryNode;
 import org.stormslam.core.geometry.Pose2D;
@@ -149,11 +150,14 @@ public final class MapBuildingBolt extends BaseRichBolt {
 
   private void restore(String id) {
     Session restored = new Session(id, config);
+    // the log keeps scans as sent: paired again from the first, as the dispatcher paired them
+    OdometryPairing pairing = new OdometryPairing(config);
     for (TakenScan s : checkpoints.scansFrom(id, 0)) {
-      restored.odometry.add(new StampedPose(s.reading().stamp(), s.reading().odometry()));
+      LaserReading reading = pairing.pair(s.reading());
+      restored.odometry.add(new StampedPose(reading.stamp(), reading.odometry()));
       restored.sequences.add(s.sequence());
       if (s.processed()) {
-        restored.processed.put(s.index(), s.reading());
+        restored.processed.put(s.index(), reading);
       }
     }
     sessions.put(id, restored);

@@ -18,6 +18,7 @@ import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.filter.MapExtent;
+import org.stormslam.core.filter.OdometryPairing;
 import org.stormslam.core.filter.UpdateGate;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.sensor.LaserParams;
@@ -95,6 +96,7 @@ public final class DispatchSession {
   private final Checkpoints checkpoints;
   private final int taskCount;
   private final Kryo kryo = SlamKryo.create();
+  private OdometryPairing pairing;
   private UpdateGate gate;
   /** The state after the last complete checkpoint (or at the start); the scans taken since. */
   private DispatchSnapshot snapshot;
@@ -177,6 +179,7 @@ public final class DispatchSession {
     this.taskCount = taskCount;
     this.events = events;
     this.checkpoints = checkpoints;
+    this.pairing = new OdometryPairing(config);
     this.gate = new UpdateGate(config);
     if (checkpoints != null) {
       takeSnapshot();
@@ -229,13 +232,14 @@ public final class DispatchSession {
 
   /** The answer to taken scan {@code s} as the snapshot's state gives it (as for a gated scan). */
   private PoseReply answerFromSnapshot(TakenScan s) {
-    Pose2D since = s.reading().odometry().ominus(snapshot.lastBestOdometry());
+    // the odometry the gate saw last is that scan's, paired (the log keeps scans as sent)
+    Pose2D since = snapshot.gate().state().lastOdometry().ominus(snapshot.lastBestOdometry());
     return new PoseReply(session, snapshot.lastStep(), s.sequence(),
         snapshot.lastBest().oplus(since), snapshot.lastCovariance(), List.of());
   }
 
   private void takeSnapshot() {
-    snapshot = new DispatchSnapshot(gate.copy(), nextReadingIndex, step, previousOdometry,
+    snapshot = new DispatchSnapshot(pairing.copy(), gate.copy(), nextReadingIndex, step, previousOdometry,
         lastBest, lastBestOdometry, lastCovariance, lastStep,
         unanswered.isEmpty() ? highestTaken : Collections.min(unanswered) - 1, laser);
     takenSinceSnapshot.clear();
@@ -400,6 +404,7 @@ public final class DispatchSession {
       recoveringSince = System.nanoTime();
     }
     replayed += takenSinceSnapshot.size();
+    pairing = snapshot.pairing().copy();
     gate = snapshot.gate().copy();
     nextReadingIndex = snapshot.nextReadingIndex();
     step = snapshot.step();
@@ -528,8 +533,9 @@ public final class DispatchSession {
   }
 
   /**
-   * Takes {@code frame} through the update gate: a rejected scan is answered (with the last best
-   * pose composed with the odometry since) and null returned; a selected one is returned.
+   * Takes {@code frame} through the odometry pairing and the update gate: a rejected scan is
+   * answered (with the last best pose composed with the odometry since) and null returned; a
+   * selected one is returned, with its odometry paired.
    */
   private Selected gate(ScanFrame frame, Out out) {
     if (frame.sequence() > highestTaken) {
@@ -537,13 +543,14 @@ public final class DispatchSession {
       unanswered.add(frame.sequence());
     }
     int index = nextReadingIndex++;
-    LaserReading reading = frame.reading();
+    LaserReading reading = pairing.pair(frame.reading());
     boolean processed = gate.accept(reading);
     if (checkpoints != null) {
+      // as sent: taken again, it goes through the pairing again from the snapshot's
       takenSinceSnapshot.add(frame);
       if (index > loggedThrough) {
         // before anything is sent of it: a restarted dispatcher takes it again
-        TakenScan taken = new TakenScan(index, frame.sequence(), processed, reading);
+        TakenScan taken = new TakenScan(index, frame.sequence(), processed, frame.reading());
         if (checkpoints.attempt("dispatcher", session, () -> checkpoints.log(session, taken))) {
           loggedThrough = index;
         } else {
@@ -559,7 +566,8 @@ public final class DispatchSession {
           lastCovariance, List.of()), out);
       return null;
     }
-    return new Selected(frame, index, gate.motionNoise());
+    return new Selected(new ScanFrame(session, frame.sequence(), reading), index,
+        gate.motionNoise());
   }
 
   /** Starts the step of a gate-selected scan. */

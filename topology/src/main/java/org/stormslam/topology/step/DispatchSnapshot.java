@@ -3,9 +3,13 @@ package org.stormslam.topology.step;
 import com.esotericsoftware.kryo.Kryo;
 import com.esotericsoftware.kryo.io.Input;
 import com.esotericsoftware.kryo.io.Output;
+import java.util.ArrayList;
+import java.util.List;
 import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.filter.OdometryPairing;
 import org.stormslam.core.filter.UpdateGate;
 import org.stormslam.core.geometry.Pose2D;
+import org.stormslam.core.geometry.StampedPose;
 import org.stormslam.core.sensor.LaserParams;
 import org.stormslam.topology.kryo.SlamKryo;
 
@@ -17,12 +21,18 @@ import org.stormslam.topology.kryo.SlamKryo;
  * @param answeredThrough every scan up to this sequence is answered
  * @param laser the session's laser (its first scan's), or null before the first scan
  */
-record DispatchSnapshot(UpdateGate gate, int nextReadingIndex, long step,
+record DispatchSnapshot(OdometryPairing pairing, UpdateGate gate, int nextReadingIndex, long step,
     Pose2D previousOdometry, Pose2D lastBest, Pose2D lastBestOdometry, double[] lastCovariance,
     long lastStep, long answeredThrough, LaserParams laser) {
 
   byte[] encode(Kryo kryo) {
     Output out = new Output(512, SlamKryo.MAX_MESSAGE_BYTES);
+    List<StampedPose> track = pairing.state();
+    out.writeVarInt(track.size(), true);
+    for (StampedPose p : track) {
+      out.writeDouble(p.stamp());
+      kryo.writeObject(out, p.pose());
+    }
     UpdateGate.State g = gate.state();
     kryo.writeObjectOrNull(out, g.lastOdometry(), Pose2D.class);
     out.writeDouble(g.lastProcessedStamp());
@@ -51,6 +61,16 @@ record DispatchSnapshot(UpdateGate gate, int nextReadingIndex, long step,
 
   static DispatchSnapshot decode(Kryo kryo, byte[] bytes, SlamConfig config) {
     Input in = new Input(bytes);
+    int kept = in.readVarInt(true);
+    if (kept > OdometryPairing.MAX_KEPT) {
+      throw new IllegalArgumentException("a dispatcher snapshot with " + kept
+          + " odometry poses kept (at most " + OdometryPairing.MAX_KEPT + ")");
+    }
+    List<StampedPose> track = new ArrayList<>(kept);
+    for (int k = 0; k < kept; k++) {
+      track.add(new StampedPose(in.readDouble(), kryo.readObject(in, Pose2D.class)));
+    }
+    OdometryPairing pairing = OdometryPairing.restore(config, track);
     UpdateGate gate = UpdateGate.restore(config, new UpdateGate.State(
         kryo.readObjectOrNull(in, Pose2D.class), in.readDouble(), in.readDouble(),
         in.readDouble(), in.readBoolean(), in.readDouble(), in.readDouble(), in.readDouble(),
@@ -64,7 +84,7 @@ record DispatchSnapshot(UpdateGate gate, int nextReadingIndex, long step,
     long lastStep = in.readVarLong(true);
     long answeredThrough = in.readVarLong(true) - 1;
     LaserParams laser = kryo.readObjectOrNull(in, LaserParams.class);
-    return new DispatchSnapshot(gate, nextReadingIndex, step, previousOdometry, lastBest,
+    return new DispatchSnapshot(pairing, gate, nextReadingIndex, step, previousOdometry, lastBest,
         lastBestOdometry, covariance, lastStep, answeredThrough, laser);
   }
 }

@@ -3,8 +3,10 @@ package org.stormslam.topology.step;
 import static org.junit.jupiter.api.Assertions.assertArrayEquals;
 import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertFalse;
+import static org.junit.jupiter.api.Assertions.assertNotEquals;
 import static org.junit.jupiter.api.Assertions.assertTrue;
 
+import java.nio.file.Path;
 import java.time.Duration;
 import java.util.ArrayList;
 import java.util.List;
@@ -20,12 +22,14 @@ import org.junit.jupiter.api.Test;
 import org.junit.jupiter.params.ParameterizedTest;
 import org.junit.jupiter.params.provider.CsvSource;
 import org.junit.jupiter.params.provider.ValueSource;
+import org.stormslam.core.config.Parameter;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.filter.Particle;
 import org.stormslam.core.filter.ParticleUpdater;
 import org.stormslam.core.filter.SlamProcessor.StepResult;
 import org.stormslam.core.filter.SlamProcessor;
 import org.stormslam.core.input.LogReaders;
+import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.map.PatchIds;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;
@@ -116,6 +120,22 @@ class StepProtocolEqualsSerialTest {
     }
   }
 
+  @ParameterizedTest(name = "odometry 100 ms ahead of the scans, paired back; {0} restarted")
+  @ValueSource(strings = {"nobody", "dispatcher"})
+  void odometryPairedToTheScansTimeIsTheSerialCoresToo(String who) throws Exception {
+    // the dispatcher pairs every scan it takes, and again from its snapshot after a rewind or
+    // a restart: the serial core pairs the same log once
+    Path log = TestData.repoRoot().resolve("testdata/degraded/aces_300_offset100.clf");
+    SlamConfig paired = TestConfigs.acesExcerpt().with(Parameter.odometryTimeOffset, 0.1);
+    Checkpoints checkpoints = Checkpoints.fromStormConf(
+        Map.of(Checkpoints.KEY_STORE, "memory", Checkpoints.KEY_INTERVAL, 5));
+    Run run = run(2, null, checkpoints, NONE, 0, Duration.ofMillis(700),
+        who.equals("nobody") ? null : new Restart(who, 17), paired, log);
+    run.assertEqualsSerial();
+    assertNotEquals(new Run(run.readings, TestConfigs.acesExcerpt()).bestPoses(),
+        run.bestPoses(), "the pairing changes the result on this log");
+  }
+
   @Test
   void lostReassignmentMessagesCostARewindNotTheResult() throws Exception {
     // with checkpoints, a step whose reassignment lost a message (a task kept or substituted
@@ -183,6 +203,11 @@ class StepProtocolEqualsSerialTest {
       for (LaserReading r : readings) {
         serialSteps.add(serial.process(r));
       }
+    }
+
+    /** The serial core's best pose at every processed reading. */
+    List<Pose2D> bestPoses() {
+      return serialSteps.stream().flatMap(Optional::stream).map(StepResult::bestPose).toList();
     }
 
     long[] faults() {
@@ -260,8 +285,14 @@ class StepProtocolEqualsSerialTest {
 
   private static Run run(int p, FaultPlan plan, Checkpoints checkpoints, int silent,
       long silentFrom, Duration timeout, Restart restart) throws Exception {
-    SlamConfig config = TestConfigs.acesExcerpt();
-    List<LaserReading> readings = LogReaders.read(TestData.shipped("aces_300.clf"));
+    return run(p, plan, checkpoints, silent, silentFrom, timeout, restart,
+        TestConfigs.acesExcerpt(), TestData.shipped("aces_300.clf"));
+  }
+
+  private static Run run(int p, FaultPlan plan, Checkpoints checkpoints, int silent,
+      long silentFrom, Duration timeout, Restart restart, SlamConfig config, Path log)
+      throws Exception {
+    List<LaserReading> readings = LogReaders.read(log);
     Run run = new Run(readings, config);
     run.silent = silent;
     String session = "protocol-" + p + "-" + SESSIONS.incrementAndGet();
