@@ -129,14 +129,20 @@ def test_bad_options_are_refused(options, text):
         degrade(track(DRIVE), options)
 
 
-def test_command_writes_the_shipped_fixture(tmp_path):
-    """The fixture testdata/degraded/aces_300_slip50.clf is this command's output."""
-    out = tmp_path / "slip.clf"
-    proc = run("degrade", ACES_300, out, "--turn-slip", "0.5")
+@pytest.mark.parametrize("name, options, described, changed", [
+    ("aces_300_slip50.clf", ["--turn-slip", "0.5"], "turn_slip=0.5", "turns 84,"),
+    ("aces_300_offset100.clf", ["--time-offset", "0.1"], "time_offset=0.1", "frozen 0 "),
+    ("aces_300_dropout2.clf", ["--dropout", "2", "--dropout-every", "20"],
+     "dropout=2.0 dropout_every=20.0", "frozen 24 "),
+])
+def test_command_writes_the_shipped_fixtures(tmp_path, name, options, described, changed):
+    """The fixtures in testdata/degraded/ are this command's output."""
+    out = tmp_path / name
+    proc = run("degrade", ACES_300, out, *options)
     assert proc.returncode == 0, proc.stderr
-    assert "turns 84," in proc.stderr
-    assert out.read_text().startswith("# written by stormslam degrade from aces_300.clf: turn_slip=0.5\n")
-    assert out.read_bytes() == FIXTURE.read_bytes()
+    assert changed in proc.stderr
+    assert out.read_text().startswith(f"# written by stormslam degrade from aces_300.clf: {described}\n")
+    assert out.read_bytes() == (FIXTURE.parent / name).read_bytes()
     assert len(read_carmen(out)) == len(read_carmen(ACES_300))
 
 

@@ -209,6 +209,10 @@ public final class SlamConfig {
     return get(Parameter.temporalUpdate);
   }
 
+  public double frozenUpdate() {
+    return get(Parameter.frozenUpdate);
+  }
+
   public double odometryTimeOffset() {
     return get(Parameter.odometryTimeOffset);
   }

@@ -1,5 +1,6 @@
 package org.stormslam.core.filter;
 
+import java.util.Arrays;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.motion.MotionModel;
@@ -18,12 +19,29 @@ import org.stormslam.core.sensor.LaserReading;
  * once with that spread. Drawing once from the whole motion instead (σ linear in a metre of
  * travel rather than in √K small steps) spreads the particles several times wider; on ACES with
  * the ROS defaults that failed loop closures on some seeds.
+ *
+ * <p>Frozen odometry (stormslam's own, {@code frozenUpdate}): odometry that has not changed at
+ * all for {@code frozenUpdate} seconds and {@value #FROZEN_REPEATS} readings while the scans show
+ * motion — a quarter of their beams have moved by more than three map cells since the odometry
+ * last changed (a quarter, not the median: driving down a corridor moves only the beams ahead
+ * and behind; three cells: ACES's ranges come in 5 cm steps, and standing still for a minute
+ * its robot sees a quarter of them change by one step, and by two as people walk by) —
+ * is taken as lost, not as a robot standing still, and the reading is processed; while it stays
+ * frozen, so is one every {@code frozenUpdate} seconds whose scan moved against the last one
+ * processed: the scan matcher finds the motion the odometry did not report, a little at a time.
+ * (Fewer repeats are not enough: the Intel log pairs single scans from other moments with an
+ * unchanged odometry pose, half their beams metres away.) The
+ * reference (and {@code frozenUpdate: 0}) waits for the odometry to move again, and the motion of
+ * a dropout is never matched: two seconds at walking pace are a metre, beyond any search window.
  */
 public final class UpdateGate {
 
   private final double linearUpdate;
   private final double angularUpdate;
   private final double temporalUpdate;
+  private final SlamConfig config;
+  /** Readings that repeat the odometry before it counts as frozen (with frozenUpdate). */
+  static final int FROZEN_REPEATS = 3;
   private Pose2D lastOdometry;
   private double lastProcessedStamp;
   private double linear;
@@ -34,8 +52,14 @@ public final class UpdateGate {
   private double varY;
   private double varTheta;
   private Pose2D noise = Pose2D.ZERO;
+  // since when the odometry has not changed, and the scan then (or at the last reading
+  // processed since)
+  private double stillSince;
+  private float[] stillRanges;
+  private int stillRepeats;
 
   public UpdateGate(SlamConfig config) {
+    this.config = config;
     this.motion = new MotionModel(config);
     this.linearUpdate = config.linearUpdate();
     this.angularUpdate = config.angularUpdate();
@@ -48,11 +72,11 @@ public final class UpdateGate {
    */
   public record State(Pose2D lastOdometry, double lastProcessedStamp, double linear,
       double angular, boolean started, double varX, double varY, double varTheta,
-      Pose2D noise) {}
+      Pose2D noise, double stillSince, float[] stillRanges, int stillRepeats) {}
 
   public State state() {
     return new State(lastOdometry, lastProcessedStamp, linear, angular, started, varX, varY,
-        varTheta, noise);
+        varTheta, noise, stillSince, stillRanges, stillRepeats);
   }
 
   /** A gate of {@code config} in state {@code s}. */
@@ -64,7 +88,7 @@ public final class UpdateGate {
 
   /** A gate in this one's state that goes on independently (a checkpoint of the gate). */
   public UpdateGate copy() {
-    UpdateGate c = new UpdateGate(motion, linearUpdate, angularUpdate, temporalUpdate);
+    UpdateGate c = new UpdateGate(config, motion);
     c.set(state());
     return c;
   }
@@ -79,14 +103,17 @@ public final class UpdateGate {
     varY = s.varY();
     varTheta = s.varTheta();
     noise = s.noise();
+    stillSince = s.stillSince();
+    stillRanges = s.stillRanges(); // never written to: a reading's ranges, or null
+    stillRepeats = s.stillRepeats();
   }
 
-  private UpdateGate(MotionModel motion, double linearUpdate, double angularUpdate,
-      double temporalUpdate) {
+  private UpdateGate(SlamConfig config, MotionModel motion) {
+    this.config = config;
     this.motion = motion;
-    this.linearUpdate = linearUpdate;
-    this.angularUpdate = angularUpdate;
-    this.temporalUpdate = temporalUpdate;
+    this.linearUpdate = config.linearUpdate();
+    this.angularUpdate = config.angularUpdate();
+    this.temporalUpdate = config.temporalUpdate();
   }
 
   /** Whether {@code reading} is to be processed; call once per reading, in order. */
@@ -96,7 +123,16 @@ public final class UpdateGate {
       started = true;
       lastOdometry = odom;
       lastProcessedStamp = reading.stamp();
+      stillSince = reading.stamp();
+      stillRanges = reading.ranges();
       return true;
+    }
+    if (odom.equals(lastOdometry)) {
+      stillRepeats++;
+    } else {
+      stillSince = reading.stamp();
+      stillRanges = reading.ranges();
+      stillRepeats = 0;
     }
     double dx = odom.x() - lastOdometry.x();
     double dy = odom.y() - lastOdometry.y();
@@ -110,7 +146,8 @@ public final class UpdateGate {
     boolean due =
         linear >= linearUpdate
             || angular >= angularUpdate
-            || (temporalUpdate >= 0 && reading.stamp() - lastProcessedStamp > temporalUpdate);
+            || (temporalUpdate >= 0 && reading.stamp() - lastProcessedStamp > temporalUpdate)
+            || movedWhileFrozen(reading);
     if (due) {
       linear = 0;
       angular = 0;
@@ -121,6 +158,48 @@ public final class UpdateGate {
       varTheta = 0;
     }
     return due;
+  }
+
+  /**
+   * Whether {@code reading} comes after {@code frozenUpdate} seconds of unchanged odometry (and as
+   * long since the last processed reading, and FROZEN_REPEATS readings)
+   * with a quarter of its beams moved by more than three map cells against the scan of then;
+   * such a reading becomes the new scan of then.
+   */
+  private boolean movedWhileFrozen(LaserReading reading) {
+    double frozenUpdate = config.frozenUpdate();
+    if (frozenUpdate <= 0 || reading.stamp() - stillSince < frozenUpdate
+        || stillRepeats < FROZEN_REPEATS
+        || reading.stamp() - lastProcessedStamp < frozenUpdate
+        || stillRanges.length != reading.ranges().length
+        || upperQuartileChange(reading, stillRanges) <= 3 * config.delta()) {
+      return false;
+    }
+    stillRanges = reading.ranges();
+    stillSince = reading.stamp();
+    return true;
+  }
+
+  /**
+   * The upper quartile of |r − r'| over the beams that are returns within the usable range in
+   * both scans; 0 when none are.
+   */
+  private double upperQuartileChange(LaserReading reading, float[] before) {
+    double rangeMin = reading.laser().rangeMin();
+    double usable = config.maxUrange(reading.laser().rangeMax());
+    float[] now = reading.ranges();
+    double[] d = new double[now.length];
+    int n = 0;
+    for (int i = 0; i < now.length; i++) {
+      if (now[i] > rangeMin && now[i] < usable && before[i] > rangeMin && before[i] < usable) {
+        d[n++] = Math.abs(now[i] - before[i]);
+      }
+    }
+    if (n == 0) {
+      return 0;
+    }
+    Arrays.sort(d, 0, n);
+    return d[3 * n / 4];
   }
 
   /**

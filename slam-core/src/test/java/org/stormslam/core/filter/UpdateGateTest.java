@@ -4,10 +4,14 @@ import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertFalse;
 import static org.junit.jupiter.api.Assertions.assertTrue;
 
+import java.util.ArrayList;
+import java.util.List;
 import org.junit.jupiter.api.Test;
 import org.stormslam.core.config.Parameter;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.geometry.Pose2D;
+import org.stormslam.core.sensor.LaserParams;
+import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.Scans;
 
 class UpdateGateTest {
@@ -152,5 +156,65 @@ class UpdateGateTest {
   private static void assertArrayEquals(boolean[] expected, boolean[] actual) {
     org.junit.jupiter.api.Assertions.assertArrayEquals(expected, actual,
         java.util.Arrays.toString(actual));
+  }
+
+  private static final LaserParams LASER = Scans.laser(181, -Math.PI / 2, Math.PI / 180);
+
+  /**
+   * A robot driving along x at {@code speed} m/s in a 10 × 8 m room (a quarter of the beams see the wall ahead), a scan every 0.1 s for
+   * 6 s (ranges ±1 cm), whose odometry reports the pose of 2 s for the readings after it up to 4 s; which of
+   * those readings the gate of {@code config} accepts.
+   */
+  private static List<Double> acceptedWhileFrozen(SlamConfig config, double speed) {
+    UpdateGate gate = new UpdateGate(config);
+    List<Double> accepted = new ArrayList<>();
+    for (int k = 0; k < 60; k++) {
+      double t = 0.1 * k;
+      boolean frozen = k > 20 && k < 40;
+      Pose2D truth = new Pose2D(2 + speed * t, 4, 0);
+      Pose2D odometry = frozen ? new Pose2D(2 + speed * 2, 4, 0) : truth;
+      float[] ranges = Scans.boxRoom(LASER, truth, 0, 0, 10, 8);
+      for (int i = 0; i < ranges.length; i++) {
+        ranges[i] += 0.01f * ((i + k) % 3 - 1); // ±1 cm of range noise
+      }
+      if (gate.accept(new LaserReading(t, odometry, LASER, ranges)) && frozen) {
+        accepted.add(t);
+      }
+    }
+    return accepted;
+  }
+
+  @Test
+  void frozenOdometryWhileTheScansMoveIsTakenAsLostAndReadingsAreProcessed() {
+    List<Double> frozen = acceptedWhileFrozen(SlamConfig.defaults(), 0.5);
+    assertFalse(frozen.isEmpty(), "nothing processed in 2 s of frozen odometry");
+    assertTrue(frozen.get(0) >= 2 + 0.1 * UpdateGate.FROZEN_REPEATS - 1e-9
+        && frozen.get(0) >= 2 + 0.3 - 1e-9,
+        "not before " + UpdateGate.FROZEN_REPEATS + " readings repeat the odometry: " + frozen);
+    for (int k = 1; k < frozen.size(); k++) {
+      assertTrue(frozen.get(k) - frozen.get(k - 1) >= 0.3 - 1e-9, "frozenUpdate apart: " + frozen);
+    }
+    assertTrue(frozen.size() >= 4, "about one every 0.3 s: " + frozen);
+  }
+
+  @Test
+  void aRobotStandingStillIsNotProcessed() {
+    assertEquals(List.of(), acceptedWhileFrozen(SlamConfig.defaults(), 0));
+  }
+
+  @Test
+  void withFrozenUpdateOffTheGateWaitsForTheOdometryAsTheReferenceDoes() {
+    assertEquals(List.of(), acceptedWhileFrozen(Scans.config(Parameter.frozenUpdate, 0), 0.5));
+  }
+
+  @Test
+  void aScanFromAnotherMomentUnderUnchangedOdometryIsNotAFreeze() {
+    // as in the Intel log: one scan far from its neighbours, the odometry pose repeated once
+    UpdateGate gate = new UpdateGate(SlamConfig.defaults());
+    Pose2D here = new Pose2D(3, 4, 0);
+    gate.accept(new LaserReading(0, here, LASER, Scans.boxRoom(LASER, here, 0, 0, 10, 8)));
+    Pose2D elsewhere = new Pose2D(6, 4, 0.5);
+    assertFalse(gate.accept(
+        new LaserReading(0.5, here, LASER, Scans.boxRoom(LASER, elsewhere, 0, 0, 10, 8))));
   }
 }

@@ -43,6 +43,13 @@ record DispatchSnapshot(OdometryPairing pairing, UpdateGate gate, int nextReadin
     out.writeDouble(g.varY());
     out.writeDouble(g.varTheta());
     kryo.writeObject(out, g.noise());
+    out.writeDouble(g.stillSince());
+    out.writeBoolean(g.stillRanges() != null);
+    if (g.stillRanges() != null) {
+      out.writeVarInt(g.stillRanges().length, true);
+      out.writeFloats(g.stillRanges(), 0, g.stillRanges().length);
+    }
+    out.writeVarInt(g.stillRepeats(), true);
     out.writeVarInt(nextReadingIndex, true);
     out.writeVarLong(step, true);
     kryo.writeObjectOrNull(out, previousOdometry, Pose2D.class);
@@ -57,6 +64,18 @@ record DispatchSnapshot(OdometryPairing pairing, UpdateGate gate, int nextReadin
     out.writeVarLong(answeredThrough + 1, true);
     kryo.writeObjectOrNull(out, laser, LaserParams.class);
     return out.toBytes();
+  }
+
+  /** The gate's scan of the last stillness: at most a laser's beams. */
+  private static float[] readRanges(Input in) {
+    if (!in.readBoolean()) {
+      return null;
+    }
+    int n = in.readVarInt(true);
+    if (n > LaserParams.MAX_BEAMS) {
+      throw new IllegalArgumentException("a dispatcher snapshot with a scan of " + n + " beams");
+    }
+    return in.readFloats(n);
   }
 
   static DispatchSnapshot decode(Kryo kryo, byte[] bytes, SlamConfig config) {
@@ -74,7 +93,8 @@ record DispatchSnapshot(OdometryPairing pairing, UpdateGate gate, int nextReadin
     UpdateGate gate = UpdateGate.restore(config, new UpdateGate.State(
         kryo.readObjectOrNull(in, Pose2D.class), in.readDouble(), in.readDouble(),
         in.readDouble(), in.readBoolean(), in.readDouble(), in.readDouble(), in.readDouble(),
-        kryo.readObject(in, Pose2D.class)));
+        kryo.readObject(in, Pose2D.class), in.readDouble(), readRanges(in),
+        in.readVarInt(true)));
     int nextReadingIndex = in.readVarInt(true);
     long step = in.readVarLong(true);
     Pose2D previousOdometry = kryo.readObjectOrNull(in, Pose2D.class);

@@ -120,20 +120,29 @@ class StepProtocolEqualsSerialTest {
     }
   }
 
-  @ParameterizedTest(name = "odometry 100 ms ahead of the scans, paired back; {0} restarted")
-  @ValueSource(strings = {"nobody", "dispatcher"})
-  void odometryPairedToTheScansTimeIsTheSerialCoresToo(String who) throws Exception {
-    // the dispatcher pairs every scan it takes, and again from its snapshot after a rewind or
-    // a restart: the serial core pairs the same log once
-    Path log = TestData.repoRoot().resolve("testdata/degraded/aces_300_offset100.clf");
-    SlamConfig paired = TestConfigs.acesExcerpt().with(Parameter.odometryTimeOffset, 0.1);
+  @ParameterizedTest(name = "{0}, {1} restarted")
+  @CsvSource({"offset100, nobody", "offset100, dispatcher", "dropout2, dispatcher"})
+  void whatTheDispatcherDoesForBadOdometryIsTheSerialCoresToo(String fixture, String who)
+      throws Exception {
+    // offset100: odometry 100 ms ahead of the scans, paired back (odometryTimeOffset); dropout2:
+    // the odometry frozen for 2 s now and then, readings taken in by the gate all the same
+    // (frozenUpdate). The dispatcher pairs and gates every scan it takes, and again from its
+    // snapshot after a rewind or a restart; the serial core does it once.
+    Path log = TestData.repoRoot().resolve("testdata/degraded/aces_300_" + fixture + ".clf");
+    boolean offset = fixture.equals("offset100");
+    SlamConfig handled = offset
+        ? TestConfigs.acesExcerpt().with(Parameter.odometryTimeOffset, 0.1)
+        : TestConfigs.acesExcerpt();
+    SlamConfig without = offset
+        ? TestConfigs.acesExcerpt()
+        : TestConfigs.acesExcerpt().with(Parameter.frozenUpdate, 0);
     Checkpoints checkpoints = Checkpoints.fromStormConf(
         Map.of(Checkpoints.KEY_STORE, "memory", Checkpoints.KEY_INTERVAL, 5));
     Run run = run(2, null, checkpoints, NONE, 0, Duration.ofMillis(700),
-        who.equals("nobody") ? null : new Restart(who, 17), paired, log);
+        who.equals("nobody") ? null : new Restart(who, 17), handled, log);
     run.assertEqualsSerial();
-    assertNotEquals(new Run(run.readings, TestConfigs.acesExcerpt()).bestPoses(),
-        run.bestPoses(), "the pairing changes the result on this log");
+    assertNotEquals(new Run(run.readings, without).bestPoses(), run.bestPoses(),
+        "handling the odometry changes the result on this log");
   }
 
   @Test
