@@ -22,7 +22,7 @@ import org.stormslam.core.sensor.LaserReading;
  * scaled, so a turn stays a turn), held at the first reading before the track begins. For a
  * negative one it lies ahead of the newest reading and is extrapolated from the motion of the
  * last {@code |offset|} seconds (the filter answers every scan as it comes; it does not wait for
- * the next). The reference has no such parameter: ROS pairs a scan with the odometry transform
+ * the next), and left as it is until the track is that long. The reference has no such parameter: ROS pairs a scan with the odometry transform
  * at the scan's stamp, so a clock offset there goes uncorrected.
  *
  * <p>Each result depends only on the readings given so far within the last {@code |offset|}
@@ -105,10 +105,14 @@ public final class OdometryPairing {
     return before.pose();
   }
 
-  /** The track carried on past the newest pose to {@code at} at the pace of its oldest. */
+  /**
+   * The track carried on past the newest pose to {@code at} at the pace of its last |offset|
+   * seconds; the newest pose as it is while the track is shorter than that (at the start, two
+   * readings a millisecond apart would carry their jitter a hundred times as far).
+   */
   private Pose2D extrapolated(LaserReading newest, double at) {
     StampedPose base = track.getFirst();
-    if (base.stamp() >= newest.stamp()) {
+    if (base.stamp() > newest.stamp() - Math.abs(offset)) { // as the horizon in pair()
       return newest.odometry();
     }
     return between(base, track.getLast(), at);

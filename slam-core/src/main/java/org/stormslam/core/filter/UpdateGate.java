@@ -23,25 +23,27 @@ import org.stormslam.core.sensor.LaserReading;
  * <p>Frozen odometry (stormslam's own, {@code frozenUpdate}): odometry that has not changed at
  * all for {@code frozenUpdate} seconds and {@value #FROZEN_REPEATS} readings while the scans show
  * motion — a quarter of their beams have moved by more than three map cells since the odometry
- * last changed (a quarter, not the median: driving down a corridor moves only the beams ahead
- * and behind; three cells: ACES's ranges come in 5 cm steps, and standing still for a minute
- * its robot sees a quarter of them change by one step, and by two as people walk by) —
- * is taken as lost, not as a robot standing still, and the reading is processed; while it stays
- * frozen, so is one every {@code frozenUpdate} seconds whose scan moved against the last one
- * processed: the scan matcher finds the motion the odometry did not report, a little at a time.
- * (Fewer repeats are not enough: the Intel log pairs single scans from other moments with an
- * unchanged odometry pose, half their beams metres away.) The
- * reference (and {@code frozenUpdate: 0}) waits for the odometry to move again, and the motion of
- * a dropout is never matched: two seconds at walking pace are a metre, beyond any search window.
+ * last changed — is taken as lost, not as a robot standing still, and the reading is processed;
+ * while it stays frozen, so is one every {@code frozenUpdate} seconds whose scan moved against
+ * the last one processed: the scan matcher finds the motion the odometry did not report, a little
+ * at a time. The reference (and {@code frozenUpdate: 0}) waits for the odometry to move again,
+ * and the motion of a dropout is never matched: two seconds at walking pace are a metre, beyond
+ * any search window. Each threshold is one that a weaker version failed on a clean log: a
+ * quarter of the beams, not the median, as driving down a corridor moves only the beams ahead and
+ * behind; three cells, as ACES's ranges come in 5 cm steps and its robot, standing still for a
+ * minute, sees a quarter of them change by one step, and by two as people walk by; three
+ * repeated readings, as the Intel log pairs single scans from other moments with a repeated
+ * odometry pose, half their beams metres away.
  */
 public final class UpdateGate {
+
+  /** Readings that repeat the odometry before it counts as frozen (with frozenUpdate). */
+  static final int FROZEN_REPEATS = 3;
 
   private final double linearUpdate;
   private final double angularUpdate;
   private final double temporalUpdate;
   private final SlamConfig config;
-  /** Readings that repeat the odometry before it counts as frozen (with frozenUpdate). */
-  static final int FROZEN_REPEATS = 3;
   private Pose2D lastOdometry;
   private double lastProcessedStamp;
   private double linear;
@@ -52,8 +54,8 @@ public final class UpdateGate {
   private double varY;
   private double varTheta;
   private Pose2D noise = Pose2D.ZERO;
-  // since when the odometry has not changed, and the scan then (or at the last reading
-  // processed since)
+  // since when the odometry has not changed, and the scan then (both moved on by a reading
+  // processed while it stays frozen); the readings since that repeated it
   private double stillSince;
   private float[] stillRanges;
   private int stillRepeats;
@@ -161,10 +163,10 @@ public final class UpdateGate {
   }
 
   /**
-   * Whether {@code reading} comes after {@code frozenUpdate} seconds of unchanged odometry (and as
-   * long since the last processed reading, and FROZEN_REPEATS readings)
-   * with a quarter of its beams moved by more than three map cells against the scan of then;
-   * such a reading becomes the new scan of then.
+   * Whether {@code reading} comes after {@code frozenUpdate} seconds and FROZEN_REPEATS readings
+   * of unchanged odometry (and as long since the last processed reading) with a quarter of its
+   * beams moved by more than three map cells against the scan of then; such a reading becomes
+   * the new scan of then.
    */
   private boolean movedWhileFrozen(LaserReading reading) {
     double frozenUpdate = config.frozenUpdate();

@@ -63,13 +63,24 @@ class OdometryPairingTest {
 
   @Test
   void odometryBehindTheScansIsCarriedForwardAtThePaceOfTheLastLag() {
+    // measured 0.2 s before each scan: once the track is 0.2 s long it is carried forward by
+    // 0.2 s exactly on a straight drive; before that the odometry is left as given
     OdometryPairing p = pairing(-0.2);
     for (int k = 0; k < 20; k++) {
-      LaserReading paired = p.pair(straight(k, -0.2));
-      if (k >= 1) {
-        assertPose(straight(k, 0).odometry(), paired.odometry());
+      LaserReading given = straight(k, -0.2);
+      LaserReading paired = p.pair(given);
+      if (k != 2) { // at 0.2 s on the dot it is up to the rounding of the stamps
+        assertPose(k > 2 ? straight(k, 0).odometry() : given.odometry(), paired.odometry());
       }
     }
+  }
+
+  @Test
+  void twoReadingsAMillisecondApartAreNotExtrapolatedAHundredfold() {
+    OdometryPairing p = pairing(-0.1);
+    p.pair(Scans.odometryOnly(10.000, new Pose2D(0, 0, 0)));
+    LaserReading jitter = Scans.odometryOnly(10.001, new Pose2D(0.01, 0, 0.01));
+    assertEquals(jitter.odometry(), p.pair(jitter).odometry());
   }
 
   @Test
