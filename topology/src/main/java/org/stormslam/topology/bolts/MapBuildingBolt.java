@@ -1,6 +1,7 @@
 package org.stormslam.topology.bolts;
 
 import java.util.ArrayList;
+import java.util.Arrays;
 import java.util.HashMap;
 import java.util.List;
 import java.util.Map;
@@ -66,7 +67,7 @@ public final class MapBuildingBolt extends BaseRichBolt {
     this.collector = out;
     this.config = TopologySettings.fromStormConf(conf).slam();
     this.counters = new Counters(context, "mapbuilder", "stale", "maps", "incomplete",
-        "registered", "restored");
+        "registered", "restored", "repeated");
     this.checkpoints = Checkpoints.fromStormConf(conf);
     this.restartFault = RestartFault.of(conf, RejoinMessage.MAP_BUILDER);
     this.sessions = new SessionStates<>(conf, "map builder", session -> { });
@@ -84,6 +85,7 @@ public final class MapBuildingBolt extends BaseRichBolt {
     long builtStep = -1;
     double lastMapStamp = Double.NEGATIVE_INFINITY;
     boolean changedSinceTick;
+    boolean warnedRepeated;
 
     Session(String id, SlamConfig config) {
       this.id = id;
@@ -223,17 +225,37 @@ public final class MapBuildingBolt extends BaseRichBolt {
         Trajectories.assemble(session.odometry, session.path.get(session.path.size() - 1));
     long[] sequences = new long[trajectory.size()];
     Pose2D[] corrected = new Pose2D[trajectory.size()];
-    for (int k = 0; k < sequences.length; k++) {
-      sequences[k] = session.sequences.get(k);
-      corrected[k] = trajectory.get(k).pose();
+    int n = 0;
+    for (int k = 0; k < trajectory.size(); k++) {
+      long sequence = session.sequences.get(k);
+      if (n > 0 && sequence <= sequences[n - 1]) {
+        // a scan the dispatcher took twice (it must not, but a log that has one must not stop
+        // the map): the gateway gets the pose of its first taking
+        repeated(session, sequence);
+        continue;
+      }
+      sequences[n] = sequence;
+      corrected[n++] = trajectory.get(k).pose();
     }
     long step = session.pathStep;
     collector.emit(Streams.MAPS, new Values(new MapReply(session.id, step, map),
-        new TrajectoryReply(session.id, step, sequences, corrected)));
+        new TrajectoryReply(session.id, step, Arrays.copyOf(sequences, n),
+            Arrays.copyOf(corrected, n))));
     counters.inc("maps");
     session.builtStep = step;
     session.lastMapStamp = session.path.get(session.path.size() - 1).stamp();
     LOG.debug("session {}: map of step {} ({}×{})", session.id, step, map.width(), map.height());
+  }
+
+  /** Says once per session that its log holds a scan twice (and counts the session). */
+  private void repeated(Session session, long sequence) {
+    if (!session.warnedRepeated) {
+      session.warnedRepeated = true;
+      counters.inc("repeated");
+      LOG.warn("session {}: scan {} is in the session's log more than once; the trajectory keeps"
+          + " its first pose (counted once as mapbuilder.repeated, not logged again)",
+          session.id, sequence);
+    }
   }
 
   @Override
