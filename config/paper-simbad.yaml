@@ -11,3 +11,4 @@ ymax: 15
 improvedProposal: 0          # the paper ran the reference's proposal (its timings compare with that)
 correlativeScore: 0          # nor a correlative window search: the reference's hill climb alone
 resampleThreshold: 0.5       # and the reference's resampling threshold
+frozenUpdate: 0              # and the reference's gate: it waits for the odometry to move
