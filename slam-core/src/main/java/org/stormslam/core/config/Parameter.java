@@ -55,8 +55,8 @@ public enum Parameter {
   angularUpdate("process a reading after this much rotation (rad)", 0.5, 0, 1e6, false),
   temporalUpdate("process a reading after this many seconds; negative = off", -1, -1, 1e9, false),
   frozenUpdate("process a reading when the odometry has not changed for this many seconds but"
-      + " a quarter of the beams moved by more than three map cells; 0 = off (the reference)", 0.3, 0,
-      1e6, false),
+      + " a quarter of the beams moved by more than three map cells; 0 = off (the reference)",
+      0.3, 0, 1e6, false),
   odometryTimeOffset("the odometry given with a scan was measured this many seconds after the"
       + " scan (negative: before); the filter moves it to the scan's time", 0, -1, 1, false),
   resampleThreshold("resample when Neff < resampleThreshold * particles (the reference: 0.5)", 0.7,

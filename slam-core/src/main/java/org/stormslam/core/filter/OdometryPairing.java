@@ -22,8 +22,9 @@ import org.stormslam.core.sensor.LaserReading;
  * scaled, so a turn stays a turn), held at the first reading before the track begins. For a
  * negative one it lies ahead of the newest reading and is extrapolated from the motion of the
  * last {@code |offset|} seconds (the filter answers every scan as it comes; it does not wait for
- * the next), and left as it is until the track is that long. The reference has no such parameter: ROS pairs a scan with the odometry transform
- * at the scan's stamp, so a clock offset there goes uncorrected.
+ * the next), and left as it is until the track is that long. The reference has no such
+ * parameter: ROS pairs a scan with the odometry transform at the scan's stamp, so a clock offset
+ * there goes uncorrected.
  *
  * <p>Each result depends only on the readings given so far within the last {@code |offset|}
  * seconds and the one before (at most {@link #MAX_KEPT} of them), so a pairing restored from
@@ -40,11 +41,6 @@ public final class OdometryPairing {
 
   public OdometryPairing(SlamConfig config) {
     this.offset = config.odometryTimeOffset();
-  }
-
-  /** Whether the pairing changes anything (a zero offset passes every reading through). */
-  public boolean active() {
-    return offset != 0;
   }
 
   /** The odometry poses kept, oldest first: with the configuration, the whole state. */

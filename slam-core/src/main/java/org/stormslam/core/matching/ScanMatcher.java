@@ -149,9 +149,9 @@ public final class ScanMatcher {
   private final int[] bucketStart = new int[ORDER_BUCKETS + 1];
 
   /**
-   * Orders the beams by {@code scored} (their terms at a pose), smallest first, in buckets (a counting sort; in
-   * beam order within a bucket): the beams a neighbouring pose most likely also scores low come
-   * first.
+   * Orders the beams by {@code scored} (their terms at a pose), smallest first, in buckets (a
+   * counting sort; in beam order within a bucket): the beams a neighbouring pose most likely
+   * also scores low come first.
    */
   private int[] orderBeams(double[] scored, int n) {
     if (order.length < n) {

@@ -161,9 +161,10 @@ class UpdateGateTest {
   private static final LaserParams LASER = Scans.laser(181, -Math.PI / 2, Math.PI / 180);
 
   /**
-   * A robot driving along x at {@code speed} m/s in a 10 × 8 m room (a quarter of the beams see the wall ahead), a scan every 0.1 s for
-   * 6 s (ranges ±1 cm), whose odometry reports the pose of 2 s for the readings after it up to 4 s; which of
-   * those readings the gate of {@code config} accepts.
+   * A robot driving along x at {@code speed} m/s in a 10 × 8 m room (a quarter of the beams see
+   * the wall ahead), a scan every 0.1 s for 6 s (ranges ±1 cm), whose odometry reports the pose
+   * of 2 s for the readings after it up to 4 s; which of those readings the gate of
+   * {@code config} accepts.
    */
   private static List<Double> acceptedWhileFrozen(SlamConfig config, double speed) {
     UpdateGate gate = new UpdateGate(config);

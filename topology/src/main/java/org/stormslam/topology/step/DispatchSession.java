@@ -239,8 +239,8 @@ public final class DispatchSession {
   }
 
   private void takeSnapshot() {
-    snapshot = new DispatchSnapshot(pairing.copy(), gate.copy(), nextReadingIndex, step, previousOdometry,
-        lastBest, lastBestOdometry, lastCovariance, lastStep,
+    snapshot = new DispatchSnapshot(pairing.copy(), gate.copy(), nextReadingIndex, step,
+        previousOdometry, lastBest, lastBestOdometry, lastCovariance, lastStep,
         unanswered.isEmpty() ? highestTaken : Collections.min(unanswered) - 1, laser);
     takenSinceSnapshot.clear();
   }

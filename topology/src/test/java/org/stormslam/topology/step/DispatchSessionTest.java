@@ -146,7 +146,8 @@ class DispatchSessionTest {
     DispatchSession d = afterTheFirstStep(counted, sent);
     LaserReading r = readings.get(1);
     Pose2D far = new Pose2D(r.odometry().x() + 1e7, r.odometry().y(), r.odometry().theta());
-    ScanFrame farScan = new ScanFrame(SESSION, 1, new LaserReading(r.stamp(), far, r.laser(), r.ranges()));
+    ScanFrame farScan =
+        new ScanFrame(SESSION, 1, new LaserReading(r.stamp(), far, r.laser(), r.ranges()));
     d.scan(farScan);
     d.drain(sent);
     assertEquals(1L, counted.get("rejected"));
