@@ -29,6 +29,7 @@ lasamplerange:       0.005  # improved proposal: angular offset of the points sa
 correlativeScore:    0.5    # correlative window search when the climbed match scores below this fraction of the beams; 0 = off (the reference)
 correlativeLinearWindow: 0.2  # correlative search: half-width of the window in x and y (m)
 correlativeAngularWindow: 0.8 # correlative search: half-width of the window in theta (rad)
+correlativeAlongTravel: 1     # 1: a match still poor after the window search searches windows along the odometry's line of travel, back as far as it says it went ahead; stormslam's own
 srr:                 0.1    # odometry error in translation as a function of translation
 srt:                 0.2    # odometry error in rotation as a function of translation
 str:                 0.1    # odometry error in translation as a function of rotation

@@ -8,7 +8,7 @@ import pytest
 
 from conftest import ACES_300, REPO
 from stormslam_gateway.carmen import read_carmen
-from stormslam_gateway.degrade import DegradeOptions, degrade, dropout_windows
+from stormslam_gateway.degrade import DegradeOptions, degrade, dropout_windows, late_readings
 from stormslam_gateway.errors import GatewayError
 from stormslam_gateway.geometry import ominus
 from stormslam_gateway.reading import LaserReading
@@ -79,6 +79,23 @@ def test_reverse_sign_loss_moves_forwards_instead():
     assert increments(out) == [pytest.approx(DRIVE)] * 3
     assert report.counts["reversing"] == 2
     assert out[-1].odometry[0] - out[0].odometry[0] == pytest.approx(0.3 * math.cos(0.5))
+
+
+def test_a_reading_logged_late_is_not_reversing():
+    # the third reading is the one from between the first two, logged after the second
+    r = track(DRIVE, DRIVE, DRIVE)
+    late = reading(r[2].stamp + 0.01, r[1].odometry)
+    logged = [r[0], r[2], late, r[3]]
+    assert late_readings(logged) == {2}
+    out, report = degrade(logged, DegradeOptions(reverse_sign_loss=True, scale_error=0.5))
+    assert report.counts["reversing"] == 0 and report.late == 1
+    # the path goes on from the second reading as if the late one were not there, and the late
+    # one keeps its place on it, a step behind
+    assert increments([out[0], out[1], out[3]]) == [pytest.approx((0.3, 0, 0)), pytest.approx((0.15, 0, 0))]
+    assert ominus(out[2].odometry, out[1].odometry) == pytest.approx((-0.1, 0, 0))
+    # a step back the next reading does not undo is reversing, and a millimetre back is jitter
+    assert late_readings(track(DRIVE, BACK, BACK, DRIVE)) == set()
+    assert late_readings(track(DRIVE, (-0.005, 0, 0), DRIVE)) == set()
 
 
 def test_dropouts_freeze_the_odometry_and_lose_the_motion():

@@ -17,6 +17,15 @@ The laser data and the stamps stay as they are. Degradations, each off by defaul
   after the scan's stamp (negative: before), interpolated between the readings' own odometry
   poses and held at the ends. Only the readings' odometry is known here, not the odometry
   stream the log was paired from, so the interpolation is between readings.
+
+Readings logged late are not motion. The Intel log has runs of up to a few readings whose scan
+and odometry are from up to a second before the reading logged ahead of them (the odometry a
+step back along the path, the next reading forward again); taken as increments they are
+reversing that never happened, and sign loss turned each into a forward jump of twice the step
+(105 of them over 0.2 m). So a run of at most MAX_LATE_RUN readings more than LATE_STEP behind
+the reading before it, followed by one ahead of that reading again, is late: the increments
+are degraded along the readings in path order, and a late reading keeps its clean offset from
+the reading before it (its odometry still agrees with its scan). ACES has none; Intel 262 runs.
 """
 
 import math
@@ -29,6 +38,8 @@ from .geometry import Pose, normalize_angle, ominus, oplus
 from .reading import LaserReading
 
 KINDS = ("turns", "reversing", "frozen")
+LATE_STEP = 0.01  # m behind the reading before: smaller steps back are encoder jitter
+MAX_LATE_RUN = 10
 
 
 @dataclass(frozen=True)
@@ -72,9 +83,34 @@ class DegradeReport:
 
     increments: int = 0
     counts: dict[str, int] = field(default_factory=lambda: dict.fromkeys(KINDS, 0))
+    late: int = 0
 
     def summary(self) -> str:
-        return ", ".join(f"{k} {v}" for k, v in self.counts.items()) + f" of {self.increments} increments"
+        return (", ".join(f"{k} {v}" for k, v in self.counts.items()) + f" of {self.increments} increments"
+                + f" ({self.late} readings logged late kept at their place on the path)")
+
+
+def _behind(pose: Pose, base: Pose) -> float:
+    """How far pose lies behind base along base's heading (negative: ahead)."""
+    return -ominus(pose, base)[0]
+
+
+def late_readings(readings: list[LaserReading]) -> set[int]:
+    """Indices of the readings logged late (see the module's notes)."""
+    late: set[int] = set()
+    k = 1
+    while k < len(readings) - 1:
+        base = readings[k - 1].odometry
+        if _behind(readings[k].odometry, base) > LATE_STEP:
+            end = k + 1  # the first reading after the run
+            while end < len(readings) and end - k < MAX_LATE_RUN and _behind(readings[end].odometry, base) > 0:
+                end += 1
+            if end < len(readings) and _behind(readings[end].odometry, base) < 0:
+                late.update(range(k, end))
+                k = end + 1
+                continue
+        k += 1
+    return late
 
 
 def dropout_windows(start: float, end: float, options: DegradeOptions) -> list[tuple[float, float]]:
@@ -133,14 +169,21 @@ def degrade(readings: list[LaserReading], options: DegradeOptions) -> tuple[list
     if not readings:
         return [], report
     windows = dropout_windows(readings[0].stamp, readings[-1].stamp, options)
+    late = late_readings(readings)
+    report.late = len(late)
     poses = [readings[0].odometry]
-    for prev, cur in zip(readings, readings[1:]):
+    prev = 0  # the last reading in path order, and its degraded pose
+    for k, cur in enumerate(readings[1:], start=1):
         if _frozen(cur.stamp, windows):
             report.counts["frozen"] += 1
-            poses.append(poses[-1])
-            continue
-        d = ominus(cur.odometry, prev.odometry)
-        poses.append(oplus(poses[-1], degrade_increment(d, cur.stamp - prev.stamp, options, report)))
+            poses.append(poses[prev])
+        elif k in late:
+            poses.append(oplus(poses[prev], ominus(cur.odometry, readings[prev].odometry)))
+        else:
+            d = ominus(cur.odometry, readings[prev].odometry)
+            poses.append(oplus(poses[prev], degrade_increment(d, cur.stamp - readings[prev].stamp, options, report)))
+        if k not in late:
+            prev = k
     if options.time_offset:
         stamps = np.array([r.stamp for r in readings])
         poses = [_interpolate(stamps, poses, r.stamp + options.time_offset) for r in readings]

@@ -47,6 +47,9 @@ public enum Parameter {
       0.2, 0, 5, false),
   correlativeAngularWindow("correlative search: half-width of the window in theta (rad)",
       0.8, 0, 3.2, false),
+  correlativeAlongTravel("1: a match still poor after the window search searches windows along"
+      + " the odometry's line of travel, as far back as it says the robot went ahead; 0: off",
+      1, 0, 1, true),
   srr("odometry error in translation as a function of translation", 0.1, 0, 100, false),
   srt("odometry error in rotation as a function of translation", 0.2, 0, 100, false),
   str("odometry error in translation as a function of rotation", 0.1, 0, 100, false),

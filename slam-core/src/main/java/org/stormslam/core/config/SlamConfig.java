@@ -181,6 +181,10 @@ public final class SlamConfig {
     return get(Parameter.correlativeAngularWindow);
   }
 
+  public boolean correlativeAlongTravel() {
+    return get(Parameter.correlativeAlongTravel) != 0;
+  }
+
   public double srr() {
     return get(Parameter.srr);
   }

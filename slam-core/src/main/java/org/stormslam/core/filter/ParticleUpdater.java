@@ -131,6 +131,9 @@ public final class ParticleUpdater {
     if (search != null && search.isPoor(match, beams)) {
       // the odometry may have lied by more than the climber's reach: search a window
       match = search.rematch(p.grid, beams, coarse, guess, match);
+      if (config.correlativeAlongTravel() && search.isPoor(match, beams)) {
+        match = search.rematchAlongTravel(p.grid, beams, coarse, p.pose, guess, match);
+      }
     }
     if (proposal != null && match.score() > config.minimumScore()) {
       ImprovedProposal.Draw d = proposal.draw(p.grid, beams, match.pose(), p.pose,

@@ -78,8 +78,16 @@ public final class WindowSearch {
    * on a tie, then the first in x, y, theta order): deterministic, no randomness.
    */
   public Pose2D bestInWindow(PatchedGrid grid, BeamSet coarse, Pose2D guess) {
+    return bestInWindow(grid, coarse, guess, Double.NEGATIVE_INFINITY).pose();
+  }
+
+  private record Scored(Pose2D pose, double score) {}
+
+  /** The best lattice pose around {@code guess}, or null if none scores above {@code floor}. */
+  private Scored bestInWindow(PatchedGrid grid, BeamSet coarse, Pose2D guess, double floor) {
     double best = matcher.score(grid, coarse, guess.x(), guess.y(), guess.theta());
-    Pose2D bestPose = guess;
+    Pose2D bestPose = best > floor ? guess : null;
+    best = Math.max(best, floor);
     for (int i = -linearSteps; i <= linearSteps; i++) {
       double x = guess.x() + i * linearStep;
       for (int j = -linearSteps; j <= linearSteps; j++) {
@@ -94,7 +102,7 @@ public final class WindowSearch {
         }
       }
     }
-    return bestPose;
+    return bestPose == null ? null : new Scored(bestPose, best);
   }
 
   /**
@@ -109,5 +117,34 @@ public final class WindowSearch {
     }
     ScanMatcher.Match m = matcher.match(grid, beams, start);
     return m.score() > climbed.score() ? m : climbed;
+  }
+
+  /**
+   * For a match still poor after {@link #rematch}: the windows along the line of travel from
+   * {@code from} to {@code guess}, back to as far behind {@code from} as the guess is ahead of
+   * it, searched for a better match than {@code matched}. Odometry that lost its sign while
+   * reversing, wheels that spun, or a reading logged late all report travel along the heading
+   * that the robot did not make (or made the other way), farther than one window reaches.
+   */
+  public ScanMatcher.Match rematchAlongTravel(PatchedGrid grid, BeamSet beams, BeamSet coarse,
+      Pose2D from, Pose2D guess, ScanMatcher.Match matched) {
+    Pose2D travel = guess.ominus(from);
+    double length = Math.hypot(travel.x(), travel.y());
+    double spacing = (2 * linearSteps + 1) * linearStep;
+    Scored best = null;
+    for (double s = length - spacing; s > -length - spacing / 2; s -= spacing) {
+      double f = s / length;
+      Pose2D centre = from.oplus(new Pose2D(travel.x() * f, travel.y() * f, travel.theta()));
+      Scored b = bestInWindow(grid, coarse, centre, best == null ? Double.NEGATIVE_INFINITY
+          : best.score());
+      if (b != null) {
+        best = b;
+      }
+    }
+    if (best == null) {
+      return matched;
+    }
+    ScanMatcher.Match m = matcher.match(grid, beams, best.pose());
+    return m.score() > matched.score() ? m : matched;
   }
 }

@@ -100,6 +100,35 @@ class WindowSearchTest {
     assertSame(climbed, search.rematch(MAP, SCAN, search.coarseBeams(READING), TRUTH, climbed));
   }
 
+  /** Where the particle was: the robot then backed up 0.8 m, and the odometry said forward. */
+  private static final Pose2D BEFORE_REVERSING = TRUTH.oplus(new Pose2D(0.8, 0, 0));
+  private static final Pose2D SIGN_LOST_GUESS = BEFORE_REVERSING.oplus(new Pose2D(0.8, 0.03, 0));
+
+  @Test
+  void travelReportedForwardsThatWentBackwardsIsFoundAlongTheLineOfTravel() {
+    BeamSet coarse = search.coarseBeams(READING);
+    ScanMatcher.Match climbed = matcher.match(MAP, SCAN, SIGN_LOST_GUESS);
+    ScanMatcher.Match windowed = search.rematch(MAP, SCAN, coarse, SIGN_LOST_GUESS, climbed);
+    assertTrue(search.isPoor(windowed, SCAN), "1.6 m is beyond the window: " + windowed);
+
+    ScanMatcher.Match m = search.rematchAlongTravel(
+        MAP, SCAN, coarse, BEFORE_REVERSING, SIGN_LOST_GUESS, windowed);
+    assertTrue(distance(m.pose(), TRUTH) < 0.01, m.toString());
+    assertEquals(TRUTH.theta(), m.pose().theta(), 0.003, m.toString());
+    assertFalse(search.isPoor(m, SCAN));
+  }
+
+  @Test
+  void travelWhoseReversalTheWindowAlreadyCoversHasNoLineToSearch() {
+    // 5 cm ahead: backwards instead is 10 cm from the guess, inside its ±0.2 m window
+    Pose2D from = SIGN_LOST_GUESS.oplus(new Pose2D(-0.05, 0, 0));
+    ScanMatcher.Match climbed = matcher.match(MAP, SCAN, SIGN_LOST_GUESS);
+    long before = matcher.evaluations();
+    assertSame(climbed, search.rematchAlongTravel(
+        MAP, SCAN, search.coarseBeams(READING), from, SIGN_LOST_GUESS, climbed));
+    assertEquals(before, matcher.evaluations());
+  }
+
   @Test
   void onByDefaultAndOffAtZeroAsInTheReference() {
     assertTrue(WindowSearch.enabled(SlamConfig.defaults()));
