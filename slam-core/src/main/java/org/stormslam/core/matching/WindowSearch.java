@@ -145,6 +145,8 @@ public final class WindowSearch {
       return matched;
     }
     ScanMatcher.Match m = matcher.match(grid, beams, best.pose());
-    return m.score() > matched.score() ? m : matched;
+    // a jump this far is taken only to a match that is not poor: a merely better one is as
+    // likely a stretch of wall that fits in a place of little structure
+    return m.score() > matched.score() && !isPoor(m, beams) ? m : matched;
   }
 }
