@@ -181,6 +181,10 @@ public final class SlamConfig {
     return get(Parameter.correlativeAngularWindow);
   }
 
+  public boolean calibrateOdometryScale() {
+    return get(Parameter.calibrateOdometryScale) != 0;
+  }
+
   public boolean correlativeAlongTravel() {
     return get(Parameter.correlativeAlongTravel) != 0;
   }

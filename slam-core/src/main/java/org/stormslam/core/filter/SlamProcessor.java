@@ -163,7 +163,7 @@ public final class SlamProcessor implements AutoCloseable {
    * processed readings, odometry dead-reckoning from there in between.
    */
   public List<StampedPose> trajectory() {
-    return Trajectories.assemble(odometry, bestParticle().node());
+    return Trajectories.assemble(odometry, bestParticle().node(), config.calibrateOdometryScale());
   }
 
   /** The published map: the processed readings ray-traced along the best trajectory. */

@@ -2,6 +2,7 @@ package org.stormslam.core.filter;
 
 import static org.junit.jupiter.api.Assertions.assertEquals;
 
+import java.util.ArrayList;
 import java.util.List;
 import org.junit.jupiter.api.Test;
 import org.stormslam.core.geometry.Pose2D;
@@ -27,7 +28,7 @@ class TrajectoriesTest {
   void processedReadingsTakeNodePosesAndTheRestDeadReckon() {
     TrajectoryNode root = new TrajectoryNode(null, 0, 10, new Pose2D(0, 0, Math.PI / 2));
     TrajectoryNode leaf = new TrajectoryNode(root, 2, 12, new Pose2D(-0.5, 2.5, 1.5));
-    List<StampedPose> t = Trajectories.assemble(ODOM, leaf);
+    List<StampedPose> t = Trajectories.assemble(ODOM, leaf, false);
     assertEquals(5, t.size());
     for (int k = 0; k < 5; k++) {
       assertEquals(ODOM.get(k).stamp(), t.get(k).stamp());
@@ -47,11 +48,50 @@ class TrajectoriesTest {
   @Test
   void readingsBeforeTheFirstNodeKeepTheirOdometry() {
     TrajectoryNode only = new TrajectoryNode(null, 2, 12, new Pose2D(1, 1, 0));
-    List<StampedPose> t = Trajectories.assemble(ODOM, only);
+    List<StampedPose> t = Trajectories.assemble(ODOM, only, false);
     assertEquals(ODOM.get(0).pose(), t.get(0).pose());
     assertEquals(ODOM.get(1).pose(), t.get(1).pose());
     assertEquals(only.pose(), t.get(2).pose());
     assertPose(new Pose2D(2, 1, Math.PI / 2), t.get(3).pose());
+  }
+
+  /**
+   * Odometry that reports every metre as 1.05 m, along a 10 m drive east with a reading every
+   * 0.5 m; the filter processed every other reading and matched the truth.
+   */
+  @Test
+  void theReadingsBetweenProcessedOnesAreDeadReckonedAtTheScaleThePathMeasured() {
+    List<StampedPose> odometry = new ArrayList<>();
+    TrajectoryNode leaf = null;
+    for (int k = 0; k <= 20; k++) {
+      odometry.add(new StampedPose(k, new Pose2D(1.05 * 0.5 * k, 0, 0)));
+      if (k % 2 == 0) {
+        leaf = new TrajectoryNode(leaf, k, k, new Pose2D(0.5 * k, 3, 0));
+      }
+    }
+    assertEquals(1 / 1.05, Trajectories.odometryScale(odometry, leaf), 1e-12);
+    List<StampedPose> t = Trajectories.assemble(odometry, leaf, true);
+    for (int k = 1; k < 20; k += 2) {
+      assertPose(new Pose2D(0.5 * k, 3, 0), t.get(k).pose());
+    }
+    // as reported: 2.5 cm too far at each reading in between
+    assertPose(new Pose2D(0.5 + 0.025, 3, 0), Trajectories.assemble(odometry, leaf, false)
+        .get(1).pose());
+  }
+
+  @Test
+  void theScaleIsOneUntilTheOdometryHasTravelledFiveMetres() {
+    List<StampedPose> odometry = List.of(new StampedPose(0, Pose2D.ZERO),
+        new StampedPose(1, new Pose2D(4.9, 0, 0)));
+    TrajectoryNode leaf = new TrajectoryNode(new TrajectoryNode(null, 0, 0, Pose2D.ZERO), 1, 1,
+        new Pose2D(4.0, 0, 0));
+    assertEquals(1, Trajectories.odometryScale(odometry, leaf));
+    // a drive back reported as forward travel (sign lost) measures as travel of the same length
+    List<StampedPose> longer = List.of(new StampedPose(0, Pose2D.ZERO),
+        new StampedPose(1, new Pose2D(6, 0, 0)));
+    TrajectoryNode back = new TrajectoryNode(new TrajectoryNode(null, 0, 0, Pose2D.ZERO), 1, 1,
+        new Pose2D(-6, 0, 0));
+    assertEquals(1, Trajectories.odometryScale(longer, back), 1e-12);
   }
 
   @Test

@@ -222,7 +222,8 @@ public final class MapBuildingBolt extends BaseRichBolt {
     OccupancyMap map = session.builder.update(poses, readings);
     counters.add("registered", session.builder.readingsRegistered() - registeredBefore);
     List<StampedPose> trajectory =
-        Trajectories.assemble(session.odometry, session.path.get(session.path.size() - 1));
+        Trajectories.assemble(session.odometry, session.path.get(session.path.size() - 1),
+            config.calibrateOdometryScale());
     long[] sequences = new long[trajectory.size()];
     Pose2D[] corrected = new Pose2D[trajectory.size()];
     int n = 0;
