@@ -132,7 +132,8 @@ public final class ParticleUpdater {
       // the odometry may have lied by more than the climber's reach: search a window
       match = search.rematch(p.grid, beams, coarse, guess, match);
       if (config.correlativeAlongTravel() && search.isPoor(match, beams)) {
-        match = search.rematchAlongTravel(p.grid, beams, coarse, p.pose, guess, match);
+        match = search.rematchAlongTravel(p.grid, beams, coarse, p.pose,
+            odometry.ominus(previousOdometry), match);
       }
     }
     if (proposal != null && match.score() > config.minimumScore()) {

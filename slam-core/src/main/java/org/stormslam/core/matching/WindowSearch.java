@@ -120,15 +120,16 @@ public final class WindowSearch {
   }
 
   /**
-   * For a match still poor after {@link #rematch}: the windows along the line of travel from
-   * {@code from} to {@code guess}, back to as far behind {@code from} as the guess is ahead of
-   * it, searched for a better match than {@code matched}. Odometry that lost its sign while
-   * reversing, wheels that spun, or a reading logged late all report travel along the heading
-   * that the robot did not make (or made the other way), farther than one window reaches.
+   * For a match still poor after {@link #rematch}: the windows along the line of the travel
+   * the odometry reported, {@code travel} from {@code from} (in its frame, the motion model's
+   * noise left out: a turn in place is no travel, however its sample scatters), back to as far
+   * behind {@code from} as the odometry said it went ahead, searched for a match better than
+   * {@code matched} that is not poor. Odometry that lost its sign while reversing, wheels that
+   * spun, or a reading logged late all report travel along the heading that the robot did not
+   * make (or made the other way), farther than one window reaches.
    */
   public ScanMatcher.Match rematchAlongTravel(PatchedGrid grid, BeamSet beams, BeamSet coarse,
-      Pose2D from, Pose2D guess, ScanMatcher.Match matched) {
-    Pose2D travel = guess.ominus(from);
+      Pose2D from, Pose2D travel, ScanMatcher.Match matched) {
     double length = Math.hypot(travel.x(), travel.y());
     double spacing = (2 * linearSteps + 1) * linearStep;
     Scored best = null;

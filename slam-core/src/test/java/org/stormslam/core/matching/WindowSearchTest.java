@@ -102,7 +102,8 @@ class WindowSearchTest {
 
   /** Where the particle was: the robot then backed up 0.8 m, and the odometry said forward. */
   private static final Pose2D BEFORE_REVERSING = TRUTH.oplus(new Pose2D(0.8, 0, 0));
-  private static final Pose2D SIGN_LOST_GUESS = BEFORE_REVERSING.oplus(new Pose2D(0.8, 0.03, 0));
+  private static final Pose2D SIGN_LOST_TRAVEL = new Pose2D(0.8, 0.03, 0);
+  private static final Pose2D SIGN_LOST_GUESS = BEFORE_REVERSING.oplus(SIGN_LOST_TRAVEL);
 
   @Test
   void travelReportedForwardsThatWentBackwardsIsFoundAlongTheLineOfTravel() {
@@ -112,7 +113,7 @@ class WindowSearchTest {
     assertTrue(search.isPoor(windowed, SCAN), "1.6 m is beyond the window: " + windowed);
 
     ScanMatcher.Match m = search.rematchAlongTravel(
-        MAP, SCAN, coarse, BEFORE_REVERSING, SIGN_LOST_GUESS, windowed);
+        MAP, SCAN, coarse, BEFORE_REVERSING, SIGN_LOST_TRAVEL, windowed);
     assertTrue(distance(m.pose(), TRUTH) < 0.01, m.toString());
     assertEquals(TRUTH.theta(), m.pose().theta(), 0.003, m.toString());
     assertFalse(search.isPoor(m, SCAN));
@@ -120,12 +121,15 @@ class WindowSearchTest {
 
   @Test
   void travelWhoseReversalTheWindowAlreadyCoversHasNoLineToSearch() {
-    // 5 cm ahead: backwards instead is 10 cm from the guess, inside its ±0.2 m window
+    // 5 cm ahead: backwards instead is 10 cm from the guess, inside its ±0.2 m window; and a
+    // turn in place reports no travel at all
     Pose2D from = SIGN_LOST_GUESS.oplus(new Pose2D(-0.05, 0, 0));
     ScanMatcher.Match climbed = matcher.match(MAP, SCAN, SIGN_LOST_GUESS);
     long before = matcher.evaluations();
     assertSame(climbed, search.rematchAlongTravel(
-        MAP, SCAN, search.coarseBeams(READING), from, SIGN_LOST_GUESS, climbed));
+        MAP, SCAN, search.coarseBeams(READING), from, new Pose2D(0.05, 0, 0), climbed));
+    assertSame(climbed, search.rematchAlongTravel(
+        MAP, SCAN, search.coarseBeams(READING), from, new Pose2D(0, 0, 1.2), climbed));
     assertEquals(before, matcher.evaluations());
   }
 
