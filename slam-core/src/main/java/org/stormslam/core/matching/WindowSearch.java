@@ -36,6 +36,7 @@ public final class WindowSearch {
   private final SlamConfig config;
   private final ScanMatcher matcher;
   private final double poorFraction;
+  private final double goodFraction;
   private final int linearSteps;
   private final int angularSteps;
   private final double linearStep;
@@ -46,6 +47,7 @@ public final class WindowSearch {
     this.config = config;
     this.matcher = matcher;
     this.poorFraction = config.correlativeScore();
+    this.goodFraction = (1 + poorFraction) / 2;
     this.linearStep = 2 * config.delta();
     this.angularStep = linearStep / LATTICE_RANGE;
     this.linearSteps = (int) Math.floor(config.correlativeLinearWindow() / linearStep + 1e-9);
@@ -124,9 +126,10 @@ public final class WindowSearch {
    * the odometry reported, {@code travel} from {@code from} (in its frame, the motion model's
    * noise left out: a turn in place is no travel, however its sample scatters), back to as far
    * behind {@code from} as the odometry said it went ahead, searched for a match better than
-   * {@code matched} that is not poor. Odometry that lost its sign while reversing, wheels that
-   * spun, or a reading logged late all report travel along the heading that the robot did not
-   * make (or made the other way), farther than one window reaches.
+   * {@code matched} that is good: it scores at least halfway from {@code correlativeScore} to
+   * every beam. Odometry that lost its sign while reversing, wheels that spun, or a reading
+   * logged late all report travel along the heading that the robot did not make (or made the
+   * other way), farther than one window reaches.
    */
   public ScanMatcher.Match rematchAlongTravel(PatchedGrid grid, BeamSet beams, BeamSet coarse,
       Pose2D from, Pose2D travel, ScanMatcher.Match matched) {
@@ -146,8 +149,10 @@ public final class WindowSearch {
       return matched;
     }
     ScanMatcher.Match m = matcher.match(grid, beams, best.pose());
-    // a jump this far is taken only to a match that is not poor: a merely better one is as
-    // likely a stretch of wall that fits in a place of little structure
-    return m.score() > matched.score() && !isPoor(m, beams) ? m : matched;
+    // a jump this far is taken only to a good match, halfway from poor to perfect: the jumps
+    // that undo a lost sign on Intel score 0.8–0.95 of the matched beams, and one to 0.52, merely
+    // not poor, put ACES with 5% scale error at 0.101 m (seed 4; 0.088 without it)
+    return m.score() > matched.score() && m.score() >= goodFraction * beams.matchedBeams()
+        ? m : matched;
   }
 }
