@@ -128,11 +128,6 @@ public final class ParticleUpdater {
       Pose2D odometry, Pose2D motionNoise, CounterRng rng) {
     Pose2D guess = MotionModel.sample(p.pose, previousOdometry, odometry, motionNoise, rng);
     ScanMatcher.Match match = matcher.match(p.grid, beams, guess);
-    Pose2D u = odometry.ominus(previousOdometry);
-    if (search != null && Math.abs(u.theta()) > 0.2
-        && Math.abs(u.theta()) > 3 * Math.hypot(u.x(), u.y())) {
-      match = search.rematchHeading(p.grid, beams, coarse, guess, match);
-    }
     if (search != null && search.isPoor(match, beams)) {
       // the odometry may have lied by more than the climber's reach: search a window
       match = search.rematch(p.grid, beams, coarse, guess, match);

@@ -32,8 +32,6 @@ public final class WindowSearch {
   private static final int COARSE_STRIDE = 4;
   /** Range (m) of the beam whose endpoint one angular lattice step moves by one linear step. */
   private static final double LATTICE_RANGE = 4.0;
-  /** How far (rad) from its start the hill climber's first steps (0.05 rad) reach. */
-  private static final double HEADING_REACH = 0.1;
 
   private final SlamConfig config;
   private final ScanMatcher matcher;
@@ -120,35 +118,6 @@ public final class WindowSearch {
       return climbed;
     }
     ScanMatcher.Match m = matcher.match(grid, beams, start);
-    return m.score() > climbed.score() ? m : climbed;
-  }
-
-  /**
-   * For a turn in place, where odometry slips most: the headings of the window at the guess's
-   * position, scored with {@code coarse}; when the best is beyond the climber's reach from the
-   * guess (more than two of its first steps away), a climb from there with {@code beams}, and the
-   * better of it and {@code climbed}.
-   */
-  public ScanMatcher.Match rematchHeading(PatchedGrid grid, BeamSet beams, BeamSet coarse,
-      Pose2D guess, ScanMatcher.Match climbed) {
-    if (climbed.score() >= goodFraction * beams.matchedBeams()) {
-      return climbed;
-    }
-    double best = matcher.score(grid, coarse, guess.x(), guess.y(), guess.theta());
-    double bestTheta = guess.theta();
-    for (int k = -angularSteps; k <= angularSteps; k++) {
-      double t = guess.theta() + k * angularStep;
-      double s = matcher.scoreAbove(grid, coarse, guess.x(), guess.y(), t, best);
-      if (s > best) {
-        best = s;
-        bestTheta = t;
-      }
-    }
-    if (Math.abs(bestTheta - guess.theta()) <= HEADING_REACH) {
-      return climbed;
-    }
-    ScanMatcher.Match m = matcher.match(grid, beams,
-        new Pose2D(guess.x(), guess.y(), Pose2D.normalizeAngle(bestTheta)));
     return m.score() > climbed.score() ? m : climbed;
   }
 
