@@ -1,6 +1,7 @@
 package org.stormslam.core.filter;
 
 import java.util.ArrayList;
+import java.util.Arrays;
 import java.util.List;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.geometry.StampedPose;
@@ -13,6 +14,9 @@ public final class Trajectories {
    * estimated: over the first metres a centimetre of matching noise is a percent of scale.
    */
   static final double MIN_CALIBRATION_TRAVEL = 5.0;
+
+  /** Reported travel (m) below which an increment's scale is mostly matching noise. */
+  static final double MIN_INCREMENT = 0.25;
 
   private Trajectories() {}
 
@@ -54,23 +58,37 @@ public final class Trajectories {
 
   /**
    * How much farther the path travelled between its processed readings than the odometry said:
-   * the sum of the matched translations over the sum of the odometry's (the lengths only, so a
-   * reversal the odometry reported forwards counts as travel too). 1 until the odometry has
-   * travelled {@link #MIN_CALIBRATION_TRAVEL}. The matcher corrects a wrong scale at every
-   * processed reading, but the readings between them are dead-reckoned, and with odometry 5%
-   * long that is up to 5 cm per metre: on Intel it raised the error by a quarter.
+   * the median, over the increments between processed readings where the odometry reported at
+   * least {@link #MIN_INCREMENT} of travel, of the matched length over the reported one (lengths,
+   * so a reversal reported forwards counts as travel too); 1 until those increments add up to
+   * {@link #MIN_CALIBRATION_TRAVEL}. The median, not the ratio of the sums: an increment whose
+   * odometry froze for part of it (a dropout) is not a scale error, and with 2 s dropouts once a
+   * minute the sums put the scale of clean odometry at 1.03. The matcher corrects a wrong scale
+   * at every processed reading, but the readings between them are dead-reckoned, and with
+   * odometry 5% long that is up to 5 cm per metre: on Intel it raised the error by a quarter.
    */
   static double odometryScale(List<StampedPose> odometry, TrajectoryNode leaf) {
-    double matched = 0;
+    if (leaf == null) {
+      return 1;
+    }
+    double[] ratios = new double[leaf.depth()];
+    int n = 0;
     double reported = 0;
-    for (TrajectoryNode node = leaf; node != null && node.parent() != null; node = node.parent()) {
+    for (TrajectoryNode node = leaf; node.parent() != null; node = node.parent()) {
       TrajectoryNode before = node.parent();
       Pose2D m = node.pose().ominus(before.pose());
       Pose2D o = odometry.get(node.readingIndex()).pose()
           .ominus(odometry.get(before.readingIndex()).pose());
-      matched += Math.hypot(m.x(), m.y());
-      reported += Math.hypot(o.x(), o.y());
+      double length = Math.hypot(o.x(), o.y());
+      if (length >= MIN_INCREMENT) {
+        ratios[n++] = Math.hypot(m.x(), m.y()) / length;
+        reported += length;
+      }
     }
-    return reported >= MIN_CALIBRATION_TRAVEL ? matched / reported : 1;
+    if (reported < MIN_CALIBRATION_TRAVEL) {
+      return 1;
+    }
+    Arrays.sort(ratios, 0, n);
+    return n % 2 == 1 ? ratios[n / 2] : (ratios[n / 2 - 1] + ratios[n / 2]) / 2;
   }
 }

@@ -79,6 +79,20 @@ class TrajectoriesTest {
         .get(1).pose());
   }
 
+  /** A 10 m drive whose odometry froze for most of two of its ten metres: a dropout. */
+  @Test
+  void odometryThatFrozeForAWhileIsNotAScaleError() {
+    List<StampedPose> odometry = new ArrayList<>();
+    TrajectoryNode leaf = null;
+    double reported = 0;
+    for (int k = 0; k <= 10; k++) {
+      odometry.add(new StampedPose(k, new Pose2D(reported, 0, 0)));
+      leaf = new TrajectoryNode(leaf, k, k, new Pose2D(k, 0, 0));
+      reported += k == 3 || k == 7 ? 0.3 : 1.0;
+    }
+    assertEquals(1, Trajectories.odometryScale(odometry, leaf), 1e-12);
+  }
+
   @Test
   void theScaleIsOneUntilTheOdometryHasTravelledFiveMetres() {
     List<StampedPose> odometry = List.of(new StampedPose(0, Pose2D.ZERO),
