@@ -25,7 +25,8 @@ reversing that never happened, and sign loss turned each into a forward jump of 
 (105 of them over 0.2 m). So a run of at most MAX_LATE_RUN readings more than LATE_STEP behind
 the reading before it, followed by one ahead of that reading again, is late: the increments
 are degraded along the readings in path order, and a late reading keeps its clean offset from
-the reading before it (its odometry still agrees with its scan). ACES has none; Intel 262 runs.
+the reading before it (its odometry still agrees with its scan). ACES has none; Intel 263 runs,
+518 readings.
 """
 
 import math
