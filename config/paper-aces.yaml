@@ -14,4 +14,5 @@ improvedProposal: 0          # the paper ran the reference's proposal (its timin
 correlativeScore: 0          # nor a correlative window search: the reference's hill climb alone
 resampleThreshold: 0.5       # and the reference's resampling threshold
 frozenUpdate: 0              # and the reference's gate: it waits for the odometry to move
+matchedTurnUpdate: 0         # and counts turns as the odometry reports them
 calibrateOdometryScale: 0    # and the odometry as reported between processed readings

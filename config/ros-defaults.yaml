@@ -1,6 +1,6 @@
 # stormslam: every filter parameter at its default — slam_gmapping's, but for the ones named below.
 # Copy this file and edit it; a key that is unknown or has no effect is an error.
-# seed, maxScoreEvaluations, improvedProposal, correlative*, frozenUpdate, calibrateOdometryScale and odometryTimeOffset are stormslam's own (not in slam_gmapping);
+# seed, maxScoreEvaluations, improvedProposal, correlative*, matchedTurnUpdate, frozenUpdate, calibrateOdometryScale and odometryTimeOffset are stormslam's own (not in slam_gmapping);
 # resampleThreshold is 0.7 here, 0.5 in slam_gmapping (see the README, "Where we differ").
 
 particles:           30     # number of particles
@@ -36,6 +36,7 @@ str:                 0.1    # odometry error in translation as a function of rot
 stt:                 0.2    # odometry error in rotation as a function of rotation
 linearUpdate:        1.0    # process a reading after this much travel (m)
 angularUpdate:       0.5    # process a reading after this much rotation (rad)
+matchedTurnUpdate:   1      # 1: after a turn whose best match turned 1.5-2 times as far as the odometry said, count its rotation that many times (wheels that slip in turns); 0: as reported; stormslam's own
 temporalUpdate:      -1     # process a reading after this many seconds; negative = off
 frozenUpdate:        0.3    # process a reading when the odometry stood still this long (and 3 readings) while a quarter of the beams moved > 3 cells; 0 = off; stormslam's own
 calibrateOdometryScale: 0   # 1: poses between processed readings dead-reckoned with the odometry's translation scale as the best path measured it (serial runs; see the README); 0: as reported; stormslam's own

@@ -56,6 +56,9 @@ public enum Parameter {
   stt("odometry error in rotation as a function of rotation", 0.2, 0, 100, false),
   linearUpdate("process a reading after this much travel (m)", 1.0, 0, 1e6, false),
   angularUpdate("process a reading after this much rotation (rad)", 0.5, 0, 1e6, false),
+  matchedTurnUpdate("1: after a reading processed for its rotation whose best match turned 1.5"
+      + " to 2 times as far as the odometry said, the gate counts the odometry's rotation that many"
+      + " times (wheels that slip in turns); 0: as reported (the reference)", 1, 0, 1, true),
   temporalUpdate("process a reading after this many seconds; negative = off", -1, -1, 1e9, false),
   frozenUpdate("process a reading when the odometry has not changed for this many seconds but"
       + " a quarter of the beams moved by more than three map cells; 0 = off (the reference)",

@@ -217,6 +217,10 @@ public final class SlamConfig {
     return get(Parameter.temporalUpdate);
   }
 
+  public boolean matchedTurnUpdate() {
+    return get(Parameter.matchedTurnUpdate) != 0;
+  }
+
   public double frozenUpdate() {
     return get(Parameter.frozenUpdate);
   }

@@ -91,6 +91,7 @@ public final class SlamProcessor implements AutoCloseable {
     }
     long t2 = System.nanoTime();
     lastNeff = decision.neff();
+    gate.matched(decision.bestPose());
     previousOdometry = reading.odometry();
     StepReport report =
         new StepReport(

@@ -34,11 +34,39 @@ import org.stormslam.core.sensor.LaserReading;
  * minute, sees a quarter of them change by one step, and by two as people walk by; three
  * repeated readings, as the Intel log pairs single scans from other moments with a repeated
  * odometry pose, half their beams metres away.
+ *
+ * <p>Turns the odometry under-reports (stormslam's own, {@code matchedTurnUpdate}): wheels that
+ * slip in a turn in place report part of it, and the gate, counting the reported rotation,
+ * processes a reading only after {@code angularUpdate} of it — on a log that reports half of each
+ * such turn, after twice the rotation: half as many readings a turn, each twice as far from the
+ * last. Told each processed reading's best pose ({@link #matched}), the gate compares, for a
+ * reading processed for its rotation in one direction (the net reported turn at least
+ * {@value #MONOTONE} of the rotation the gate needed), how far the best pose turned since the
+ * processed reading before with how far the odometry said; when the match turned
+ * {@value #GAIN_FROM} times as far or more, the gate counts the odometry's rotation that many
+ * times (at most {@value #GAIN_AT_MOST}) until the next such reading says otherwise; once it
+ * counts more, {@value #GAIN_KEPT_FROM} times is enough to go on (a turn of a slipping robot
+ * processed twice as often matches 1.3 times now and then, and dropping to the reported rotation
+ * there lost seeds the gain had saved). The threshold is above what the clean logs show: ACES's
+ * turns match at most 1.33 times the reported rotation (the best particle changes, the matcher
+ * corrects a heading) and its gate processes the same readings as without the rule; Intel's
+ * reach 1.5–1.75 once or twice a run (seed 1: 1064 processed readings against 1063). "In one
+ * direction", because ACES's odometry wobbles: readings processed after 0.5 rad of small turns
+ * back and forth, 0.04 rad net, match twice or five times that. The reference (and {@code
+ * matchedTurnUpdate: 0}) counts the rotation as reported.
  */
 public final class UpdateGate {
 
   /** Readings that repeat the odometry before it counts as frozen (with frozenUpdate). */
   static final int FROZEN_REPEATS = 3;
+  /** matchedTurnUpdate: the match turned this many times as far as the odometry, or more. */
+  static final double GAIN_FROM = 1.5;
+  /** matchedTurnUpdate: with a gain already, the match turned this many times as far, or more. */
+  static final double GAIN_KEPT_FROM = 1.2;
+  /** matchedTurnUpdate: the largest gain on the odometry's rotation. */
+  static final double GAIN_AT_MOST = 2;
+  /** matchedTurnUpdate: the fraction of the rotation the gate needed that must be a net turn. */
+  static final double MONOTONE = 0.8;
 
   private final double linearUpdate;
   private final double angularUpdate;
@@ -59,6 +87,13 @@ public final class UpdateGate {
   private double stillSince;
   private float[] stillRanges;
   private int stillRepeats;
+  // matchedTurnUpdate: the gain on the reported rotation; the odometry's heading at the last
+  // processed reading; the net turn it reported since the one before (NaN: that reading was not
+  // processed for a turn in one direction); the best pose's heading at the one before
+  private double turnGain = 1;
+  private double processedHeading;
+  private double reportedTurn = Double.NaN;
+  private double bestHeading = Double.NaN;
 
   public UpdateGate(SlamConfig config) {
     this.config = config;
@@ -74,11 +109,13 @@ public final class UpdateGate {
    */
   public record State(Pose2D lastOdometry, double lastProcessedStamp, double linear,
       double angular, boolean started, double varX, double varY, double varTheta,
-      Pose2D noise, double stillSince, float[] stillRanges, int stillRepeats) {}
+      Pose2D noise, double stillSince, float[] stillRanges, int stillRepeats, double turnGain,
+      double processedHeading, double reportedTurn, double bestHeading) {}
 
   public State state() {
     return new State(lastOdometry, lastProcessedStamp, linear, angular, started, varX, varY,
-        varTheta, noise, stillSince, stillRanges, stillRepeats);
+        varTheta, noise, stillSince, stillRanges, stillRepeats, turnGain, processedHeading,
+        reportedTurn, bestHeading);
   }
 
   /** A gate of {@code config} in state {@code s}. */
@@ -108,6 +145,10 @@ public final class UpdateGate {
     stillSince = s.stillSince();
     stillRanges = s.stillRanges(); // never written to: a reading's ranges, or null
     stillRepeats = s.stillRepeats();
+    turnGain = s.turnGain();
+    processedHeading = s.processedHeading();
+    reportedTurn = s.reportedTurn();
+    bestHeading = s.bestHeading();
   }
 
   private UpdateGate(SlamConfig config, MotionModel motion) {
@@ -127,6 +168,7 @@ public final class UpdateGate {
       lastProcessedStamp = reading.stamp();
       stillSince = reading.stamp();
       stillRanges = reading.ranges();
+      processedHeading = odom.theta();
       return true;
     }
     if (odom.equals(lastOdometry)) {
@@ -145,12 +187,17 @@ public final class UpdateGate {
     varY += sigma.y() * sigma.y();
     varTheta += sigma.theta() * sigma.theta();
     lastOdometry = odom;
+    boolean turned = angular * turnGain >= angularUpdate;
     boolean due =
         linear >= linearUpdate
-            || angular >= angularUpdate
+            || turned
             || (temporalUpdate >= 0 && reading.stamp() - lastProcessedStamp > temporalUpdate)
             || movedWhileFrozen(reading);
     if (due) {
+      double turn = Math.abs(Pose2D.normalizeAngle(odom.theta() - processedHeading));
+      reportedTurn = turned && linear < linearUpdate
+          && turn >= MONOTONE * angularUpdate / turnGain ? turn : Double.NaN;
+      processedHeading = odom.theta();
       linear = 0;
       angular = 0;
       lastProcessedStamp = reading.stamp();
@@ -160,6 +207,21 @@ public final class UpdateGate {
       varTheta = 0;
     }
     return due;
+  }
+
+  /**
+   * The best pose of the reading last accepted, once its step is done: with matchedTurnUpdate,
+   * how far it turned since the best pose before sets the gain on the odometry's rotation when
+   * that reading was processed for a turn (see the class comment). Call once per processed
+   * reading, in order, before the next reading is gated.
+   */
+  public void matched(Pose2D best) {
+    if (config.matchedTurnUpdate() && !Double.isNaN(reportedTurn) && !Double.isNaN(bestHeading)) {
+      double ratio = Math.abs(Pose2D.normalizeAngle(best.theta() - bestHeading)) / reportedTurn;
+      turnGain = ratio >= GAIN_FROM || (turnGain > 1 && ratio >= GAIN_KEPT_FROM)
+          ? Math.min(ratio, GAIN_AT_MOST) : 1;
+    }
+    bestHeading = best.theta();
   }
 
   /**

@@ -666,6 +666,7 @@ public final class DispatchSession {
 
   /** Past the step in flight, answered by {@code reply}. */
   private void advance(PoseReply reply) {
+    gate.matched(reply.pose());
     lastBest = reply.pose();
     lastBestOdometry = current.reading().odometry();
     lastCovariance = reply.covariance();

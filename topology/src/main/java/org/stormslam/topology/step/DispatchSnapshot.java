@@ -50,6 +50,10 @@ record DispatchSnapshot(OdometryPairing pairing, UpdateGate gate, int nextReadin
       out.writeFloats(g.stillRanges(), 0, g.stillRanges().length);
     }
     out.writeVarInt(g.stillRepeats(), true);
+    out.writeDouble(g.turnGain());
+    out.writeDouble(g.processedHeading());
+    out.writeDouble(g.reportedTurn());
+    out.writeDouble(g.bestHeading());
     out.writeVarInt(nextReadingIndex, true);
     out.writeVarLong(step, true);
     kryo.writeObjectOrNull(out, previousOdometry, Pose2D.class);
@@ -94,7 +98,8 @@ record DispatchSnapshot(OdometryPairing pairing, UpdateGate gate, int nextReadin
         kryo.readObjectOrNull(in, Pose2D.class), in.readDouble(), in.readDouble(),
         in.readDouble(), in.readBoolean(), in.readDouble(), in.readDouble(), in.readDouble(),
         kryo.readObject(in, Pose2D.class), in.readDouble(), readRanges(in),
-        in.readVarInt(true)));
+        in.readVarInt(true), in.readDouble(), in.readDouble(), in.readDouble(),
+        in.readDouble()));
     int nextReadingIndex = in.readVarInt(true);
     long step = in.readVarLong(true);
     Pose2D previousOdometry = kryo.readObjectOrNull(in, Pose2D.class);

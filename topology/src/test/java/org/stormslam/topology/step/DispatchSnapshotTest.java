@@ -57,7 +57,8 @@ class DispatchSnapshotTest {
     assertArrayEquals(a.stillRanges(), b.stillRanges(), "the scan of the stillness");
     UpdateGate.State withoutScan = new UpdateGate.State(a.lastOdometry(), a.lastProcessedStamp(),
         a.linear(), a.angular(), a.started(), a.varX(), a.varY(), a.varTheta(), a.noise(),
-        a.stillSince(), b.stillRanges(), a.stillRepeats());
+        a.stillSince(), b.stillRanges(), a.stillRepeats(), a.turnGain(), a.processedHeading(),
+        a.reportedTurn(), a.bestHeading());
     assertEquals(withoutScan, b);
   }
 }
