@@ -100,6 +100,78 @@ class UpdateGateTest {
         feed(wrap, th(3.0), th(-3.0), th(3.0)));
   }
 
+  /**
+   * A gate that processed a turn in place from 0 to 0.5 rad (0.125 rad a reading) and was told
+   * that the best pose turned {@code matchedTurn} meanwhile.
+   */
+  private static UpdateGate afterATurnMatched(SlamConfig config, double matchedTurn) {
+    UpdateGate gate = new UpdateGate(config);
+    feed(gate, th(0));
+    gate.matched(th(0));
+    assertArrayEquals(new boolean[] {false, false, false, true},
+        feed(gate, th(0.125), th(0.25), th(0.375), th(0.5)));
+    gate.matched(th(matchedTurn));
+    return gate;
+  }
+
+  @Test
+  void aTurnTheMatchFoundTwiceAsFarIsCountedTwiceAfterwards() {
+    // wheels that slip in turns: the odometry reports half; the next turn is processed after
+    // 0.25 rad reported, not 0.5
+    UpdateGate gate = afterATurnMatched(SlamConfig.defaults(), 1.0);
+    assertArrayEquals(new boolean[] {false, true}, feed(gate, th(0.625), th(0.75)));
+    UpdateGate reference = afterATurnMatched(Scans.config(Parameter.matchedTurnUpdate, 0), 1.0);
+    assertArrayEquals(new boolean[] {false, false, false, true},
+        feed(reference, th(0.625), th(0.75), th(0.875), th(1.0)), "matchedTurnUpdate: 0");
+  }
+
+  @Test
+  void theGainStartsAtOneAndAHalfTimesAndIsAtMostTwice() {
+    assertArrayEquals(new boolean[] {false, false, true},
+        feed(afterATurnMatched(SlamConfig.defaults(), 0.5 * 1.6), th(0.625), th(0.75),
+            th(0.875)), "1.6 times: 0.375 rad count 0.6");
+    assertArrayEquals(new boolean[] {false, false, false, true},
+        feed(afterATurnMatched(SlamConfig.defaults(), 0.5 * 1.4), th(0.625), th(0.75),
+            th(0.875), th(1.0)), "1.4 times is within what clean odometry shows");
+    assertArrayEquals(new boolean[] {false, true, false, true},
+        feed(afterATurnMatched(SlamConfig.defaults(), 0.5 * 5), th(0.625), th(0.75),
+            th(0.875), th(1.0)), "5 times: counted twice");
+  }
+
+  @Test
+  void onceCountedMoreATurnMatchedAFifthFartherKeepsItAndOneMatchedAsReportedEndsIt() {
+    UpdateGate gate = afterATurnMatched(SlamConfig.defaults(), 1.0);
+    assertArrayEquals(new boolean[] {false, true}, feed(gate, th(0.625), th(0.75)));
+    gate.matched(th(1.0 + 0.25 * 1.4)); // 1.4 times: kept, as 1.4
+    assertArrayEquals(new boolean[] {false, false, true},
+        feed(gate, th(0.875), th(1.0), th(1.125)), "0.375 rad count 0.525");
+    gate.matched(th(1.35 + 0.375)); // as reported: the gain is gone
+    assertArrayEquals(new boolean[] {false, false, false, true},
+        feed(gate, th(1.25), th(1.375), th(1.5), th(1.625)));
+  }
+
+  @Test
+  void turnsBackAndForthSetNoGain() {
+    // 0.5 rad of small turns with no net rotation (ACES's odometry wobbles so at times): the
+    // match's turn says nothing about the odometry's scale in turns
+    UpdateGate gate = new UpdateGate(SlamConfig.defaults());
+    feed(gate, th(0));
+    gate.matched(th(0));
+    assertArrayEquals(new boolean[] {false, false, false, true},
+        feed(gate, th(0.125), th(0), th(0.125), th(0)));
+    gate.matched(th(0.3));
+    assertArrayEquals(new boolean[] {false, false, false, true},
+        feed(gate, th(0.125), th(0.25), th(0.375), th(0.5)));
+  }
+
+  @Test
+  void aGateRestoredFromItsStateKeepsTheGain() {
+    UpdateGate gate = afterATurnMatched(SlamConfig.defaults(), 1.0);
+    UpdateGate restored = UpdateGate.restore(SlamConfig.defaults(), gate.state());
+    assertEquals(gate.state(), restored.state());
+    assertArrayEquals(new boolean[] {false, true}, feed(restored, th(0.625), th(0.75)));
+  }
+
   @Test
   void temporalUpdateIsOffWhenNegative() {
     UpdateGate gate = new UpdateGate(SlamConfig.defaults()); // temporalUpdate −1
@@ -154,8 +226,12 @@ class UpdateGateTest {
   }
 
   private static void assertArrayEquals(boolean[] expected, boolean[] actual) {
+    assertArrayEquals(expected, actual, "");
+  }
+
+  private static void assertArrayEquals(boolean[] expected, boolean[] actual, String what) {
     org.junit.jupiter.api.Assertions.assertArrayEquals(expected, actual,
-        java.util.Arrays.toString(actual));
+        what + " " + java.util.Arrays.toString(actual));
   }
 
   private static final LaserParams LASER = Scans.laser(181, -Math.PI / 2, Math.PI / 180);

@@ -121,21 +121,26 @@ class StepProtocolEqualsSerialTest {
   }
 
   @ParameterizedTest(name = "{0}, {1} restarted")
-  @CsvSource({"offset100, nobody", "offset100, dispatcher", "dropout2, dispatcher"})
+  @CsvSource({"offset100, nobody", "offset100, dispatcher", "dropout2, dispatcher",
+      "slip50, dispatcher"})
   void whatTheDispatcherDoesForBadOdometryIsTheSerialCoresToo(String fixture, String who)
       throws Exception {
     // offset100: odometry 100 ms ahead of the scans, paired back (odometryTimeOffset); dropout2:
     // the odometry frozen for 2 s now and then, readings taken in by the gate all the same
-    // (frozenUpdate). The dispatcher pairs and gates every scan it takes, and again from its
-    // snapshot after a rewind or a restart; the serial core does it once.
+    // (frozenUpdate); slip50: half of each turn in place unreported, turns counted as far as
+    // the steps' best poses turned (matchedTurnUpdate). The dispatcher pairs and gates every
+    // scan it takes, and again from its snapshot after a rewind or a restart; the serial core
+    // does it once.
     Path log = TestData.repoRoot().resolve("testdata/degraded/aces_300_" + fixture + ".clf");
     boolean offset = fixture.equals("offset100");
     SlamConfig handled = offset
         ? TestConfigs.acesExcerpt().with(Parameter.odometryTimeOffset, 0.1)
         : TestConfigs.acesExcerpt();
-    SlamConfig without = offset
-        ? TestConfigs.acesExcerpt()
-        : TestConfigs.acesExcerpt().with(Parameter.frozenUpdate, 0);
+    SlamConfig without = switch (fixture) {
+      case "offset100" -> TestConfigs.acesExcerpt();
+      case "dropout2" -> TestConfigs.acesExcerpt().with(Parameter.frozenUpdate, 0);
+      default -> TestConfigs.acesExcerpt().with(Parameter.matchedTurnUpdate, 0);
+    };
     Checkpoints checkpoints = Checkpoints.fromStormConf(
         Map.of(Checkpoints.KEY_STORE, "memory", Checkpoints.KEY_INTERVAL, 5));
     Run run = run(2, null, checkpoints, NONE, 0, Duration.ofMillis(700),
