@@ -39,7 +39,7 @@ angularUpdate:       0.5    # process a reading after this much rotation (rad)
 matchedTurnUpdate:   1      # 1: after a turn whose best match turned 1.5-2 times as far as the odometry said, count its rotation that many times (wheels that slip in turns); 0: as reported; stormslam's own
 temporalUpdate:      -1     # process a reading after this many seconds; negative = off
 frozenUpdate:        0.3    # process a reading when the odometry stood still this long (and 3 readings) while a quarter of the beams moved > 3 cells; 0 = off; stormslam's own
-calibrateOdometryScale: 0   # 1: poses between processed readings dead-reckoned with the odometry's translation scale as the best path measured it (serial runs; see the README); 0: as reported; stormslam's own
+calibrateOdometryScale: 1   # 1: poses between processed readings dead-reckoned with the odometry's translation scale as the best path measured it; 0: as reported; stormslam's own
 odometryTimeOffset:  0      # the odometry given with a scan was measured this many seconds after it (negative: before); stormslam's own
 resampleThreshold:   0.7    # resample when Neff < resampleThreshold * particles (ROS: 0.5)
 occ_thresh:          0.25   # published map: occupied when hits/visits exceeds this

@@ -64,8 +64,8 @@ public enum Parameter {
       + " a quarter of the beams moved by more than three map cells; 0 = off (the reference)",
       0.3, 0, 1e6, false),
   calibrateOdometryScale("1: the poses between processed readings are dead-reckoned with the"
-      + " odometry's translation scaled as the best path measured it (serial runs); 0: as"
-      + " reported (the reference)", 0, 0, 1, true),
+      + " odometry's translation scaled as the best path measured it; 0: as reported (the"
+      + " reference)", 1, 0, 1, true),
   odometryTimeOffset("the odometry given with a scan was measured this many seconds after the"
       + " scan (negative: before); the filter moves it to the scan's time", 0, -1, 1, false),
   resampleThreshold("resample when Neff < resampleThreshold * particles (the reference: 0.5)", 0.7,

@@ -26,7 +26,10 @@ public final class Trajectories {
    * @param calibrateScale whether the dead reckoning between processed readings scales the
    *     odometry's translation by {@link #odometryScale}
    * @return one pose per reading: the node's pose at processed readings; at a reading k after
-   *     processed reading p, {@code pose_p ⊕ (odom_k ⊖ odom_p)}, its translation scaled
+   *     processed reading p, {@code pose_p ⊕ (odom_k ⊖ odom_p)}, its translation scaled when a
+   *     processed reading follows (the readings after the leaf's keep the odometry as reported:
+   *     no match has checked the path there yet, and it is the pose answered for them online,
+   *     which the gateway writes for a reading that a trajectory reply does not cover)
    */
   public static List<StampedPose> assemble(
       List<StampedPose> odometry, TrajectoryNode leaf, boolean calibrateScale) {
@@ -46,8 +49,9 @@ public final class Trajectories {
         anchor = pose;
         anchorOdometry = odom;
       } else if (anchor != null) {
+        double s = k > leaf.readingIndex() ? 1 : scale;
         Pose2D d = odom.ominus(anchorOdometry);
-        pose = anchor.oplus(new Pose2D(scale * d.x(), scale * d.y(), d.theta()));
+        pose = anchor.oplus(new Pose2D(s * d.x(), s * d.y(), d.theta()));
       } else {
         pose = odom;
       }

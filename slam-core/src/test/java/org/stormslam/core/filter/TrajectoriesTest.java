@@ -57,13 +57,13 @@ class TrajectoriesTest {
 
   /**
    * Odometry that reports every metre as 1.05 m, along a 10 m drive east with a reading every
-   * 0.5 m; the filter processed every other reading and matched the truth.
+   * 0.5 m; the filter processed every other reading up to the 20th and matched the truth.
    */
   @Test
   void theReadingsBetweenProcessedOnesAreDeadReckonedAtTheScaleThePathMeasured() {
     List<StampedPose> odometry = new ArrayList<>();
     TrajectoryNode leaf = null;
-    for (int k = 0; k <= 20; k++) {
+    for (int k = 0; k <= 21; k++) {
       odometry.add(new StampedPose(k, new Pose2D(1.05 * 0.5 * k, 0, 0)));
       if (k % 2 == 0) {
         leaf = new TrajectoryNode(leaf, k, k, new Pose2D(0.5 * k, 3, 0));
@@ -77,6 +77,8 @@ class TrajectoriesTest {
     // as reported: 2.5 cm too far at each reading in between
     assertPose(new Pose2D(0.5 + 0.025, 3, 0), Trajectories.assemble(odometry, leaf, false)
         .get(1).pose());
+    // after the last processed reading, as reported: the pose the filter answered online
+    assertPose(new Pose2D(10 + 0.525, 3, 0), t.get(21).pose());
   }
 
   /** A 10 m drive whose odometry froze for most of two of its ten metres: a dropout. */
