@@ -123,6 +123,38 @@ def test_time_offset_gives_each_scan_the_odometry_of_later():
     assert out[4].odometry == pytest.approx(r[3].odometry) and out[0].odometry == r[0].odometry
 
 
+def test_time_offset_on_a_clock_bounded_by_the_robots_speed_takes_a_burst_at_its_pace():
+    # after a stall, ten readings 1 ms apart, 0.1 m each (100 m/s by their stamps, as the
+    # Intel log's arrival stamps have it): by the stamps, 50 ms later is past the burst's end
+    burst = track(*[DRIVE] * 10, dt=0.001)
+    out, _ = degrade(burst, DegradeOptions(time_offset=0.05))
+    assert out[2].odometry == pytest.approx(burst[-1].odometry)
+    # at 1 m/s the burst takes a second, and 50 ms later is half a step
+    out, _ = degrade(burst, DegradeOptions(time_offset=0.05, offset_max_speed=1.0))
+    assert ominus(out[2].odometry, burst[2].odometry) == pytest.approx((0.05, 0, 0))
+    # turns too: 0.2 rad in 1 ms, at 1 rad/s
+    spin = track(*[TURN] * 10, dt=0.001)
+    out, _ = degrade(spin, DegradeOptions(time_offset=0.05, offset_max_turn_rate=1.0))
+    assert ominus(out[2].odometry, spin[2].odometry) == pytest.approx((0, 0, 0.05))
+    # where the robot is slower than the bound, the clock is the stamps
+    drive = track(*[DRIVE] * 10, dt=0.2)  # 0.5 m/s
+    plain, _ = degrade(drive, DegradeOptions(time_offset=0.05))
+    bounded, _ = degrade(drive, DegradeOptions(time_offset=0.05, offset_max_speed=1.0))
+    assert [r.odometry for r in bounded] == [r.odometry for r in plain]
+
+
+def test_time_offset_keeps_a_reading_logged_late_at_its_place():
+    # the late reading is no vertex of the track the offset interpolates on: the others get the
+    # pose half a step on along the path, the late one stays a step behind the one before it
+    r = track(*[DRIVE] * 4)
+    late = reading(r[2].stamp + 0.01, r[1].odometry)
+    logged = [r[0], r[1], r[2], late, r[3], r[4]]
+    out, _ = degrade(logged, DegradeOptions(time_offset=0.05))
+    for k in (0, 1, 2, 4):
+        assert ominus(out[k].odometry, logged[k].odometry) == pytest.approx((0.05, 0, 0)), k
+    assert ominus(out[3].odometry, out[2].odometry) == pytest.approx((-0.1, 0, 0))
+
+
 def test_time_offset_interpolates_the_heading_the_short_way_round():
     r = track((0, 0, 0.2), start=(0, 0, math.pi - 0.1))
     out, _ = degrade(r, DegradeOptions(time_offset=0.05))
@@ -140,6 +172,8 @@ def test_laser_data_and_stamps_are_kept():
     (DegradeOptions(scale_error=-1), "--scale-error"),
     (DegradeOptions(dropout=1, dropout_every=0), "--dropout"),
     (DegradeOptions(time_offset=math.nan), "--time-offset"),
+    (DegradeOptions(time_offset=0.1, offset_max_speed=0), "--offset-max-speed"),
+    (DegradeOptions(offset_max_turn_rate=-1), "--offset-max-turn-rate"),
 ])
 def test_bad_options_are_refused(options, text):
     with pytest.raises(GatewayError, match=text):

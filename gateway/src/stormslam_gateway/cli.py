@@ -75,7 +75,8 @@ def cmd_degrade(args) -> None:
     options = DegradeOptions(turn_slip=args.turn_slip, turn_rate=args.turn_rate, scale_error=args.scale_error,
                              drift=math.radians(args.drift) / 60, reverse_sign_loss=args.reverse_sign_loss,
                              dropout=args.dropout, dropout_every=args.dropout_every,
-                             time_offset=args.time_offset, seed=args.seed)
+                             time_offset=args.time_offset, offset_max_speed=args.offset_max_speed,
+                             offset_max_turn_rate=args.offset_max_turn_rate, seed=args.seed)
     readings, report = degrade(_load(args), options)
     kind = _write_readings(args.out, readings, args, f"written by stormslam degrade from {args.input.name}: {options.describe()}")
     print(f"wrote {len(readings)} readings with degraded odometry to {args.out} ({kind}): {report.summary()}",
@@ -257,6 +258,11 @@ def parser() -> argparse.ArgumentParser:
                    help="mean gap between dropouts, exponentially distributed (default 60)")
     d.add_argument("--time-offset", type=float, default=0.0, metavar="S",
                    help="each scan gets the odometry of S seconds after its stamp (negative: before)")
+    d.add_argument("--offset-max-speed", type=float, default=math.inf, metavar="M_PER_S",
+                   help="--time-offset on a clock that never has the odometry move faster than this "
+                        "(for stamps that are arrival times; default: the stamps as they are)")
+    d.add_argument("--offset-max-turn-rate", type=float, default=math.inf, metavar="RAD_PER_S",
+                   help="the same for rotation")
     d.add_argument("--seed", type=int, default=1, help="seed of the dropout times (default 1)")
     d.set_defaults(run=cmd_degrade)
     r = sub.add_parser("replay", help="stream an input to the cloud through a broker and write the results")

@@ -16,7 +16,13 @@ The laser data and the stamps stay as they are. Degradations, each off by defaul
 - time offset: the odometry given with a scan is the (degraded) odometry `time_offset` seconds
   after the scan's stamp (negative: before), interpolated between the readings' own odometry
   poses and held at the ends. Only the readings' odometry is known here, not the odometry
-  stream the log was paired from, so the interpolation is between readings.
+  stream the log was paired from, so the interpolation is between readings. Optionally on a
+  clock bounded by the robot's speed (`offset_max_speed`, `offset_max_turn_rate`): an increment
+  that moves faster than that by its stamps takes as long as the bound needs. For logs whose
+  stamps are arrival times: Intel's scans come in bursts 1 ms apart after logging stalls, and
+  "0.1 s later" by those stamps is up to ten readings and 0.8 m ahead, where 100 ms at that
+  robot's speed is at most 0.1 m; on a clock of at most 1 m/s and 1 rad/s no reading is more
+  than 0.1 m off (the clock runs 11% longer than the stamps).
 
 Readings logged late are not motion. The Intel log has runs of up to a few readings whose scan
 and odometry are from up to a second before the reading logged ahead of them (the odometry a
@@ -25,8 +31,9 @@ reversing that never happened, and sign loss turned each into a forward jump of 
 (105 of them over 0.2 m). So a run of at most MAX_LATE_RUN readings more than LATE_STEP behind
 the reading before it, followed by one ahead of that reading again, is late: the increments
 are degraded along the readings in path order, and a late reading keeps its clean offset from
-the reading before it (its odometry still agrees with its scan). ACES has none; Intel 263 runs,
-518 readings.
+the reading before it (its odometry still agrees with its scan; with a time offset too, the
+offset being taken along the readings in path order). ACES has none; Intel 263 runs, 518
+readings.
 """
 
 import math
@@ -53,6 +60,8 @@ class DegradeOptions:
     dropout: float = 0.0
     dropout_every: float = 60.0
     time_offset: float = 0.0
+    offset_max_speed: float = math.inf  # m/s
+    offset_max_turn_rate: float = math.inf  # rad/s
     seed: int = 1
 
     def describe(self) -> str:
@@ -75,6 +84,9 @@ class DegradeOptions:
         for name in ("drift", "time_offset"):
             if not math.isfinite(getattr(self, name)):
                 raise GatewayError(f"--{name.replace('_', '-')} must be finite")
+        for name in ("offset_max_speed", "offset_max_turn_rate"):
+            if not getattr(self, name) > 0:
+                raise GatewayError(f"--{name.replace('_', '-')} must be positive: {getattr(self, name)}")
         return self
 
 
@@ -163,6 +175,40 @@ def _interpolate(stamps: np.ndarray, poses: list[Pose], t: float) -> Pose:
     return a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), normalize_angle(a[2] + f * dt)
 
 
+def offset_clock(stamps: list[float], poses: list[Pose], options: DegradeOptions) -> np.ndarray:
+    """The times at which the time offset takes the poses: the stamps, but that an increment
+    moving faster than options.offset_max_speed or offset_max_turn_rate by them takes as long
+    as that bound needs (the clock then runs later than the stamps from there on; where no
+    increment is that fast it is the stamps exactly)."""
+    clock, late = [stamps[0]], 0.0  # late: how far the clock runs behind the stamps
+    for k in range(1, len(poses)):
+        (x0, y0, t0), (x1, y1, t1) = poses[k - 1], poses[k]
+        needs = max(math.hypot(x1 - x0, y1 - y0) / options.offset_max_speed,
+                    abs(normalize_angle(t1 - t0)) / options.offset_max_turn_rate)
+        late += max(0.0, needs - (stamps[k] - stamps[k - 1]))
+        clock.append(stamps[k] + late)
+    return np.array(clock)
+
+
+def _offset(readings: list[LaserReading], poses: list[Pose], late: set[int],
+            options: DegradeOptions) -> list[Pose]:
+    """The poses options.time_offset later, along the readings in path order; a late reading
+    keeps its offset from the reading before it."""
+    order = [k for k in range(len(readings)) if k not in late]
+    clock = offset_clock([readings[k].stamp for k in order], [poses[k] for k in order], options)
+    track = [poses[k] for k in order]
+    at = dict(zip(order, clock))
+    out: list[Pose] = []
+    prev = 0
+    for k in range(len(readings)):
+        if k in late:
+            out.append(oplus(out[prev], ominus(poses[k], poses[prev])))
+        else:
+            out.append(_interpolate(clock, track, at[k] + options.time_offset))
+            prev = k
+    return out
+
+
 def degrade(readings: list[LaserReading], options: DegradeOptions) -> tuple[list[LaserReading], DegradeReport]:
     """The readings with degraded odometry, and what was changed."""
     options.check()
@@ -186,6 +232,5 @@ def degrade(readings: list[LaserReading], options: DegradeOptions) -> tuple[list
         if k not in late:
             prev = k
     if options.time_offset:
-        stamps = np.array([r.stamp for r in readings])
-        poses = [_interpolate(stamps, poses, r.stamp + options.time_offset) for r in readings]
+        poses = _offset(readings, poses, late, options)
     return [replace(r, odometry=p) for r, p in zip(readings, poses)], report
