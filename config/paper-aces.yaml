@@ -16,3 +16,4 @@ resampleThreshold: 0.5       # and the reference's resampling threshold
 frozenUpdate: 0              # and the reference's gate: it waits for the odometry to move
 matchedTurnUpdate: 0         # and counts turns as the odometry reports them
 calibrateOdometryScale: 0    # and the odometry as reported between processed readings
+blendDeadReckoning: 0        # from the last processed reading only

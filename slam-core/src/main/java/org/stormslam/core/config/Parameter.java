@@ -66,6 +66,9 @@ public enum Parameter {
   calibrateOdometryScale("1: the poses between processed readings are dead-reckoned with the"
       + " odometry's translation scaled as the best path measured it; 0: as reported (the"
       + " reference)", 1, 0, 1, true),
+  blendDeadReckoning("1: the poses between two processed readings are dead-reckoned from both:"
+      + " the mismatch at the second spread along the way; 0: from the first only (as the"
+      + " reference's odometry between its updates)", 1, 0, 1, true),
   odometryTimeOffset("the odometry given with a scan was measured this many seconds after the"
       + " scan (negative: before); the filter moves it to the scan's time", 0, -1, 1, false),
   resampleThreshold("resample when Neff < resampleThreshold * particles (the reference: 0.5)", 0.7,

@@ -185,6 +185,10 @@ public final class SlamConfig {
     return get(Parameter.calibrateOdometryScale) != 0;
   }
 
+  public boolean blendDeadReckoning() {
+    return get(Parameter.blendDeadReckoning) != 0;
+  }
+
   public boolean correlativeAlongTravel() {
     return get(Parameter.correlativeAlongTravel) != 0;
   }

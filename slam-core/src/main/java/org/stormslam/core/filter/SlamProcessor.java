@@ -164,7 +164,8 @@ public final class SlamProcessor implements AutoCloseable {
    * processed readings, odometry dead-reckoning from there in between.
    */
   public List<StampedPose> trajectory() {
-    return Trajectories.assemble(odometry, bestParticle().node(), config.calibrateOdometryScale());
+    return Trajectories.assemble(odometry, bestParticle().node(), config.calibrateOdometryScale(),
+        config.blendDeadReckoning());
   }
 
   /** The published map: the processed readings ray-traced along the best trajectory. */

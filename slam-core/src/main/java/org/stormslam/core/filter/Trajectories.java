@@ -18,6 +18,12 @@ public final class Trajectories {
   /** Reported travel (m) below which an increment's scale is mostly matching noise. */
   static final double MIN_INCREMENT = 0.25;
 
+  /**
+   * blendDeadReckoning: metres of travel a radian of turn counts as when a stretch's mismatch is
+   * spread along it (a turn in place moves the pose too).
+   */
+  static final double TURN_AS_TRAVEL = 0.3;
+
   private Trajectories() {}
 
   /**
@@ -25,6 +31,8 @@ public final class Trajectories {
    * @param leaf the particle's newest node
    * @param calibrateScale whether the dead reckoning between processed readings scales the
    *     odometry's translation by {@link #odometryScale}
+   * @param blend whether the dead reckoning between two processed readings ends at the second:
+   *     see {@link #spreadMismatch}
    * @return one pose per reading: the node's pose at processed readings; at a reading k after
    *     processed reading p, {@code pose_p ⊕ (odom_k ⊖ odom_p)}, its translation scaled when a
    *     processed reading follows (the readings after the leaf's keep the odometry as reported:
@@ -32,7 +40,7 @@ public final class Trajectories {
    *     which the gateway writes for a reading that a trajectory reply does not cover)
    */
   public static List<StampedPose> assemble(
-      List<StampedPose> odometry, TrajectoryNode leaf, boolean calibrateScale) {
+      List<StampedPose> odometry, TrajectoryNode leaf, boolean calibrateScale, boolean blend) {
     Pose2D[] corrected = new Pose2D[odometry.size()];
     for (TrajectoryNode node = leaf; node != null; node = node.parent()) {
       corrected[node.readingIndex()] = node.pose();
@@ -57,7 +65,50 @@ public final class Trajectories {
       }
       out.add(new StampedPose(odometry.get(k).stamp(), pose));
     }
+    if (blend) {
+      spreadMismatch(out, odometry, corrected, scale);
+    }
     return out;
+  }
+
+  /**
+   * Dead reckoning from a processed reading p does not arrive at the next one, q: the odometry
+   * drifted, or lies (100 ms ahead, 5% long), and the match at q says by how much. Each reading
+   * in between moves by that mismatch (x, y, θ in the map frame) times how far along the stretch
+   * it lies — by the odometry's travel, a radian of turn counting {@value #TURN_AS_TRAVEL} m; by
+   * reading count where it reports none — so the path runs from match to match. The readings
+   * after the last processed one have no q and keep the dead reckoning.
+   */
+  private static void spreadMismatch(List<StampedPose> out, List<StampedPose> odometry,
+      Pose2D[] corrected, double scale) {
+    int p = -1;
+    for (int q = 0; q < corrected.length; q++) {
+      if (corrected[q] == null) {
+        continue;
+      }
+      if (p >= 0 && q > p + 1) {
+        Pose2D d = odometry.get(q).pose().ominus(odometry.get(p).pose());
+        Pose2D reckoned = corrected[p].oplus(new Pose2D(scale * d.x(), scale * d.y(), d.theta()));
+        double ex = corrected[q].x() - reckoned.x();
+        double ey = corrected[q].y() - reckoned.y();
+        double et = Pose2D.normalizeAngle(corrected[q].theta() - reckoned.theta());
+        double[] along = new double[q - p + 1];
+        for (int k = p + 1; k <= q; k++) {
+          Pose2D a = odometry.get(k - 1).pose();
+          Pose2D b = odometry.get(k).pose();
+          along[k - p] = along[k - p - 1] + Math.hypot(b.x() - a.x(), b.y() - a.y())
+              + TURN_AS_TRAVEL * Math.abs(Pose2D.normalizeAngle(b.theta() - a.theta()));
+        }
+        double total = along[q - p];
+        for (int k = p + 1; k < q; k++) {
+          double f = total > 1e-9 ? along[k - p] / total : (double) (k - p) / (q - p);
+          Pose2D o = out.get(k).pose();
+          out.set(k, new StampedPose(out.get(k).stamp(), new Pose2D(o.x() + f * ex,
+              o.y() + f * ey, Pose2D.normalizeAngle(o.theta() + f * et))));
+        }
+      }
+      p = q;
+    }
   }
 
   /**

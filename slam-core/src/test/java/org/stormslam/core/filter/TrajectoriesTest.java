@@ -28,7 +28,7 @@ class TrajectoriesTest {
   void processedReadingsTakeNodePosesAndTheRestDeadReckon() {
     TrajectoryNode root = new TrajectoryNode(null, 0, 10, new Pose2D(0, 0, Math.PI / 2));
     TrajectoryNode leaf = new TrajectoryNode(root, 2, 12, new Pose2D(-0.5, 2.5, 1.5));
-    List<StampedPose> t = Trajectories.assemble(ODOM, leaf, false);
+    List<StampedPose> t = Trajectories.assemble(ODOM, leaf, false, false);
     assertEquals(5, t.size());
     for (int k = 0; k < 5; k++) {
       assertEquals(ODOM.get(k).stamp(), t.get(k).stamp());
@@ -46,9 +46,24 @@ class TrajectoriesTest {
   }
 
   @Test
+  void withBlendTheDeadReckoningBetweenTwoNodesEndsAtTheSecond() {
+    // from the root, the odometry's 2 m reach (0, 2, π/2); the leaf's match is 0.5 m west and
+    // north of that and turned 1.5 − π/2: reading 1, halfway along the travel, takes half of it
+    TrajectoryNode root = new TrajectoryNode(null, 0, 10, new Pose2D(0, 0, Math.PI / 2));
+    TrajectoryNode leaf = new TrajectoryNode(root, 2, 12, new Pose2D(-0.5, 2.5, 1.5));
+    List<StampedPose> blended = Trajectories.assemble(ODOM, leaf, false, true);
+    List<StampedPose> reckoned = Trajectories.assemble(ODOM, leaf, false, false);
+    assertPose(new Pose2D(-0.25, 1.25, Math.PI / 2 + 0.5 * (1.5 - Math.PI / 2)),
+        blended.get(1).pose());
+    for (int k : new int[] {0, 2, 3, 4}) { // the nodes, and the readings after the leaf's
+      assertEquals(reckoned.get(k), blended.get(k), "reading " + k);
+    }
+  }
+
+  @Test
   void readingsBeforeTheFirstNodeKeepTheirOdometry() {
     TrajectoryNode only = new TrajectoryNode(null, 2, 12, new Pose2D(1, 1, 0));
-    List<StampedPose> t = Trajectories.assemble(ODOM, only, false);
+    List<StampedPose> t = Trajectories.assemble(ODOM, only, false, false);
     assertEquals(ODOM.get(0).pose(), t.get(0).pose());
     assertEquals(ODOM.get(1).pose(), t.get(1).pose());
     assertEquals(only.pose(), t.get(2).pose());
@@ -70,12 +85,12 @@ class TrajectoriesTest {
       }
     }
     assertEquals(1 / 1.05, Trajectories.odometryScale(odometry, leaf), 1e-12);
-    List<StampedPose> t = Trajectories.assemble(odometry, leaf, true);
+    List<StampedPose> t = Trajectories.assemble(odometry, leaf, true, false);
     for (int k = 1; k < 20; k += 2) {
       assertPose(new Pose2D(0.5 * k, 3, 0), t.get(k).pose());
     }
     // as reported: 2.5 cm too far at each reading in between
-    assertPose(new Pose2D(0.5 + 0.025, 3, 0), Trajectories.assemble(odometry, leaf, false)
+    assertPose(new Pose2D(0.5 + 0.025, 3, 0), Trajectories.assemble(odometry, leaf, false, false)
         .get(1).pose());
     // after the last processed reading, as reported: the pose the filter answered online
     assertPose(new Pose2D(10 + 0.525, 3, 0), t.get(21).pose());

@@ -223,7 +223,7 @@ public final class MapBuildingBolt extends BaseRichBolt {
     counters.add("registered", session.builder.readingsRegistered() - registeredBefore);
     List<StampedPose> trajectory =
         Trajectories.assemble(session.odometry, session.path.get(session.path.size() - 1),
-            config.calibrateOdometryScale());
+            config.calibrateOdometryScale(), config.blendDeadReckoning());
     long[] sequences = new long[trajectory.size()];
     Pose2D[] corrected = new Pose2D[trajectory.size()];
     int n = 0;
