@@ -195,8 +195,8 @@ def _offset(readings: list[LaserReading], poses: list[Pose], late: set[int],
     """The poses options.time_offset later, along the readings in path order; a late reading
     keeps its offset from the reading before it."""
     order = [k for k in range(len(readings)) if k not in late]
-    clock = offset_clock([readings[k].stamp for k in order], [poses[k] for k in order], options)
     track = [poses[k] for k in order]
+    clock = offset_clock([readings[k].stamp for k in order], track, options)
     at = dict(zip(order, clock))
     out: list[Pose] = []
     prev = 0

@@ -57,9 +57,7 @@ public final class Trajectories {
         anchor = pose;
         anchorOdometry = odom;
       } else if (anchor != null) {
-        double s = k > leaf.readingIndex() ? 1 : scale;
-        Pose2D d = odom.ominus(anchorOdometry);
-        pose = anchor.oplus(new Pose2D(s * d.x(), s * d.y(), d.theta()));
+        pose = reckoned(anchor, odom.ominus(anchorOdometry), k > leaf.readingIndex() ? 1 : scale);
       } else {
         pose = odom;
       }
@@ -69,6 +67,11 @@ public final class Trajectories {
       spreadMismatch(out, odometry, corrected, scale);
     }
     return out;
+  }
+
+  /** {@code anchor ⊕ d}, the translation of the odometry increment {@code d} scaled. */
+  private static Pose2D reckoned(Pose2D anchor, Pose2D d, double scale) {
+    return anchor.oplus(new Pose2D(scale * d.x(), scale * d.y(), d.theta()));
   }
 
   /**
@@ -87,8 +90,8 @@ public final class Trajectories {
         continue;
       }
       if (p >= 0 && q > p + 1) {
-        Pose2D d = odometry.get(q).pose().ominus(odometry.get(p).pose());
-        Pose2D reckoned = corrected[p].oplus(new Pose2D(scale * d.x(), scale * d.y(), d.theta()));
+        Pose2D reckoned =
+            reckoned(corrected[p], odometry.get(q).pose().ominus(odometry.get(p).pose()), scale);
         double ex = corrected[q].x() - reckoned.x();
         double ey = corrected[q].y() - reckoned.y();
         double et = Pose2D.normalizeAngle(corrected[q].theta() - reckoned.theta());
