@@ -15,3 +15,4 @@ frozenUpdate: 0              # and the reference's gate: it waits for the odomet
 matchedTurnUpdate: 0         # and counts turns as the odometry reports them
 calibrateOdometryScale: 0    # and the odometry as reported between processed readings
 blendDeadReckoning: 0        # from the last processed reading only
+matchBetweenSigma: 0         # and not matched on the map

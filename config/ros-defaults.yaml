@@ -1,6 +1,6 @@
 # stormslam: every filter parameter at its default — slam_gmapping's, but for the ones named below.
 # Copy this file and edit it; a key that is unknown or has no effect is an error.
-# seed, maxScoreEvaluations, improvedProposal, correlative*, matchedTurnUpdate, frozenUpdate, calibrateOdometryScale, blendDeadReckoning and odometryTimeOffset are stormslam's own (not in slam_gmapping);
+# seed, maxScoreEvaluations, improvedProposal, correlative*, matchedTurnUpdate, frozenUpdate, calibrateOdometryScale, blendDeadReckoning, matchBetweenSigma and odometryTimeOffset are stormslam's own (not in slam_gmapping);
 # resampleThreshold is 0.7 here, 0.5 in slam_gmapping (see the README, "Where we differ").
 
 particles:           30     # number of particles
@@ -41,6 +41,7 @@ temporalUpdate:      -1     # process a reading after this many seconds; negativ
 frozenUpdate:        0.3    # process a reading when the odometry stood still this long (and 3 readings) while a quarter of the beams moved > 3 cells; 0 = off; stormslam's own
 calibrateOdometryScale: 1   # 1: poses between processed readings dead-reckoned with the odometry's translation scale as the best path measured it; 0: as reported; stormslam's own
 blendDeadReckoning:  1      # 1: poses between two processed readings dead-reckoned from both (the mismatch at the second spread along the way); 0: from the first only; stormslam's own
+matchBetweenSigma:   0.03   # poses between processed readings also matched on the published map, averaged with the dead reckoning (the match taken as this many m off); 0 = off; stormslam's own
 odometryTimeOffset:  0      # the odometry given with a scan was measured this many seconds after it (negative: before); stormslam's own
 resampleThreshold:   0.7    # resample when Neff < resampleThreshold * particles (ROS: 0.5)
 occ_thresh:          0.25   # published map: occupied when hits/visits exceeds this

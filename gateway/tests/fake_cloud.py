@@ -2,7 +2,10 @@
 
 Consumes a session's scan queue and answers each scan with a pose reply carrying the scan's
 odometry (and a small timing trace), plus, every `map_every` scans, a map reply and a trajectory
-reply of the same step covering every scan received so far with `smoothed(odometry)`. Knobs make
+reply of the same step covering every scan received so far with `smoothed(odometry)`, settled
+(type 7); with `settle_after` S those are provisional (type 4) and, as the topology's map builder
+does, once no scan has come for S seconds it settles the last step: a settled trajectory reply of
+it, the same poses. Knobs make
 it misbehave the ways a real cloud can: skip scans (`drop`), send garbage replies (`malformed`),
 stop answering after a number of scans (`stop_after`), be slow (`delay`; `pause` {seq: seconds}
 before answering the first arrival of a scan), send no trajectories
@@ -47,12 +50,13 @@ class FakeCloud(threading.Thread):
     def __init__(self, broker_url, session=None, zk=None, map_every=10, drop=lambda seq: False,
                  malformed_every=0, stop_after=None, delay=0.0, trajectories=True,
                  trajectory_fault=None, changes=False, reconnect=False, lose_once=(),
-                 refuse=lambda seq: None, stray_refusals=None, pause=None):
+                 refuse=lambda seq: None, stray_refusals=None, pause=None, settle_after=None):
         super().__init__(daemon=True)
         self.url, self.session, self.zk = broker_url, session, zk
         self.map_every, self.drop, self.malformed_every = map_every, drop, malformed_every
         self.stop_after, self.delay, self.pause = stop_after, delay, dict(pause or {})
         self.trajectories, self.trajectory_fault = trajectories, trajectory_fault
+        self.settle_after, self.settled_step, self.last_arrival = settle_after, 0, time.monotonic()
         self.changes, self.acked, self.changes_sent = changes, -1, 0
         self.reconnect, self.lose_once = reconnect, set(lose_once)
         self.refuse, self.stray_refusals = refuse, dict(stray_refusals or {})
@@ -124,12 +128,21 @@ class FakeCloud(threading.Thread):
             self.ready.set()
             while not self.stopping.is_set():
                 conn.process_data_events(time_limit=0.05)
+                self._settle(ch, replies)
         finally:
             if conn.is_open:
                 conn.close()
 
+    def _settle(self, ch, replies: str) -> None:
+        """The settled trajectory of the last step, once the scans stopped for settle_after s."""
+        if (self.settle_after is not None and self.trajectories and self.step > self.settled_step
+                and time.monotonic() - self.last_arrival >= self.settle_after):
+            self.settled_step = self.step
+            self._publish(ch, replies, self._trajectory(self.session, self.step, settled=True))
+
     def _answer(self, ch, replies: str, body: bytes) -> None:
         frame = wire.decode(body)
+        self.last_arrival = time.monotonic()
         self.arrivals[frame.sequence] += 1
         if frame.sequence in self.lose_once:
             self.lose_once.discard(frame.sequence)
@@ -171,7 +184,8 @@ class FakeCloud(threading.Thread):
             cells[0] = 100
             ch.basic_publish("", replies, wire.encode(self._map(ch, frame.session, step, cells)))
             if self.trajectories:
-                ch.basic_publish("", replies, self._trajectory(frame.session, step))
+                ch.basic_publish("", replies, self._trajectory(frame.session, step,
+                                                               settled=self.settle_after is None))
 
     def _publish(self, ch, queue: str, body: bytes) -> None:
         try:
@@ -192,13 +206,13 @@ class FakeCloud(threading.Thread):
                                        (wire.MapPatch(0, 0, 4, 3, cells),))
         return wire.MapReply(session, step, 4, 3, 0.05, -0.1, -0.05, cells)
 
-    def _trajectory(self, session: str, step: int) -> bytes:
+    def _trajectory(self, session: str, step: int, settled: bool) -> bytes:
         entries = [(seq, smoothed(odom)) for seq, odom in sorted(self.odometry.items())]
         if self.trajectory_fault == "foreign":
             session = "someone-else"
         elif self.trajectory_fault == "unsent":
             entries.append((entries[-1][0] + 1000, (0.0, 0.0, 0.0)))
-        data = wire.encode(wire.TrajectoryReply.of(session, step, entries))
+        data = wire.encode(wire.TrajectoryReply.of(session, step, entries, settled))
         if self.trajectory_fault == "malformed":
             data = data[:-8] + struct.pack("<d", math.nan)  # the last theta
         return data

@@ -87,7 +87,7 @@ scan_refusals = st.builds(wire.ScanRefusal, sessions, counters, st.sampled_from(
 def trajectories(draw):
     sequences = sorted(draw(st.sets(counters, max_size=50)))
     entries = [(s, draw(poses)) for s in sequences]
-    return wire.TrajectoryReply.of(draw(sessions), draw(counters), entries)
+    return wire.TrajectoryReply.of(draw(sessions), draw(counters), entries, settled=draw(st.booleans()))
 
 
 messages = st.one_of(scans(), pose_replies, map_replies(), map_changes(), map_acks, scan_refusals,
@@ -134,7 +134,7 @@ def test_any_bytes_decode_or_are_refused(frame):
     decodes_or_refuses(frame)
 
 
-@given(st.integers(wire.VERSION_1, wire.VERSION), st.integers(wire.TYPE_SCAN, wire.TYPE_SCAN_REFUSAL),
+@given(st.integers(wire.VERSION_1, wire.VERSION), st.integers(wire.TYPE_SCAN, wire.TYPE_SETTLED_TRAJECTORY_REPLY),
        st.binary(max_size=4096))
 def test_any_body_behind_a_valid_header_decodes_or_is_refused(version, kind, body):
     decodes_or_refuses(wire.HEADER.pack(wire.MAGIC, version, kind, len(body)) + body)

@@ -282,6 +282,30 @@ def test_linger_returns_as_soon_as_map_and_trajectory_arrived(broker_url, cloud_
     assert not [r for r in caplog.records if r.levelno >= logging.WARNING]
 
 
+def test_the_replay_writes_the_trajectory_the_cloud_settled_when_its_steps_stopped(
+        broker_url, cloud_factory, tmp_path, caplog):
+    # provisional trajectories with the maps, and a settled one of the last step 0.5 s after the
+    # last scan: the replay lingers for it and keeps it, though a provisional one of that step
+    # came first
+    session = f"t-settled-{time.time_ns()}"
+    cloud_factory(session=session, map_every=10, settle_after=0.5)
+    with caplog.at_level(logging.WARNING, logger="stormslam_gateway"):
+        result = replay(READINGS[:20], options(broker_url, session, linger=10.0))
+    assert (result.trajectory.step, result.trajectory.settled) == (20, True)
+    assert not [r for r in caplog.records if r.levelno >= logging.WARNING]
+
+
+def test_a_provisional_trajectory_is_written_with_a_warning_when_none_settled(
+        broker_url, cloud_factory, caplog):
+    session = f"t-unsettled-{time.time_ns()}"
+    cloud_factory(session=session, map_every=10, settle_after=60.0)
+    with caplog.at_level(logging.WARNING, logger="stormslam_gateway"):
+        result = replay(READINGS[:20], options(broker_url, session, linger=1.0))
+    assert (result.trajectory.step, result.trajectory.settled) == (20, False)
+    assert [r.getMessage() for r in caplog.records if r.levelno == logging.WARNING] == [
+        "no settled trajectory reply of step >= 20 (the last pose's) within --linger 1 s; writing what arrived"]
+
+
 def test_linger_warns_about_a_missing_trajectory(broker_url, cloud_factory, tmp_path, caplog):
     session = f"t-no-traj-{time.time_ns()}"
     cloud_factory(session=session, map_every=10, trajectories=False)

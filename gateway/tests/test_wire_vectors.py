@@ -41,8 +41,8 @@ def fields(msg) -> dict:
         return {"session": msg.session, "sequence": msg.sequence, "reason": msg.reason.value,
                 "detail": msg.detail}
     if isinstance(msg, wire.TrajectoryReply):
-        return {"session": msg.session, "step": msg.step, "sequences": msg.sequences.tolist(),
-                "poses": msg.poses.tolist()}
+        return {"session": msg.session, "step": msg.step, "settled": msg.settled,
+                "sequences": msg.sequences.tolist(), "poses": msg.poses.tolist()}
     return {"session": msg.session, "step": msg.step, "width": msg.width, "height": msg.height,
             "resolution": msg.resolution, "origin_x": msg.origin_x, "origin_y": msg.origin_y,
             "cells": msg.cells.tolist()}

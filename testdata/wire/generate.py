@@ -74,8 +74,8 @@ def patch(column, row, w, h, cells):
 
 
 def trajectory_fields(t: wire.TrajectoryReply) -> dict:
-    return {"session": t.session, "step": t.step, "sequences": t.sequences.tolist(),
-            "poses": t.poses.tolist()}
+    return {"session": t.session, "step": t.step, "settled": t.settled,
+            "sequences": t.sequences.tolist(), "poses": t.poses.tolist()}
 
 
 def header(kind: int, body: bytes, magic=wire.MAGIC, version=wire.VERSION_1, length=None) -> bytes:
@@ -224,6 +224,10 @@ def main() -> None:
               (wire.MAX_COUNTER, (1e300, -1e-300, -3.141592653589793))]))
     valid("trajectory_reply_empty.bin", "a trajectory without poses", "trajectory_reply",
           wire.TrajectoryReply.of("s", 0, []))
+    valid("trajectory_reply_settled.bin", "version 2: a settled trajectory (type 7) of two poses",
+          "trajectory_reply",
+          wire.TrajectoryReply.of("aces-0001", 17, [(0, (0.5, -0.25, 1.0)), (3, (1.5, 0.75, -2.0))],
+                                  settled=True))
 
     frames = [basic, special, scan("aces-0001", 1, 70.4104, (0.0, 0.0, 0.0), (0.1, 0.0, 0.0),
                                    -math.pi / 2, math.pi / 180, 0.0, 50.0, [1.0, 2.0])]
@@ -311,6 +315,8 @@ def main() -> None:
             header(5, raw_ack_body(extra=b"\x00"), version=2), E.TRAILING_BYTES)
     invalid("bad_map_ack_step.bin", "map ack step 2^63", "map_ack",
             header(5, raw_ack_body(step=2**63), version=2), E.INVALID_VALUE)
+    invalid("bad_trajectory_settled_version_1.bin", "a settled trajectory (type 7) in a version-1 frame",
+            "trajectory_reply", header(7, raw_trajectory_body(), version=1), E.UNKNOWN_TYPE)
     invalid("bad_scan_refusal_version_1.bin", "a scan refusal (type 6) in a version-1 frame", "scan_refusal",
             header(6, raw_refusal_body(), version=1), E.UNKNOWN_TYPE)
     invalid("bad_scan_refusal_reason_0.bin", "refusal reason 0", "scan_refusal",

@@ -217,9 +217,9 @@ def _session_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--resend-after", type=float, default=5.0, metavar="S",
                    help="lossless: send the unanswered scans again after S seconds without a reply "
                         "(default 5; the cloud discards a scan it has taken)")
-    p.add_argument("--linger", type=float, default=10.0,
+    p.add_argument("--linger", type=float, default=30.0,
                    help="after the last pose, at most this many seconds to wait for the final map and "
-                        "trajectory replies (default 10)")
+                        "settled trajectory replies (default 30)")
     p.add_argument("--session", help="session id (default: <input>-<UTC time>-<pid>)")
     p.add_argument("--out", type=Path, default=Path("out"), help="output directory (default ./out)")
     p.add_argument("--ros-bag", type=Path, help="also write a ROS2 (mcap) bag: /map, /pose, /scan, tf map→odom→base_link→laser")

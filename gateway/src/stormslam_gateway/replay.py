@@ -8,7 +8,7 @@ answered. A scan refusal ends its scan as a pose reply would, but releases only 
 sequence: the scan is never sent again, has no pose in the outputs, and the run ends as partial. Replies that do not decode, belong to another session or answer nothing
 outstanding are ignored and counted. Map replies are assembled
 (maps.MapAssembler) and acknowledged, so the cloud sends the next map as its changes. After the last pose the replay
-lingers until a map reply and a trajectory reply at least as new as that pose have arrived.
+lingers until a map reply and a settled trajectory reply at least as new as that pose have arrived.
 
 Faults: a broker away at the start, or a broken broker connection (a broker restart), is
 (re)connected with bounded backoff for up to `timeout` seconds, the queues declared again, and in lossless mode the unanswered scans are sent
@@ -56,7 +56,7 @@ class ReplayOptions:
     timeout: float = 30.0  # longest wait for a reply (or for the broker to come back) before giving up
     resend_after: float = 5.0  # lossless: seconds without a reply before the unanswered scans go again
     connect_timeout: float = 5.0
-    linger: float = 10.0  # after the last pose, longest wait for the final map and trajectory
+    linger: float = 30.0  # after the last pose, longest wait for the final map and settled trajectory
     progress: bool = True
     whole_maps: bool = False  # acknowledge no maps: the cloud then sends every map whole
     watchers: tuple = ()  # live outputs (live.LiveFeed, foxglove_feed.FoxgloveFeed): told of every reply
@@ -272,7 +272,7 @@ class _Session:
         elif isinstance(msg, wire.TrajectoryReply):
             if len(msg.sequences) and int(msg.sequences[-1]) >= res.sent:
                 res.ignored += 1  # covers a scan that was not sent
-            elif res.trajectory is None or msg.step >= res.trajectory.step:
+            elif res.trajectory is None or _newer(msg, res.trajectory):
                 res.trajectory = msg
                 for w in self.opt.watchers:
                     w.trajectory(msg.poses.tolist())
@@ -339,10 +339,14 @@ class _Session:
                 self.reconnect(e)  # that acknowledgement is lost: the next changes ask for a whole map
 
     def missing_final(self) -> list[str]:
-        """What has not yet arrived at least as new as the last pose: "map", "trajectory"."""
+        """What has not yet arrived at least as new as the last pose: "map", "trajectory" (a
+        settled one: the cloud settles a session's trajectory when its steps stop)."""
         res = self.result
-        return [what for what, reply in (("map", res.map), ("trajectory", res.trajectory))
-                if reply is None or reply.step < res.last_step]
+        missing = [what for what, reply in (("map", res.map), ("trajectory", res.trajectory))
+                   if reply is None or reply.step < res.last_step]
+        if "trajectory" not in missing and not res.trajectory.settled:
+            missing.append("settled trajectory")
+        return missing
 
     def in_flight(self) -> int:
         return len(self.unanswered())
@@ -505,6 +509,12 @@ def _finish(s: _Session) -> None:
     if missing := s.missing_final():
         log.warning("no %s reply of step >= %d (the last pose's) within --linger %g s; writing what "
                     "arrived", " and no ".join(missing), s.result.last_step, opt.linger)
+
+
+def _newer(reply: wire.TrajectoryReply, kept: wire.TrajectoryReply) -> bool:
+    """Whether a trajectory reply replaces the kept one: of a later step, or of the same step and
+    settled (a provisional one does not undo the settling of its step)."""
+    return reply.step > kept.step or (reply.step == kept.step and (reply.settled or not kept.settled))
 
 
 def trajectory(readings: list[LaserReading], poses: dict[int, Pose]) -> list[Pose]:

@@ -30,6 +30,7 @@ TYPE_MAP_REPLY = 3
 TYPE_TRAJECTORY_REPLY = 4
 TYPE_MAP_ACK = 5  # version 2, gateway -> cloud
 TYPE_SCAN_REFUSAL = 6  # version 2, cloud -> gateway
+TYPE_SETTLED_TRAJECTORY_REPLY = 7  # version 2, cloud -> gateway: type 4's layout, settled
 MAP_WHOLE, MAP_CHANGES = 0, 1  # version-2 map reply forms
 MAX_PATCH_SIDE = 0xFFFF
 HEADER = struct.Struct("<4sHHI")
@@ -283,11 +284,14 @@ def _check_map_size(width: int, height: int) -> None:
 @dataclass(frozen=True, eq=False)
 class TrajectoryReply:
     """The best particle's smoothed trajectory after filter step `step`: its corrected pose for
-    the scan of each sequence (what the serial core writes as trajectory.tum)."""
+    the scan of each sequence (what the serial core writes as trajectory.tum). A settled one
+    (type 7) was built when the session went quiet, with every refinement of the serial core's
+    end of run; the others (type 4) are dead-reckoned between processed readings."""
     session: str
     step: int
     sequences: np.ndarray  # uint64, shape (n,), strictly increasing, each below 2^63
     poses: np.ndarray  # float64, shape (n, 3): x, y, theta in the map frame
+    settled: bool = False
 
     def __post_init__(self):
         _check_name("session", self.session, MAX_SESSION_BYTES)
@@ -304,12 +308,12 @@ class TrajectoryReply:
         _invalid(bool(np.all(np.isfinite(self.poses))), "a trajectory pose is not finite")
 
     @classmethod
-    def of(cls, session: str, step: int, entries) -> "TrajectoryReply":
+    def of(cls, session: str, step: int, entries, settled: bool = False) -> "TrajectoryReply":
         """From (sequence, pose) pairs."""
         entries = list(entries)
         sequences = np.array([s for s, _ in entries], dtype=np.uint64)
         poses = np.array([p for _, p in entries], dtype=np.float64).reshape(len(entries), 3)
-        return cls(session, step, sequences, poses)
+        return cls(session, step, sequences, poses, settled)
 
     def items(self) -> Iterator[tuple[int, Pose]]:
         """(sequence, pose) pairs, as Python ints and floats."""
@@ -375,7 +379,8 @@ def encode(msg: Message) -> bytes:
         entries["x"], entries["y"], entries["theta"] = msg.poses.T
         body = b"".join([_name_bytes(msg.session),
                          _TRAJECTORY_FIXED.pack(msg.step, len(msg.sequences)), entries.tobytes()])
-        kind, version = TYPE_TRAJECTORY_REPLY, VERSION_1
+        kind, version = ((TYPE_SETTLED_TRAJECTORY_REPLY, VERSION) if msg.settled
+                         else (TYPE_TRAJECTORY_REPLY, VERSION_1))
     else:
         raise TypeError(f"not a wire message: {type(msg).__name__}")
     return HEADER.pack(MAGIC, version, kind, len(body)) + body
@@ -432,7 +437,7 @@ def _read_header(buf: bytes | memoryview) -> tuple[int, int, int]:
     if not VERSION_1 <= version <= VERSION:
         raise WireFormatError(ErrorKind.UNKNOWN_VERSION,
                               f"version {version}, this reader knows {VERSION_1} to {VERSION}")
-    if not TYPE_SCAN <= kind <= (TYPE_TRAJECTORY_REPLY if version == VERSION_1 else TYPE_SCAN_REFUSAL):
+    if not TYPE_SCAN <= kind <= (TYPE_TRAJECTORY_REPLY if version == VERSION_1 else TYPE_SETTLED_TRAJECTORY_REPLY):
         raise WireFormatError(ErrorKind.UNKNOWN_TYPE, f"message type {kind} in version {version}")
     if HEADER_SIZE + length > MAX_FRAME_BYTES:
         raise WireFormatError(ErrorKind.OVERSIZED,
@@ -461,7 +466,7 @@ def decode(buf: bytes | memoryview) -> Message:
         return _decode_ack(cur, session)
     if kind == TYPE_SCAN_REFUSAL:
         return _decode_refusal(cur, session)
-    return _decode_trajectory(cur, session)
+    return _decode_trajectory(cur, session, settled=kind == TYPE_SETTLED_TRAJECTORY_REPLY)
 
 
 def _decode_scan(cur: _Cursor, session: str) -> ScanFrame:
@@ -545,7 +550,7 @@ def _whole_map(cur: _Cursor, session: str, step, width, height, resolution, ox, 
     return MapReply(session, step, width, height, resolution, ox, oy, cells)
 
 
-def _decode_trajectory(cur: _Cursor, session: str) -> TrajectoryReply:
+def _decode_trajectory(cur: _Cursor, session: str, settled: bool) -> TrajectoryReply:
     step, n = cur.unpack(_TRAJECTORY_FIXED, "trajectory fields")
     if n > MAX_TRAJECTORY_POSES:
         raise WireFormatError(ErrorKind.OVERSIZED, f"{n} trajectory poses, limit {MAX_TRAJECTORY_POSES}")
@@ -555,7 +560,8 @@ def _decode_trajectory(cur: _Cursor, session: str) -> TrajectoryReply:
                               f"pose count {n} needs {size} bytes of poses, body has {cur.remaining}")
     entries = np.frombuffer(cur.take(size, "poses"), dtype=_TRAJECTORY_ENTRY)
     poses = np.stack([entries["x"], entries["y"], entries["theta"]], axis=1).astype(np.float64)
-    return TrajectoryReply(session, step, entries["sequence"].astype(np.uint64), poses.reshape(n, 3))
+    return TrajectoryReply(session, step, entries["sequence"].astype(np.uint64), poses.reshape(n, 3),
+                           settled)
 
 
 # ---------------------------------------------------------------- scan files

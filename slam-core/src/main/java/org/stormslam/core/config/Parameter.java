@@ -69,6 +69,10 @@ public enum Parameter {
   blendDeadReckoning("1: the poses between two processed readings are dead-reckoned from both:"
       + " the mismatch at the second spread along the way; 0: from the first only (as the"
       + " reference's odometry between its updates)", 1, 0, 1, true),
+  matchBetweenSigma("the poses between processed readings are also matched on the published map"
+      + " and averaged with the dead reckoning, the match taken as this many metres off and the dead"
+      + " reckoning as the mismatch it had at the next processed reading; 0 = off (dead reckoning"
+      + " only, as the reference)", 0.03, 0, 1, false),
   odometryTimeOffset("the odometry given with a scan was measured this many seconds after the"
       + " scan (negative: before); the filter moves it to the scan's time", 0, -1, 1, false),
   resampleThreshold("resample when Neff < resampleThreshold * particles (the reference: 0.5)", 0.7,

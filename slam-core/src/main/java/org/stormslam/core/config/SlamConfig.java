@@ -189,6 +189,10 @@ public final class SlamConfig {
     return get(Parameter.blendDeadReckoning) != 0;
   }
 
+  public double matchBetweenSigma() {
+    return get(Parameter.matchBetweenSigma);
+  }
+
   public boolean correlativeAlongTravel() {
     return get(Parameter.correlativeAlongTravel) != 0;
   }

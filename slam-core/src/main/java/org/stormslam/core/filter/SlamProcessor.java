@@ -36,6 +36,9 @@ public final class SlamProcessor implements AutoCloseable {
   private double lastNeff;
   private final List<StampedPose> odometry = new ArrayList<>();
   private final Map<Integer, LaserReading> processed = new HashMap<>();
+  /** The readings not processed, while matchBetweenSigma is on: to match on the map at the end. */
+  private final Map<Integer, LaserReading> between = new HashMap<>();
+  private final MapBuilder published;
 
   /** A processor that updates the particles on the calling thread. */
   public SlamProcessor(SlamConfig config) {
@@ -50,6 +53,7 @@ public final class SlamProcessor implements AutoCloseable {
     this.updater = new ParallelUpdate(this.config, threads);
     this.filterStep = new FilterStep(this.config);
     this.n = config.particles();
+    this.published = new MapBuilder(this.config);
   }
 
   /** The outcome of one processed reading. */
@@ -68,6 +72,9 @@ public final class SlamProcessor implements AutoCloseable {
     LaserReading reading = pairing.pair(given);
     odometry.add(new StampedPose(reading.stamp(), reading.odometry()));
     if (!gate.accept(reading)) {
+      if (config.matchBetweenSigma() > 0) {
+        between.put(readingIndex, reading);
+      }
       return Optional.empty();
     }
     long t0 = System.nanoTime();
@@ -161,11 +168,18 @@ public final class SlamProcessor implements AutoCloseable {
 
   /**
    * A pose for every reading fed so far: the best particle's path through the tree at the
-   * processed readings, odometry dead-reckoning from there in between.
+   * processed readings, odometry dead-reckoning from there in between (with matchBetweenSigma,
+   * averaged with the readings' matches on the published map).
    */
   public List<StampedPose> trajectory() {
-    return Trajectories.assemble(odometry, bestParticle().node(), config.calibrateOdometryScale(),
-        config.blendDeadReckoning());
+    TrajectoryNode leaf = bestParticle().node();
+    Trajectories.Relocalizer relocalizer = null;
+    if (config.matchBetweenSigma() > 0) {
+      map();
+      relocalizer = new MapRelocalizer(published.grid(), config, between::get);
+    }
+    return Trajectories.assemble(odometry, leaf, config.calibrateOdometryScale(),
+        config.blendDeadReckoning(), relocalizer, config.matchBetweenSigma());
   }
 
   /** The published map: the processed readings ray-traced along the best trajectory. */
@@ -178,6 +192,6 @@ public final class SlamProcessor implements AutoCloseable {
     }
     Collections.reverse(poses);
     Collections.reverse(readings);
-    return MapBuilder.build(poses, readings, config);
+    return published.update(poses, readings);
   }
 }

@@ -3,6 +3,7 @@ package org.stormslam.core.filter;
 import java.util.ArrayList;
 import java.util.Arrays;
 import java.util.List;
+import java.util.Optional;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.geometry.StampedPose;
 
@@ -24,6 +25,15 @@ public final class Trajectories {
    */
   static final double TURN_AS_TRAVEL = 0.3;
 
+  /**
+   * Relocalization: metres of dead-reckoning error a radian of a stretch's rotation mismatch
+   * counts as (a heading error of a radian puts a scan's points a metre off at a metre).
+   */
+  static final double ROTATION_AS_ERROR = 1.0;
+
+  /** Relocalization: below this weight a reading keeps its dead reckoning, unmatched. */
+  static final double MIN_MATCH_WEIGHT = 0.01;
+
   private Trajectories() {}
 
   /**
@@ -41,6 +51,29 @@ public final class Trajectories {
    */
   public static List<StampedPose> assemble(
       List<StampedPose> odometry, TrajectoryNode leaf, boolean calibrateScale, boolean blend) {
+    return assemble(odometry, leaf, calibrateScale, blend, null, 0);
+  }
+
+  /**
+   * Matches the scan of a reading between processed ones on the map of the path, from a guess.
+   */
+  public interface Relocalizer {
+    /** The pose the scan of reading {@code readingIndex} matches at, or empty: keep the guess. */
+    Optional<Pose2D> match(int readingIndex, Pose2D guess);
+  }
+
+  /**
+   * {@link #assemble(List, TrajectoryNode, boolean, boolean)}, and then, with a relocalizer, each
+   * reading between two processed ones p and q also matched on the map and moved towards the
+   * match by the weight a least-squares mean of two estimates gives: the match's error taken as
+   * {@code matchSigma} (m); the dead reckoning's as none at p and q (it is tied to both with the
+   * blend) and, in between, a bridge that peaks halfway along the travel at the mismatch the dead
+   * reckoning from p had at q (its translation plus a radian per metre of its rotation): good
+   * odometry keeps its dead reckoning, odometry that lies on this stretch gives way to the map.
+   * Readings after the leaf's keep the dead reckoning (the online answer).
+   */
+  public static List<StampedPose> assemble(List<StampedPose> odometry, TrajectoryNode leaf,
+      boolean calibrateScale, boolean blend, Relocalizer relocalizer, double matchSigma) {
     Pose2D[] corrected = new Pose2D[odometry.size()];
     for (TrajectoryNode node = leaf; node != null; node = node.parent()) {
       corrected[node.readingIndex()] = node.pose();
@@ -66,6 +99,9 @@ public final class Trajectories {
     if (blend) {
       spreadMismatch(out, odometry, corrected, scale);
     }
+    if (relocalizer != null) {
+      relocalize(out, odometry, corrected, scale, relocalizer, matchSigma);
+    }
     return out;
   }
 
@@ -84,34 +120,99 @@ public final class Trajectories {
    */
   private static void spreadMismatch(List<StampedPose> out, List<StampedPose> odometry,
       Pose2D[] corrected, double scale) {
+    forEachStretch(odometry, corrected, scale, (p, q, e, along) -> {
+      for (int k = p + 1; k < q; k++) {
+        Pose2D o = out.get(k).pose();
+        out.set(k, new StampedPose(out.get(k).stamp(), towards(o, e, along[k - p])));
+      }
+    });
+  }
+
+  /** Two processed readings p and q with readings between them. */
+  private interface Stretch {
+    /**
+     * @param mismatch see {@link #mismatch}
+     * @param along see {@link #along}
+     */
+    void visit(int p, int q, Pose2D mismatch, double[] along);
+  }
+
+  /** Visits every stretch between consecutive processed readings, in order. */
+  private static void forEachStretch(
+      List<StampedPose> odometry, Pose2D[] corrected, double scale, Stretch stretch) {
     int p = -1;
     for (int q = 0; q < corrected.length; q++) {
       if (corrected[q] == null) {
         continue;
       }
       if (p >= 0 && q > p + 1) {
-        Pose2D reckoned =
-            reckoned(corrected[p], odometry.get(q).pose().ominus(odometry.get(p).pose()), scale);
-        double ex = corrected[q].x() - reckoned.x();
-        double ey = corrected[q].y() - reckoned.y();
-        double et = Pose2D.normalizeAngle(corrected[q].theta() - reckoned.theta());
-        double[] along = new double[q - p + 1];
-        for (int k = p + 1; k <= q; k++) {
-          Pose2D a = odometry.get(k - 1).pose();
-          Pose2D b = odometry.get(k).pose();
-          along[k - p] = along[k - p - 1] + Math.hypot(b.x() - a.x(), b.y() - a.y())
-              + TURN_AS_TRAVEL * Math.abs(Pose2D.normalizeAngle(b.theta() - a.theta()));
-        }
-        double total = along[q - p];
-        for (int k = p + 1; k < q; k++) {
-          double f = total > 1e-9 ? along[k - p] / total : (double) (k - p) / (q - p);
-          Pose2D o = out.get(k).pose();
-          out.set(k, new StampedPose(out.get(k).stamp(), new Pose2D(o.x() + f * ex,
-              o.y() + f * ey, Pose2D.normalizeAngle(o.theta() + f * et))));
-        }
+        stretch.visit(p, q, mismatch(odometry, corrected, p, q, scale), along(odometry, p, q));
       }
       p = q;
     }
+  }
+
+  /**
+   * The mismatch (x, y, θ in the map frame) at processed reading q of the dead reckoning from
+   * processed reading p.
+   */
+  private static Pose2D mismatch(
+      List<StampedPose> odometry, Pose2D[] corrected, int p, int q, double scale) {
+    Pose2D reckoned =
+        reckoned(corrected[p], odometry.get(q).pose().ominus(odometry.get(p).pose()), scale);
+    return new Pose2D(corrected[q].x() - reckoned.x(), corrected[q].y() - reckoned.y(),
+        Pose2D.normalizeAngle(corrected[q].theta() - reckoned.theta()));
+  }
+
+  /**
+   * How far along the stretch from p to q each reading lies, from 0 at p to 1 at q: by the
+   * odometry's travel, a radian of turn counting {@value #TURN_AS_TRAVEL} m; by reading count
+   * where it reports none. Indexed from p.
+   */
+  private static double[] along(List<StampedPose> odometry, int p, int q) {
+    double[] along = new double[q - p + 1];
+    for (int k = p + 1; k <= q; k++) {
+      Pose2D a = odometry.get(k - 1).pose();
+      Pose2D b = odometry.get(k).pose();
+      along[k - p] = along[k - p - 1] + Math.hypot(b.x() - a.x(), b.y() - a.y())
+          + TURN_AS_TRAVEL * Math.abs(Pose2D.normalizeAngle(b.theta() - a.theta()));
+    }
+    double total = along[q - p];
+    for (int k = p; k <= q; k++) {
+      along[k - p] = total > 1e-9 ? along[k - p] / total : (double) (k - p) / (q - p);
+    }
+    return along;
+  }
+
+  /** {@code pose} moved by {@code f} of the difference {@code d} (x, y, θ in the map frame). */
+  private static Pose2D towards(Pose2D pose, Pose2D d, double f) {
+    return new Pose2D(pose.x() + f * d.x(), pose.y() + f * d.y(),
+        Pose2D.normalizeAngle(pose.theta() + f * d.theta()));
+  }
+
+  /** See {@link #assemble(List, TrajectoryNode, boolean, boolean, Relocalizer, double)}. */
+  private static void relocalize(List<StampedPose> out, List<StampedPose> odometry,
+      Pose2D[] corrected, double scale, Relocalizer relocalizer, double matchSigma) {
+    double matchVariance = matchSigma * matchSigma;
+    forEachStretch(odometry, corrected, scale, (p, q, e, along) -> {
+      double m = Math.hypot(e.x(), e.y()) + ROTATION_AS_ERROR * Math.abs(e.theta());
+      for (int k = p + 1; k < q; k++) {
+        double f = along[k - p];
+        double reckonedVariance = 4 * f * (1 - f) * m * m;
+        double w = reckonedVariance / (reckonedVariance + matchVariance);
+        if (!(w >= MIN_MATCH_WEIGHT)) {
+          continue; // the odometry held on this stretch: not worth a match
+        }
+        Pose2D guess = out.get(k).pose();
+        Optional<Pose2D> matched = relocalizer.match(k, guess);
+        if (matched.isPresent()) {
+          Pose2D d = matched.get();
+          out.set(k, new StampedPose(out.get(k).stamp(), towards(guess, new Pose2D(
+              d.x() - guess.x(), d.y() - guess.y(),
+              Pose2D.normalizeAngle(d.theta() - guess.theta())), w)));
+        }
+      }
+    });
   }
 
   /**

@@ -93,6 +93,11 @@ public final class MapBuilder {
     return grid.render(config.occThresh());
   }
 
+  /** The grid of the trajectory registered last, to match on: it must not be written. */
+  public PatchedGrid grid() {
+    return grid;
+  }
+
   /**
    * Readings ray-traced so far over all updates; fresh builds would have traced the sum of the
    * trajectories' lengths.

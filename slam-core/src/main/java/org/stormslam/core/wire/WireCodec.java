@@ -152,9 +152,10 @@ public final class WireCodec {
   private static byte[] encodeTrajectory(TrajectoryReply t) {
     byte[] session = utf8(t.session());
     int n = t.size();
-    ByteBuffer b =
-        frame(WireFormat.VERSION_1, WireFormat.TYPE_TRAJECTORY_REPLY,
-            1 + session.length + 8 + 4 + WireFormat.TRAJECTORY_POSE_BYTES * n);
+    int body = 1 + session.length + 8 + 4 + WireFormat.TRAJECTORY_POSE_BYTES * n;
+    ByteBuffer b = t.settled()
+        ? frame(WireFormat.VERSION, WireFormat.TYPE_SETTLED_TRAJECTORY_REPLY, body)
+        : frame(WireFormat.VERSION_1, WireFormat.TYPE_TRAJECTORY_REPLY, body);
     putName(b, session);
     b.putLong(t.step()).putInt(n);
     for (int i = 0; i < n; i++) {
@@ -224,7 +225,8 @@ public final class WireCodec {
             ? decodeMapBodyV1(in, session) : decodeMapBody(in, session);
         case WireFormat.TYPE_MAP_ACK -> decodeAckBody(in, session);
         case WireFormat.TYPE_SCAN_REFUSAL -> decodeRefusalBody(in, session);
-        default -> decodeTrajectoryBody(in, session);
+        case WireFormat.TYPE_TRAJECTORY_REPLY -> decodeTrajectoryBody(in, session, false);
+        default -> decodeTrajectoryBody(in, session, true);
       };
     } catch (IllegalArgumentException e) {
       throw new WireFormatException(Kind.INVALID_VALUE, e.getMessage());
@@ -254,7 +256,8 @@ public final class WireCodec {
     }
     int type = b.getShort(p + 6) & 0xFFFF;
     int lastType =
-        version == WireFormat.VERSION_1 ? WireFormat.TYPE_TRAJECTORY_REPLY : WireFormat.TYPE_SCAN_REFUSAL;
+        version == WireFormat.VERSION_1
+            ? WireFormat.TYPE_TRAJECTORY_REPLY : WireFormat.TYPE_SETTLED_TRAJECTORY_REPLY;
     if (type < WireFormat.TYPE_SCAN || type > lastType) {
       throw new WireFormatException(Kind.UNKNOWN_TYPE, "message type " + type + " in version " + version);
     }
@@ -417,7 +420,7 @@ public final class WireCodec {
     return new ScanRefusal(session, sequence, ScanRefusal.Reason.of(reason), detail);
   }
 
-  private static TrajectoryReply decodeTrajectoryBody(Body in, String session)
+  private static TrajectoryReply decodeTrajectoryBody(Body in, String session, boolean settled)
       throws WireFormatException {
     long step = in.buf(8 + 4, "trajectory fields").getLong();
     long n = in.b.getInt() & 0xFFFFFFFFL;
@@ -437,7 +440,7 @@ public final class WireCodec {
       sequences[i] = in.b.getLong();
       poses[i] = in.pose();
     }
-    return new TrajectoryReply(session, step, sequences, poses);
+    return new TrajectoryReply(session, step, sequences, poses, settled);
   }
 
   /** A body being read field by field; a field past its end is {@code truncated}. */

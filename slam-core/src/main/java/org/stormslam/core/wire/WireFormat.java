@@ -25,6 +25,8 @@ public final class WireFormat {
   public static final int TYPE_MAP_ACK = 5;
   /** Version 2: cloud to gateway, a scan that breaks a per-session limit is not taken. */
   public static final int TYPE_SCAN_REFUSAL = 6;
+  /** Version 2: a trajectory reply (type 4's layout) built when the session went quiet. */
+  public static final int TYPE_SETTLED_TRAJECTORY_REPLY = 7;
   /** Version-2 map reply forms. */
   public static final int MAP_WHOLE = 0;
   public static final int MAP_CHANGES = 1;

@@ -9,9 +9,11 @@ import java.io.IOException;
 import java.nio.file.Files;
 import java.nio.file.Path;
 import java.util.ArrayList;
+import java.util.HashSet;
 import java.util.List;
 import java.util.Locale;
 import java.util.Optional;
+import java.util.Set;
 import org.junit.jupiter.api.BeforeAll;
 import org.junit.jupiter.api.Test;
 import org.stormslam.core.config.Parameter;
@@ -138,6 +140,29 @@ class SlamProcessorTest {
       differs = !a.get(k).pose().equals(b.get(k).pose());
     }
     assertTrue(differs, "seeds 7 and 8 gave the same trajectory");
+  }
+
+  @Test
+  void theReadingsBetweenProcessedOnesAreAlsoMatchedOnTheMapUnlessTurnedOff() {
+    Run matched = small(7);
+    Run reckoned = run(Scans.config(Parameter.particles, 8, Parameter.seed, 7,
+        Parameter.matchBetweenSigma, 0), readings.subList(0, 200));
+    // the filter itself is the same: the same readings processed, the same weights
+    assertEquals(matched.reports().stream().map(r -> r.readingIndex() + " " + r.neff()).toList(),
+        reckoned.reports().stream().map(r -> r.readingIndex() + " " + r.neff()).toList());
+    Set<Integer> processed = new HashSet<>();
+    matched.reports().forEach(r -> processed.add(r.readingIndex()));
+    int moved = 0;
+    int last = matched.reports().get(matched.reports().size() - 1).readingIndex();
+    for (int k = 0; k < 200; k++) {
+      boolean same = matched.trajectory().get(k).equals(reckoned.trajectory().get(k));
+      if (processed.contains(k) || k > last) {
+        assertTrue(same, "reading " + k + " is processed or after the last: not matched");
+      } else if (!same) {
+        moved++;
+      }
+    }
+    assertTrue(moved > 20, moved + " readings in between moved");
   }
 
   @Test

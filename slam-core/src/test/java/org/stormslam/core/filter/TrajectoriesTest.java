@@ -4,6 +4,7 @@ import static org.junit.jupiter.api.Assertions.assertEquals;
 
 import java.util.ArrayList;
 import java.util.List;
+import java.util.Optional;
 import org.junit.jupiter.api.Test;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.geometry.StampedPose;
@@ -94,6 +95,52 @@ class TrajectoriesTest {
         .get(1).pose());
     // after the last processed reading, as reported: the pose the filter answered online
     assertPose(new Pose2D(10 + 0.525, 3, 0), t.get(21).pose());
+  }
+
+  /**
+   * A 4 m drive east, a reading every metre, processed at 0 and 4 (and the leaf at 4); the
+   * odometry between reports the truth but the match at 4 is {@code miss} metres north of where
+   * it says. A relocalizer that finds each reading 0.1 m south of its guess.
+   */
+  private static List<StampedPose> relocalized(double miss, double sigma, List<Integer> asked) {
+    List<StampedPose> odometry = new ArrayList<>();
+    for (int k = 0; k <= 5; k++) {
+      odometry.add(new StampedPose(k, new Pose2D(k, 0, 0)));
+    }
+    TrajectoryNode root = new TrajectoryNode(null, 0, 0, Pose2D.ZERO);
+    TrajectoryNode leaf = new TrajectoryNode(root, 4, 4, new Pose2D(4, miss, 0));
+    Trajectories.Relocalizer south = (k, guess) -> {
+      asked.add(k);
+      return Optional.of(new Pose2D(guess.x(), guess.y() - 0.1, guess.theta()));
+    };
+    return Trajectories.assemble(odometry, leaf, false, true, south, sigma);
+  }
+
+  @Test
+  void betweenProcessedReadingsTheMatchWeighsAsMuchAsTheDeadReckoningMissedBy() {
+    List<Integer> asked = new ArrayList<>();
+    List<StampedPose> t = relocalized(0.2, 0.1, asked);
+    // halfway (reading 2) the dead reckoning's variance is taken as the whole miss squared,
+    // 0.2², against the match's 0.1²: the pose goes 0.04 / (0.04 + 0.01) = 0.8 of the way to the
+    // match; at a quarter (readings 1, 3) the variance is 4·¼·¾ of that, 0.03: 0.75 of the way
+    double quarter = 0.75;
+    assertPose(new Pose2D(1, 0.05 - quarter * 0.1, 0), t.get(1).pose());
+    assertPose(new Pose2D(2, 0.1 - 0.8 * 0.1, 0), t.get(2).pose());
+    assertPose(new Pose2D(3, 0.15 - quarter * 0.1, 0), t.get(3).pose());
+    // the processed readings keep their match; after the leaf, the dead reckoning
+    assertEquals(new Pose2D(4, 0.2, 0), t.get(4).pose());
+    assertPose(new Pose2D(5, 0.2, 0), t.get(5).pose());
+    assertEquals(List.of(1, 2, 3), asked);
+  }
+
+  @Test
+  void whereTheDeadReckoningArrivedNothingIsMatched() {
+    List<Integer> asked = new ArrayList<>();
+    List<StampedPose> t = relocalized(0, 0.03, asked);
+    assertEquals(List.of(), asked);
+    for (int k = 0; k <= 5; k++) {
+      assertPose(new Pose2D(k, 0, 0), t.get(k).pose());
+    }
   }
 
   /** A 10 m drive whose odometry froze for most of two of its ten metres: a dropout. */

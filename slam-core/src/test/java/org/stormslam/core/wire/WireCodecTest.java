@@ -2,8 +2,10 @@ package org.stormslam.core.wire;
 
 import static org.junit.jupiter.api.Assertions.assertArrayEquals;
 import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertNotEquals;
 import static org.junit.jupiter.api.Assertions.assertNotSame;
 import static org.junit.jupiter.api.Assertions.assertThrows;
+import static org.junit.jupiter.api.Assertions.assertTrue;
 
 import java.util.Arrays;
 import java.util.List;
@@ -105,6 +107,23 @@ class WireCodecTest {
     assertEquals(Double.doubleToRawLongBits(-0.0), Double.doubleToRawLongBits(back.pose(0).y()));
     assertEquals(Long.MAX_VALUE, back.sequence(2));
     assertEquals(0, ((TrajectoryReply) WireCodec.decode(WireCodec.encode(trajectory(new long[0])))).size());
+  }
+
+  @Test
+  void aSettledTrajectoryTravelsAsTypeSevenInVersionTwoWithTheSameBody() throws Exception {
+    Pose2D[] poses = {new Pose2D(1, 2, 0.5), new Pose2D(3, 4, -0.5)};
+    TrajectoryReply settled = new TrajectoryReply("s", 7, new long[] {0, 3}, poses, true);
+    byte[] frame = WireCodec.encode(settled);
+    byte[] provisional = WireCodec.encode(trajectory(new long[] {0, 3}, poses));
+    assertEquals(WireFormat.VERSION, frame[4]);
+    assertEquals(WireFormat.TYPE_SETTLED_TRAJECTORY_REPLY, frame[6]);
+    assertEquals(WireFormat.VERSION_1, provisional[4]);
+    assertArrayEquals(Arrays.copyOfRange(provisional, 8, provisional.length),
+        Arrays.copyOfRange(frame, 8, frame.length));
+    TrajectoryReply back = (TrajectoryReply) WireCodec.decode(frame);
+    assertEquals(settled, back);
+    assertTrue(back.settled());
+    assertNotEquals(back, WireCodec.decode(provisional));
   }
 
   @Test

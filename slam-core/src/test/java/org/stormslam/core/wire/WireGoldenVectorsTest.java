@@ -203,6 +203,7 @@ class WireGoldenVectorsTest {
   private static void checkTrajectory(Map<String, Object> f, TrajectoryReply t) {
     assertEquals(f.get("session"), t.session());
     assertEquals(num(f.get("step")).longValue(), t.step());
+    assertEquals(f.get("settled"), t.settled());
     List<?> sequences = (List<?>) f.get("sequences");
     List<?> poses = (List<?>) f.get("poses");
     assertEquals(sequences.size(), t.size());

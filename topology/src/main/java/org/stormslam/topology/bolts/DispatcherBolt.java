@@ -170,9 +170,13 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
   }
 
   @Override
-  public void odometry(String session, int readingIndex, long sequence, LaserReading reading) {
-    collector.emit(Streams.ODOMETRY,
-        new Values(session, readingIndex, sequence, reading.stamp(), reading.odometry()));
+  public void odometry(
+      String session, int readingIndex, long sequence, LaserReading reading, boolean processed) {
+    // the scan of a reading not processed, for the map builder to match on the map; a processed
+    // one reaches it on the readings stream
+    LaserReading between = processed || settings.slam().matchBetweenSigma() == 0 ? null : reading;
+    collector.emit(Streams.ODOMETRY, new Values(
+        session, readingIndex, sequence, reading.stamp(), reading.odometry(), between));
   }
 
   @Override
@@ -204,7 +208,7 @@ public final class DispatcherBolt extends BaseRichBolt implements DispatchSessio
   public void declareOutputFields(OutputFieldsDeclarer d) {
     d.declareStream(Streams.READINGS, new Fields(Streams.MESSAGE));
     d.declareStream(Streams.ODOMETRY,
-        new Fields("session", "readingIndex", "sequence", "stamp", "odometry"));
+        new Fields("session", "readingIndex", "sequence", "stamp", "odometry", "between"));
     d.declareStream(Streams.POSES, new Fields(Streams.MESSAGE));
     d.declareStream(Streams.REWINDS, new Fields(Streams.MESSAGE));
   }

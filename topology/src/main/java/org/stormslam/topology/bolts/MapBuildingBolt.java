@@ -18,6 +18,7 @@ import org.slf4j.Logger;
 import org.slf4j.LoggerFactory;
 import org.stormslam.core.config.Parameter;
 import org.stormslam.core.config.SlamConfig;
+import org.stormslam.core.filter.MapRelocalizer;
 import org.stormslam.core.filter.OdometryPairing;
 import org.stormslam.core.filter.Trajectories;
 import org.stormslam.core.filter.TrajectoryNode;
@@ -42,8 +43,11 @@ import org.stormslam.topology.settings.TopologySettings;
  * ({@link MapBuilder}), and a pose for every reading ({@link Trajectories#assemble}).
  *
  * <p>Built every {@code map_update_interval} seconds of log time, as GMapping publishes maps,
- * and once more when the session goes quiet (no new step for a tick, 1 s): so the last map
- * and trajectory of a replay are those of its last step, equal to the serial core's. Each build
+ * and once more when the session goes quiet (no new step for a tick, 1 s): that build is
+ * settled — its trajectory has the readings between processed ones matched on the map too
+ * (matchBetweenSigma; the bolt keeps their scans for it), which costs a match for each and so is
+ * not done while steps keep coming — and so the last map and settled trajectory of a replay are
+ * those of its last step, equal to the serial core's. Each build
  * ray-traces only the readings since the last snapshot the best path still shares (counter
  * {@code mapbuilder.registered}).
  *
@@ -80,9 +84,12 @@ public final class MapBuildingBolt extends BaseRichBolt {
     final List<StampedPose> odometry = new ArrayList<>();
     final List<Long> sequences = new ArrayList<>();
     final Map<Integer, LaserReading> processed = new HashMap<>();
+    /** The readings not processed, with matchBetweenSigma: matched on the map when settling. */
+    final Map<Integer, LaserReading> between = new HashMap<>();
     final List<TrajectoryNode> path = new ArrayList<>();
     long pathStep = -1;
     long builtStep = -1;
+    long settledStep = -1;
     double lastMapStamp = Double.NEGATIVE_INFINITY;
     boolean changedSinceTick;
     boolean warnedRepeated;
@@ -97,8 +104,8 @@ public final class MapBuildingBolt extends BaseRichBolt {
   public void execute(Tuple t) {
     if (TupleUtils.isTick(t)) {
       for (Session session : sessions.all()) {
-        if (session.pathStep > session.builtStep && !session.changedSinceTick) {
-          build(session);
+        if (session.pathStep > session.settledStep && !session.changedSinceTick) {
+          build(session, true);
         }
         session.changedSinceTick = false;
       }
@@ -108,7 +115,8 @@ public final class MapBuildingBolt extends BaseRichBolt {
       case Streams.ENDS -> sessions.end(t.getString(0));
       case Streams.ODOMETRY -> odometry(t.getStringByField("session"),
           t.getIntegerByField("readingIndex"), t.getLongByField("sequence"),
-          t.getDoubleByField("stamp"), (Pose2D) t.getValueByField("odometry"));
+          t.getDoubleByField("stamp"), (Pose2D) t.getValueByField("odometry"),
+          (LaserReading) t.getValueByField("between"));
       case Streams.READINGS -> {
         ReadingMessage m = (ReadingMessage) t.getValueByField(Streams.MESSAGE);
         Session session = current(m.session(), m.readingIndex() == 0);
@@ -160,6 +168,8 @@ public final class MapBuildingBolt extends BaseRichBolt {
       restored.sequences.add(s.sequence());
       if (s.processed()) {
         restored.processed.put(s.index(), reading);
+      } else if (config.matchBetweenSigma() > 0) {
+        restored.between.put(s.index(), reading);
       }
     }
     sessions.put(id, restored);
@@ -169,7 +179,8 @@ public final class MapBuildingBolt extends BaseRichBolt {
     collector.emit(Streams.REJOINS, new Values(new RejoinMessage(id, RejoinMessage.MAP_BUILDER)));
   }
 
-  private void odometry(String id, int index, long sequence, double stamp, Pose2D odometry) {
+  private void odometry(
+      String id, int index, long sequence, double stamp, Pose2D odometry, LaserReading between) {
     Session session = current(id, index == 0);
     if (session == null) {
       return;
@@ -180,6 +191,9 @@ public final class MapBuildingBolt extends BaseRichBolt {
     }
     session.odometry.add(new StampedPose(stamp, odometry));
     session.sequences.add(sequence);
+    if (between != null) {
+      session.between.put(index, between);
+    }
   }
 
   private void path(BestPathMessage m) {
@@ -201,11 +215,16 @@ public final class MapBuildingBolt extends BaseRichBolt {
     session.changedSinceTick = true;
     double stamp = path.get(path.size() - 1).stamp();
     if (stamp - session.lastMapStamp >= config.get(Parameter.map_update_interval)) {
-      build(session);
+      build(session, false);
     }
   }
 
-  private void build(Session session) {
+  /**
+   * The map and trajectory of the session's best path. Settled (the session went quiet): the
+   * trajectory with the refinements the serial core makes at the end of a run, which cost a
+   * match per reading between processed ones; else dead-reckoned between them.
+   */
+  private void build(Session session, boolean settled) {
     List<Pose2D> poses = new ArrayList<>(session.path.size());
     List<LaserReading> readings = new ArrayList<>(session.path.size());
     for (TrajectoryNode node : session.path) {
@@ -221,9 +240,12 @@ public final class MapBuildingBolt extends BaseRichBolt {
     long registeredBefore = session.builder.readingsRegistered();
     OccupancyMap map = session.builder.update(poses, readings);
     counters.add("registered", session.builder.readingsRegistered() - registeredBefore);
+    Trajectories.Relocalizer relocalizer = settled && config.matchBetweenSigma() > 0
+        ? new MapRelocalizer(session.builder.grid(), config, session.between::get) : null;
     List<StampedPose> trajectory =
         Trajectories.assemble(session.odometry, session.path.get(session.path.size() - 1),
-            config.calibrateOdometryScale(), config.blendDeadReckoning());
+            config.calibrateOdometryScale(), config.blendDeadReckoning(), relocalizer,
+            config.matchBetweenSigma());
     long[] sequences = new long[trajectory.size()];
     Pose2D[] corrected = new Pose2D[trajectory.size()];
     int n = 0;
@@ -241,9 +263,12 @@ public final class MapBuildingBolt extends BaseRichBolt {
     long step = session.pathStep;
     collector.emit(Streams.MAPS, new Values(new MapReply(session.id, step, map),
         new TrajectoryReply(session.id, step, Arrays.copyOf(sequences, n),
-            Arrays.copyOf(corrected, n))));
+            Arrays.copyOf(corrected, n), settled)));
     counters.inc("maps");
     session.builtStep = step;
+    if (settled) {
+      session.settledStep = step;
+    }
     session.lastMapStamp = session.path.get(session.path.size() - 1).stamp();
     LOG.debug("session {}: map of step {} ({}×{})", session.id, step, map.width(), map.height());
   }

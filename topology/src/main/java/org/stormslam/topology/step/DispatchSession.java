@@ -66,8 +66,12 @@ public final class DispatchSession {
 
   /** Where the session's results go (the bolt's streams). */
   public interface Out {
-    /** Every reading taken, processed or not (the map builder composes odometry with it). */
-    void odometry(String session, int readingIndex, long sequence, LaserReading reading);
+    /**
+     * Every reading taken, processed or not (the map builder composes odometry with it, and
+     * matches the scans of those not processed on the map).
+     */
+    void odometry(
+        String session, int readingIndex, long sequence, LaserReading reading, boolean processed);
 
     /** A processed reading for every ScanMatcher task. */
     void reading(ReadingMessage m);
@@ -558,7 +562,7 @@ public final class DispatchSession {
         }
       }
     }
-    out.odometry(session, index, frame.sequence(), reading);
+    out.odometry(session, index, frame.sequence(), reading, processed);
     if (!processed) {
       events.count("gated");
       Pose2D since = reading.odometry().ominus(lastBestOdometry);

@@ -43,7 +43,8 @@ class DispatchSessionTest {
     final List<ScanRefusal> refusals = new ArrayList<>();
 
     @Override
-    public void odometry(String session, int readingIndex, long sequence, LaserReading r) {}
+    public void odometry(
+        String session, int readingIndex, long sequence, LaserReading r, boolean processed) {}
 
     @Override
     public void reading(ReadingMessage m) {

@@ -340,7 +340,8 @@ class StepProtocolEqualsSerialTest {
     List<Object> toTasks = new ArrayList<>();
     DispatchSession.Out out = new DispatchSession.Out() {
       @Override
-      public void odometry(String s, int readingIndex, long sequence, LaserReading reading) {}
+      public void odometry(
+          String s, int readingIndex, long sequence, LaserReading reading, boolean processed) {}
 
       @Override
       public void reading(ReadingMessage m) {

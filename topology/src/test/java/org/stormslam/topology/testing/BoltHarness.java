@@ -1,6 +1,7 @@
 package org.stormslam.topology.testing;
 
 import java.util.ArrayList;
+import java.util.Arrays;
 import java.util.Collection;
 import java.util.Collections;
 import java.util.HashMap;
@@ -42,7 +43,9 @@ public final class BoltHarness {
     @Override
     public synchronized List<Integer> emit(String stream, Collection<Tuple> anchors,
         List<Object> tuple) {
-      emitted.computeIfAbsent(stream, s -> new ArrayList<>()).add(List.copyOf(tuple));
+      // a copy that keeps nulls, as Storm does (a field may be null)
+      emitted.computeIfAbsent(stream, s -> new ArrayList<>())
+          .add(Collections.unmodifiableList(new ArrayList<>(tuple)));
       notifyAll();
       return List.of();
     }
@@ -163,7 +166,7 @@ public final class BoltHarness {
   /** A tuple from task {@code sourceIndex} of {@code source} on {@code stream}. */
   public Tuple tuple(String source, int sourceIndex, String stream, Object... values) {
     int task = context.getComponentTasks(source).get(sourceIndex);
-    return new TupleImpl(context, List.of(values), source, task, stream);
+    return new TupleImpl(context, Arrays.asList(values), source, task, stream); // nulls allowed
   }
 
   /** A tick tuple, as Storm sends every {@code topology.tick.tuple.freq.secs}. */

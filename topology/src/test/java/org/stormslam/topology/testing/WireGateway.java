@@ -131,7 +131,7 @@ public final class WireGateway {
       long lastReply = System.nanoTime();
       while (stopAfter >= 0 ? !poses.containsKey(stopAfter)
           : !poses.containsKey(readings.size() - 1L) || map == null || map.step() < lastStep
-              || trajectory == null || trajectory.step() < lastStep) {
+              || trajectory == null || trajectory.step() < lastStep || !trajectory.settled()) {
         if (sent == progress.pauseBefore && answered == sent - 1) {
           progress.pauseBefore = -1;
           progress.paused.countDown();
@@ -188,7 +188,10 @@ public final class WireGateway {
           map = new MapReply(session, c.step(), MapDiff.apply(base, c));
           assembled.put(c.step(), map.map());
           channel.basicPublish("", acks, null, WireCodec.encode(new MapAck(session, c.step(), false)));
-        } else if (m instanceof TrajectoryReply r) {
+        } else if (m instanceof TrajectoryReply r && (trajectory == null
+            || r.step() > trajectory.step()
+            || (r.step() == trajectory.step() && (r.settled() || !trajectory.settled())))) {
+          // as the gateway keeps it: a provisional one does not undo the settling of its step
           trajectory = r;
         } else if (m instanceof ScanRefusal r) {
           progress.refusals.add(r);
