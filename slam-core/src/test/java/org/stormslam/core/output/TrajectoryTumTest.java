@@ -34,6 +34,17 @@ class TrajectoryTumTest {
   }
 
   @Test
+  void valuesAreTheirExactBinaryValueRoundedAsTheGatewayWritesThem() {
+    // the double nearest -20.84933320295 lies below it: …029 (Java's %.10f wrote …030)
+    assertEquals("-20.8493332029", TrajectoryWriter.fixed(-20.84933320295, 10));
+    assertEquals("0.1250000000", TrajectoryWriter.fixed(0.125, 10));
+    assertEquals("0.12", TrajectoryWriter.fixed(0.125, 2)); // an exact tie: to even
+    assertEquals("0.38", TrajectoryWriter.fixed(0.375, 2));
+    assertEquals("-0.0000000000", TrajectoryWriter.fixed(-1e-12, 10));
+    assertEquals("1112.130000", TrajectoryWriter.fixed(1112.13, 6));
+  }
+
+  @Test
   void roundTripsWithin1e9() throws IOException {
     List<StampedPose> poses = List.of(
         new StampedPose(1.5, new Pose2D(0.123456789012, -45.987654321, 3.1)),
