@@ -88,7 +88,6 @@ public final class MapBuildingBolt extends BaseRichBolt {
     final Map<Integer, LaserReading> between = new HashMap<>();
     final List<TrajectoryNode> path = new ArrayList<>();
     long pathStep = -1;
-    long builtStep = -1;
     long settledStep = -1;
     double lastMapStamp = Double.NEGATIVE_INFINITY;
     boolean changedSinceTick;
@@ -265,7 +264,6 @@ public final class MapBuildingBolt extends BaseRichBolt {
         new TrajectoryReply(session.id, step, Arrays.copyOf(sequences, n),
             Arrays.copyOf(corrected, n), settled)));
     counters.inc("maps");
-    session.builtStep = step;
     if (settled) {
       session.settledStep = step;
     }
