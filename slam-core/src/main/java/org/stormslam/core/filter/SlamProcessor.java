@@ -175,7 +175,7 @@ public final class SlamProcessor implements AutoCloseable {
     TrajectoryNode leaf = bestParticle().node();
     Trajectories.Relocalizer relocalizer = null;
     if (config.matchBetweenSigma() > 0) {
-      map();
+      registerBestPath();
       relocalizer = new MapRelocalizer(published.grid(), config, between::get);
     }
     return Trajectories.assemble(odometry, leaf, config.calibrateOdometryScale(),
@@ -184,6 +184,12 @@ public final class SlamProcessor implements AutoCloseable {
 
   /** The published map: the processed readings ray-traced along the best trajectory. */
   public OccupancyMap map() {
+    registerBestPath();
+    return published.grid().render(config.occThresh());
+  }
+
+  /** The published map's grid brought to the best trajectory (only what changed is traced). */
+  private void registerBestPath() {
     List<Pose2D> poses = new ArrayList<>();
     List<LaserReading> readings = new ArrayList<>();
     for (TrajectoryNode node = bestParticle().node(); node != null; node = node.parent()) {
@@ -192,6 +198,6 @@ public final class SlamProcessor implements AutoCloseable {
     }
     Collections.reverse(poses);
     Collections.reverse(readings);
-    return published.update(poses, readings);
+    published.register(poses, readings);
   }
 }

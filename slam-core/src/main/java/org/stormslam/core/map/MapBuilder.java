@@ -66,6 +66,12 @@ public final class MapBuilder {
    * Readings are recognised as registered before by identity, poses by value.
    */
   public OccupancyMap update(List<Pose2D> poses, List<LaserReading> readings) {
+    register(poses, readings);
+    return grid.render(config.occThresh());
+  }
+
+  /** {@link #update} without the rendering: the grid ({@link #grid}) of the trajectory. */
+  public void register(List<Pose2D> poses, List<LaserReading> readings) {
     if (poses.size() != readings.size()) {
       throw new IllegalArgumentException(poses.size() + " poses for " + readings.size()
           + " readings");
@@ -90,7 +96,6 @@ public final class MapBuilder {
       registered.add(new Registered(readings.get(k), poses.get(k)));
       readingsRegistered++;
     }
-    return grid.render(config.occThresh());
   }
 
   /** The grid of the trajectory registered last, to match on: it must not be written. */
