@@ -1,5 +1,6 @@
 package org.stormslam.topology;
 
+import java.util.List;
 import org.apache.storm.Config;
 import org.apache.storm.generated.StormTopology;
 import org.apache.storm.topology.TopologyBuilder;
@@ -9,6 +10,8 @@ import org.stormslam.topology.bolts.MapBuildingBolt;
 import org.stormslam.topology.bolts.MapSendBolt;
 import org.stormslam.topology.bolts.ResamplingBolt;
 import org.stormslam.topology.bolts.ScanMatcherBolt;
+import org.stormslam.topology.idle.DoorbellHook;
+import org.stormslam.topology.idle.DoorbellWait;
 import org.stormslam.topology.ids.Components;
 import org.stormslam.topology.ids.Streams;
 import org.stormslam.topology.kryo.SlamKryo;
@@ -86,11 +89,17 @@ public final class SlamTopology {
     // bounds what is in flight, and the step protocol replaces Storm's replay
     conf.setNumAckers(0);
     conf.setNumWorkers(1);
-    // An idle bolt parks for ~5 ms (100 × parkNanos) before Storm's 1 ms sleeps, not for
-    // Storm's default ~50 ms (1000 ×): each step leaves most bolts idle for a whole scan
-    // match, and on a small machine those wake-ups take CPU from the ScanMatchers. 5 ms still
-    // covers the one short idle gap on the step's path (a task's ready → its next reading).
+    // Each step leaves most bolts idle for a whole scan match, and on a small machine their
+    // wake-ups take CPU from the ScanMatchers: a bolt fed from its own worker only waits on a
+    // doorbell that the hook rings when a tuple is sent to it (DoorbellWait; the spout's is rung
+    // by its broker consumer). One fed from
+    // another worker parks for ~5 ms (100 × parkNanos) after its last tuple, not for Storm's
+    // default ~50 ms (1000 ×), before Storm's 1 ms sleeps: 5 ms still covers the one short idle
+    // gap on the step's path (a task's ready → its next reading).
     conf.put(Config.TOPOLOGY_BOLT_WAIT_PROGRESSIVE_LEVEL2_COUNT, 100);
+    conf.put(Config.TOPOLOGY_BOLT_WAIT_STRATEGY, DoorbellWait.class.getName());
+    conf.put(Config.TOPOLOGY_SPOUT_WAIT_STRATEGY, DoorbellWait.class.getName());
+    conf.put(Config.TOPOLOGY_AUTO_TASK_HOOKS, List.of(DoorbellHook.class.getName()));
     return conf;
   }
 }

@@ -110,6 +110,12 @@ public final class LocalStack implements AutoCloseable {
     cluster.submitTopology(name, conf, SlamTopology.build(settings));
   }
 
+  /** The id Storm gave topology {@code name}, or null when none of that name runs. */
+  public String topologyId(String name) throws Exception {
+    return cluster.getTopologySummaries().stream().filter(s -> s.get_name().equals(name))
+        .map(TopologySummary::get_id).findFirst().orElse(null);
+  }
+
   /**
    * Kills topology {@code name} at once and waits (at most 30 s) until it is gone and its
    * worker has stopped: a spout still running would take the next gateway's scans. A kill that

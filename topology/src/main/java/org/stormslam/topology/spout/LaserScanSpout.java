@@ -7,7 +7,6 @@ import java.util.List;
 import java.util.Map;
 import java.util.Optional;
 import java.util.concurrent.BlockingQueue;
-import java.util.concurrent.LinkedBlockingQueue;
 import org.apache.curator.framework.CuratorFramework;
 import org.apache.curator.retry.ExponentialBackoffRetry;
 import org.apache.storm.spout.SpoutOutputCollector;
@@ -24,6 +23,9 @@ import org.stormslam.topology.broker.TransportException;
 import org.stormslam.topology.discovery.GatewayDirectory.Gateway;
 import org.stormslam.topology.discovery.GatewayDirectory;
 import org.stormslam.topology.discovery.ZkDigest;
+import org.stormslam.topology.idle.Doorbell;
+import org.stormslam.topology.idle.DoorbellHook;
+import org.stormslam.topology.idle.RingingQueue;
 import org.stormslam.topology.ids.Streams;
 import org.stormslam.topology.settings.TopologySettings;
 
@@ -69,13 +71,15 @@ public final class LaserScanSpout extends BaseRichSpout {
   /** A session being served: its gateway, its scans as they arrive, and whether it went away. */
   private static final class Served {
     final Gateway gateway;
-    final BlockingQueue<byte[]> frames = new LinkedBlockingQueue<>(1024);
+    /** Filled by the broker client's thread, which rings the spout's bell for each frame. */
+    final BlockingQueue<byte[]> frames;
     QueueSource source;
     /** When its gateway went away (System.nanoTime), or -1 while it is registered. */
     long goneAt = -1;
 
-    Served(Gateway gateway) {
+    Served(Gateway gateway, Doorbell bell) {
       this.gateway = gateway;
+      this.frames = new RingingQueue<>(1024, bell);
     }
 
     String session() {
@@ -91,6 +95,8 @@ public final class LaserScanSpout extends BaseRichSpout {
   }
 
   private transient SpoutOutputCollector collector;
+  /** The executor thread's bell: it waits on it while idle (DoorbellWait). */
+  private transient Doorbell bell;
   private transient TopologySettings settings;
   private transient CuratorFramework zk;
   private transient GatewayDirectory directory;
@@ -107,6 +113,10 @@ public final class LaserScanSpout extends BaseRichSpout {
   public void open(Map<String, Object> conf, TopologyContext context,
       SpoutOutputCollector out) {
     this.collector = out;
+    // open runs on the executor's thread; idle, it sleeps until a frame comes (or 20 ms pass:
+    // the directory, the retries and the end grace are looked at no less often)
+    this.bell = Doorbell.hang(context.getStormId(), context.getThisTaskId(),
+        DoorbellHook.LONGEST_RUNG);
     BrokerOutages.report(context);
     this.settings = TopologySettings.fromStormConf(conf);
     this.serving = new ArrayList<>();
@@ -202,7 +212,7 @@ public final class LaserScanSpout extends BaseRichSpout {
       if (full()) {
         return;
       }
-      Served s = new Served(g);
+      Served s = new Served(g, bell);
       if (!consume(s)) {
         return;
       }

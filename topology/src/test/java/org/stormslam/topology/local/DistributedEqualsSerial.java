@@ -8,6 +8,7 @@ import com.rabbitmq.client.Connection;
 import com.rabbitmq.client.ConnectionFactory;
 import java.nio.file.Path;
 import java.time.Duration;
+import java.util.Collections;
 import java.util.List;
 import java.util.Map;
 import org.apache.curator.framework.CuratorFramework;
@@ -24,6 +25,8 @@ import org.stormslam.core.input.LogReaders;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.testing.TestData;
 import org.stormslam.topology.checkpoint.InMemoryCheckpointStore;
+import org.stormslam.topology.idle.Doorbell;
+import org.stormslam.topology.idle.DoorbellHook;
 import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.spout.LaserScanSpout;
 import org.stormslam.topology.testing.SerialReference;
@@ -115,6 +118,10 @@ abstract class DistributedEqualsSerial {
       replies = WireGateway.replay(stack.amqpUrl(), zk, session, readings, 2,
           Duration.ofSeconds(120));
       assertLeavesNothingBehind(session, p);
+      // one worker: every bolt task is rung for each of its tuples, the spout for each scan
+      assertEquals(Collections.nCopies(p + 6, DoorbellHook.LONGEST_RUNG),
+          List.copyOf(Doorbell.hung(stack.topologyId(name)).values()),
+          "the idle waits of the spout, the dispatcher, the p ScanMatchers and 4 other bolts");
     } finally {
       stack.kill(name);
     }
