@@ -4,6 +4,8 @@
 #   tools/bench-topology.sh [DATA_FILE [CONFIG [PARTICLES [READINGS [KEY=VALUE... P...]]]]]
 # Default: the paper's Simbad run (640 beams), its config (every reading processed),
 # 100 particles, the first 100 readings, p = 1 2 3 4. Prints CSV (see TopologyBenchmark).
+# rounds=R among the KEY=VALUE pairs repeats the serial core and each p R times, interleaved
+# (a p's speed-up is then the median of its rounds'; "# round" lines give each).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"

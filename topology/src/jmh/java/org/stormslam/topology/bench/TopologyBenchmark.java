@@ -42,20 +42,28 @@ import org.stormslam.topology.testing.WireGateway;
  * the map bytes moved per resampling, the median GC time and the score evaluations per particle
  * and reading (mean and standard deviation over the steps: the paper's "step count").
  *
- * <p>Arguments: {@code DATA_FILE CONFIG_YAML PARTICLES READINGS [KEY=VALUE...] P...}: the
- * KEY=VALUE pairs override the file's parameters (as {@code --set} does); see
+ * <p>Arguments: {@code DATA_FILE CONFIG_YAML PARTICLES READINGS [rounds=R] [KEY=VALUE...] P...}:
+ * the KEY=VALUE pairs override the file's parameters (as {@code --set} does); with R rounds
+ * (default 1) the p runs are repeated R times, each round after a serial run of its own, and a
+ * p's speed-up is the median of its rounds' (its other columns pool the rounds' steps); see
  * tools/bench-topology.sh and tools/bench-paper.sh.
  */
 public final class TopologyBenchmark {
+
+  /** The argument {@code rounds=R}: R rounds of the serial core and each p, interleaved. */
+  private static final String ROUNDS = "rounds=";
 
   public static void main(String[] args) throws Exception {
     Path data = Path.of(args[0]);
     Map<String, Object> overrides = new LinkedHashMap<>();
     overrides.put(Parameter.particles.name(), Integer.parseInt(args[2]));
     List<Integer> pList = new ArrayList<>();
+    int rounds = 1;
     for (String a : Arrays.copyOfRange(args, 4, args.length)) {
       int eq = a.indexOf('=');
-      if (eq > 0) {
+      if (a.startsWith(ROUNDS)) {
+        rounds = Integer.parseInt(a.substring(ROUNDS.length()));
+      } else if (eq > 0) {
         overrides.put(a.substring(0, eq), Double.valueOf(a.substring(eq + 1)));
       } else {
         pList.add(Integer.parseInt(a));
@@ -71,22 +79,15 @@ public final class TopologyBenchmark {
         data.getFileName(), readings.size(), config.particles(),
         readings.get(0).laser().beamCount(), Runtime.getRuntime().availableProcessors());
 
-    List<Double> serialMs = new ArrayList<>();
-    List<Double> serialEvaluations = new ArrayList<>();
     // unmeasured passes warm the JIT up: at least one, and as many as ~10 000 particle updates
     // take (the default run's one pass), or a short run measures a half-compiled serial core
     int warmups = Math.max(1, 10_000 / (readings.size() * config.particles()));
-    for (int pass = 0; pass <= warmups; pass++) {
-      serialMs.clear();
-      serialEvaluations.clear();
-      SlamProcessor serial = new SlamProcessor(config);
-      for (LaserReading r : readings) {
-        serial.process(r).ifPresent(s -> {
-          serialMs.add(s.report().totalMs());
-          serialEvaluations.add((double) s.report().scoreEvaluations() / config.particles());
-        });
-      }
+    for (int pass = 0; pass < warmups; pass++) {
+      serialPass(config, readings, new ArrayList<>(), new ArrayList<>());
     }
+    List<Double> serialMs = new ArrayList<>();
+    List<Double> serialEvaluations = new ArrayList<>();
+    serialPass(config, readings, serialMs, serialEvaluations);
     double serialMedian = median(serialMs);
     // columns after bytes_per_resampling were added later: readers of the older ones keep working
     System.out.println("run,steps,median_ms,mean_ms,speedup_median,compute_max_median_ms,"
@@ -110,42 +111,49 @@ public final class TopologyBenchmark {
       zk.start();
       // like the serial core's, the topology's code is warmed up by one unmeasured run first
       run(stack, zk, config, readings, ps[0], "bench-warmup");
+      Map<Integer, List<PoseReply>> replies = new LinkedHashMap<>();
+      Map<Integer, List<Double>> speedUps = new LinkedHashMap<>();
+      for (int round = 0; round < rounds; round++) {
+        // each further round first runs the serial core again: its p's speed-ups are over that
+        // run (this VM's speed drifts over minutes), and a p's figure is their median
+        double serialOfRound = serialMedian;
+        if (round > 0) {
+          List<Double> again = new ArrayList<>();
+          serialPass(config, readings, again, new ArrayList<>());
+          serialOfRound = median(again);
+        }
+        for (int p : ps) {
+          List<PoseReply> ofRound = new ArrayList<>(run(stack, zk, config, readings, p,
+              "bench-p" + p + "-r" + round).poses().values());
+          ofRound.removeIf(r -> r.timings().isEmpty()); // gated readings
+          replies.computeIfAbsent(p, k -> new ArrayList<>()).addAll(ofRound);
+          double m = median(timings(ofRound, "total_ms"));
+          speedUps.computeIfAbsent(p, k -> new ArrayList<>()).add(serialOfRound / m);
+          System.out.printf(Locale.ROOT, "# round %d: serial %.1f ms, p=%d %.1f ms (%.2f)%n",
+              round + 1, serialOfRound, p, m, serialOfRound / m);
+        }
+      }
       for (int p : ps) {
-        Replies replies = run(stack, zk, config, readings, p, "bench-p" + p);
-        List<Double> total = new ArrayList<>();
-        List<Double> io = new ArrayList<>();
-        List<Double> imbalance = new ArrayList<>();
-        List<Double> computeMax = new ArrayList<>();
-        List<Double> computeMean = new ArrayList<>();
-        List<Double> transfer = new ArrayList<>();
-        List<Double> gc = new ArrayList<>();
-        List<Double> evaluations = new ArrayList<>();
+        List<PoseReply> steps = replies.get(p);
         double bytes = 0;
         int resamplings = 0;
-        for (PoseReply r : replies.poses().values()) {
-          if (r.timings().isEmpty()) {
-            continue; // a gated reading
-          }
-          total.add(timing(r, "total_ms"));
-          io.add(timing(r, "io_ms"));
-          imbalance.add(timing(r, "imbalance_ms"));
-          computeMax.add(timing(r, "compute_max_ms"));
-          computeMean.add(timing(r, "compute_mean_ms"));
-          transfer.add(timing(r, "transfer_ms"));
-          gc.add(timing(r, "gc_ms"));
-          evaluations.add(timing(r, "score_evaluations") / config.particles());
+        for (PoseReply r : steps) {
           if (timing(r, "resampled") == 1) {
             resamplings++;
             bytes += timing(r, "bytes_moved");
           }
         }
-        double m = median(total);
+        List<Double> total = timings(steps, "total_ms");
+        List<Double> evaluations = timings(steps, "score_evaluations");
+        evaluations.replaceAll(e -> e / config.particles());
         System.out.printf(Locale.ROOT,
             "p=%d,%d,%.1f,%.1f,%.2f,%.1f,%.1f,%.2f,%.2f,%.2f,%d,%.0f,%.1f,%.1f,%.1f%n",
-            p, total.size(), m, mean(total), serialMedian / m, median(computeMax),
-            median(computeMean), median(io), median(imbalance), median(transfer), resamplings,
-            resamplings == 0 ? 0 : bytes / resamplings, median(gc), mean(evaluations),
-            sd(evaluations));
+            p, total.size() / rounds, median(total), mean(total), median(speedUps.get(p)),
+            median(timings(steps, "compute_max_ms")), median(timings(steps, "compute_mean_ms")),
+            median(timings(steps, "io_ms")), median(timings(steps, "imbalance_ms")),
+            median(timings(steps, "transfer_ms")), resamplings / rounds,
+            resamplings == 0 ? 0 : bytes / resamplings, median(timings(steps, "gc_ms")),
+            mean(evaluations), sd(evaluations));
       }
     }
     System.exit(0);
@@ -213,6 +221,26 @@ public final class TopologyBenchmark {
     }
     pool.shutdown();
     return median(ms);
+  }
+
+  /** One pass of the serial core: its ms and score evaluations per particle, by processed reading. */
+  private static void serialPass(SlamConfig config, List<LaserReading> readings, List<Double> ms,
+      List<Double> evaluations) {
+    SlamProcessor serial = new SlamProcessor(config);
+    for (LaserReading r : readings) {
+      serial.process(r).ifPresent(s -> {
+        ms.add(s.report().totalMs());
+        evaluations.add((double) s.report().scoreEvaluations() / config.particles());
+      });
+    }
+  }
+
+  private static List<Double> timings(List<PoseReply> replies, String name) {
+    List<Double> values = new ArrayList<>(replies.size());
+    for (PoseReply r : replies) {
+      values.add(timing(r, name));
+    }
+    return values;
   }
 
   private static double timing(PoseReply r, String name) {
