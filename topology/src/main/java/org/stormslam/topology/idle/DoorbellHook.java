@@ -13,7 +13,7 @@ import org.apache.storm.task.TopologyContext;
 import org.apache.storm.utils.Utils;
 
 /**
- * Rings the bells of the tasks a bolt emits to, and hangs a bolt task's own bell on its
+ * Rings the bells of the tasks a bolt or spout emits to, and hangs a bolt task's own bell on its
  * executor thread. Installed on every task by {@code topology.auto.task.hooks}.
  *
  * <p>Storm calls the emit hook before it queues the tuple: the woken task may look too early.

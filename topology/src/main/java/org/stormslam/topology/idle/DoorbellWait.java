@@ -8,10 +8,11 @@ import org.apache.storm.policy.IWaitStrategy;
 import org.apache.storm.utils.ObjectReader;
 
 /**
- * An idle bolt's or spout's wait. A thread with a {@link Doorbell} parks on it: rung, it polls in short
- * parks for {@link #RUNG_PARKS} (the tuple that rang it is queued, or about to be), then parks on
- * its bell again. A thread without one waits as Storm's progressive wait does: a few spins, short
- * parks ({@code topology.bolt.wait.progressive.level1/2.count}), then 1 ms sleeps.
+ * An idle bolt's or spout's wait. A thread with a {@link Doorbell} parks on it: rung, it polls
+ * in short parks for {@link #RUNG_PARKS} (the tuple that rang it is queued, or about to be),
+ * then parks on its bell again. A thread without one waits as Storm's progressive wait does: a
+ * few spins, short parks ({@code topology.bolt.wait.progressive.level1/2.count}), then 1 ms
+ * sleeps.
  *
  * <p>Why: a step leaves every bolt but the ScanMatchers idle for the whole scan match, and on a
  * small machine their wake-ups preempt the ScanMatchers (measured with Storm's wait at p = 2 on

@@ -89,7 +89,8 @@ class DoorbellWaitTest {
     });
     assertEquals(2, counters[0], "a short park");
     assertEquals(DoorbellWait.RUNG_PARKS + 1, counters[1], "the last short park");
-    assertEquals(DoorbellWait.RUNG_PARKS + 1, counters[2], "on the bell: not rung, the wait ran out");
+    assertEquals(DoorbellWait.RUNG_PARKS + 1, counters[2],
+        "on the bell: not rung, the wait ran out");
   }
 
   @Test
