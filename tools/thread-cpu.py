@@ -41,6 +41,10 @@ def sample(pid: int) -> dict[int, tuple[int, int, int, int]]:
 
 def main() -> None:
     pid = int(sys.argv[1])
+    # jcmd attaches by sending SIGQUIT, which kills a process that is not a JVM (a shell
+    # wrapping one, say): refuse anything but a java binary
+    if os.path.basename(os.readlink(f"/proc/{pid}/exe")) != "java":
+        sys.exit(f"thread-cpu: process {pid} is not a JVM ({os.readlink(f'/proc/{pid}/exe')})")
     interval = float(sys.argv[2]) if len(sys.argv) > 2 else 10.0
     count = int(sys.argv[3]) if len(sys.argv) > 3 else 1
     for _ in range(count):
