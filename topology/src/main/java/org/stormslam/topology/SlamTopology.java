@@ -92,10 +92,10 @@ public final class SlamTopology {
     // Each step leaves most bolts idle for a whole scan match, and on a small machine their
     // wake-ups take CPU from the ScanMatchers: a bolt fed from its own worker only waits on a
     // doorbell that the hook rings when a tuple is sent to it (DoorbellWait; the spout's is rung
-    // by its broker consumer). One fed from
-    // another worker parks for ~5 ms (100 × parkNanos) after its last tuple, not for Storm's
-    // default ~50 ms (1000 ×), before Storm's 1 ms sleeps: 5 ms still covers the one short idle
-    // gap on the step's path (a task's ready → its next reading).
+    // by its broker consumer). One fed from another worker parks for ~5 ms (100 × parkNanos)
+    // after its last tuple, not for Storm's default ~50 ms (1000 ×), before Storm's 1 ms sleeps:
+    // 5 ms still covers the one short idle gap on the step's path (a task's ready → its next
+    // reading).
     conf.put(Config.TOPOLOGY_BOLT_WAIT_PROGRESSIVE_LEVEL2_COUNT, 100);
     conf.put(Config.TOPOLOGY_BOLT_WAIT_STRATEGY, DoorbellWait.class.getName());
     conf.put(Config.TOPOLOGY_SPOUT_WAIT_STRATEGY, DoorbellWait.class.getName());

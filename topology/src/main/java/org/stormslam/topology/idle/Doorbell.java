@@ -70,22 +70,21 @@ public final class Doorbell {
     LockSupport.unpark(thread);
   }
 
-  /** Whether the calling thread has hung a bell. */
-  static boolean hasOwn() {
-    return OWN.get() != null;
+  /** The calling thread's bell, or null when it has hung none. */
+  static Doorbell own() {
+    return OWN.get();
   }
 
   /**
-   * Parks the calling thread, which has hung its bell, until the bell rings or its longest wait
-   * passes (a ring since its last wait counts at once). Whether it was rung.
+   * Parks this bell's thread (the caller) until the bell rings or its longest wait passes (a
+   * ring since its last wait counts at once). Whether it was rung.
    */
-  static boolean await() {
-    Doorbell own = OWN.get();
-    if (!own.rung) {
-      LockSupport.parkNanos(own.longestNanos);
+  boolean await() {
+    if (!rung) {
+      LockSupport.parkNanos(longestNanos);
     }
-    boolean rang = own.rung;
-    own.rung = false;
+    boolean rang = rung;
+    rung = false;
     return rang;
   }
 

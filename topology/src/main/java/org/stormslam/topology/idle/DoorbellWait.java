@@ -41,12 +41,13 @@ public final class DoorbellWait implements IWaitStrategy {
 
   @Override
   public int idle(int idleCounter) {
-    if (Doorbell.hasOwn()) {
+    Doorbell own = Doorbell.own();
+    if (own != null) {
       if (idleCounter > 0 && idleCounter <= RUNG_PARKS) {
         LockSupport.parkNanos(1);
         return idleCounter + 1;
       }
-      return Doorbell.await() ? 1 : RUNG_PARKS + 1;
+      return own.await() ? 1 : RUNG_PARKS + 1;
     }
     if (idleCounter < spins) {
       return idleCounter + 1;
