@@ -52,10 +52,12 @@ def read_local(path: Path) -> LocalBench:
                       number(r["compute_mean_median_ms"]), number(r["io_median_ms"]),
                       number(r["imbalance_median_ms"]), number(r["gc_median_ms"]), int(r["resamplings"]),
                       number(r["bytes_per_resampling"]), number(r["evaluations_mean"]),
-                      number(r["evaluations_sd"]))
+                      number(r["evaluations_sd"]), number(r.get("task_cpu_ms")),
+                      number(r.get("other_cpu_ms")), number(r.get("jit_ms")))
     return LocalBench(number(serial["median_ms"]),
                       (number(serial["evaluations_mean"]), number(serial["evaluations_sd"])),
-                      number(by_run["cpu-probe-2-threads"]["speedup_median"]), runs)
+                      number(by_run["cpu-probe-2-threads"]["speedup_median"]), runs,
+                      (number(serial.get("task_cpu_ms")), number(serial.get("other_cpu_ms"))))
 
 
 def read_cluster(path: Path, p: int, particles: int) -> Run:
@@ -128,6 +130,10 @@ def main() -> None:
     local = read_local(raw / "local.csv")
     cutoff = read_local(raw / "local-cutoff.csv")
     resample = read_local(raw / "local-resample.csv")
+    # the serial core run beside the cluster (older runs have none: then the local series')
+    beside = raw / "cluster-serial" / "timings.csv"
+    cluster_serial_ms = (statistics.median(float(r["total_ms"]) for r in csv.DictReader(beside.open()))
+                         if beside.exists() else local.serial_ms)
     cluster = {}
     for d in sorted(raw.glob("cluster-p*")):
         if (d / "timings.csv").exists():
@@ -136,15 +142,17 @@ def main() -> None:
 
     # Figure 4: time and speed-up against p, local and on the cluster
     f4 = [["local", r.p, r.median_ms, local.serial_ms / r.median_ms] for r in sorted(local.runs.values(), key=lambda r: r.p)]
-    f4 += [["cluster", r.p, r.median_ms, local.serial_ms / r.median_ms] for r in cluster.values()]
-    write_csv(out / "fig4.csv", ["mode", "p", "median_ms", "speedup"], [["serial", 1, local.serial_ms, 1.0]] + f4)
+    f4 += [["cluster", r.p, r.median_ms, cluster_serial_ms / r.median_ms] for r in cluster.values()]
+    write_csv(out / "fig4.csv", ["mode", "p", "median_ms", "speedup"],
+              [["serial", 1, local.serial_ms, 1.0], ["serial beside the cluster", 1, cluster_serial_ms, 1.0]] + f4)
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
     for mode in ("local", "cluster"):
         rows = [r for r in f4 if r[0] == mode]
         if rows:
             a1.plot([r[1] for r in rows], [r[2] for r in rows], "o-", label=mode)
             a2.plot([r[1] for r in rows], [r[3] for r in rows], "o-", label=mode)
-    a1.axhline(local.serial_ms, color="grey", ls=":", label="serial")
+    a1.axhline(local.serial_ms, color="grey", ls=":", label="serial (local series)")
+    a1.axhline(cluster_serial_ms, color="grey", ls="--", label="serial beside the cluster")
     a2.axhline(local.probe, color="grey", ls=":", label=f"2-thread probe {local.probe:.2f}")
     a1.set(xlabel="ScanMatcher tasks p", ylabel="ms per reading", title=f"Figure 4: Simbad 640 beams, {n} particles")
     a2.set(xlabel="ScanMatcher tasks p", ylabel="speed-up over serial", title="speed-up (2 cores: p > 2 oversubscribed)")
@@ -161,9 +169,14 @@ def main() -> None:
     header = ["mode", "p", "total_ms", "compute_max_ms", "compute_mean_ms", "io_ms", "gc_ms", "imbalance_ms",
               "evaluations_mean", "evaluations_sd", "resamplings", "bytes_per_resampling"]
 
-    # Figure 5a: I/O, GC and compute
-    write_csv(out / "fig5a.csv", ["mode", "p", "total_ms", "compute_max_ms", "io_ms", "gc_ms"],
-              [[r[0], r[1], r[2], r[3], r[5], r[6]] for r in split])
+    # Figure 5a: I/O, GC and compute, and in local mode where the CPU goes
+    cpu_of = {("local", r.p): (r.task_cpu_ms, r.other_cpu_ms, r.jit_ms) for r in local.runs.values()}
+    write_csv(out / "fig5a.csv", ["mode", "p", "total_ms", "compute_max_ms", "io_ms", "gc_ms", "task_cpu_ms",
+                                  "other_cpu_ms", "jit_ms"],
+              [[r[0], r[1], r[2], r[3], r[5], r[6], *cpu_of.get((r[0], r[1]), (math.nan,) * 3)] for r in split])
+    cpu_rows = [[r.p, r.median_ms, r.task_cpu_ms, r.other_cpu_ms, r.jit_ms,
+                 (r.task_cpu_ms + r.other_cpu_ms) / r.median_ms]
+                for r in sorted(local.runs.values(), key=lambda r: r.p) if not math.isnan(r.task_cpu_ms)]
     fig, ax = plt.subplots(figsize=(7, 3.8))
     labels = [f"{r[0][0]}{r[1]}" for r in split]
     ax.bar(labels, [r[3] for r in split], label="compute (slowest task)")
@@ -289,7 +302,9 @@ def main() -> None:
         "",
         "## Figure 4: time and speed-up against the ScanMatcher tasks",
         "",
-        f"Serial core: {local.serial_ms:.1f} ms per reading.",
+        f"Serial core: {local.serial_ms:.1f} ms per reading in the local series' JVM (local speed-ups are "
+        f"over it), {cluster_serial_ms:.1f} ms run on its own beside the cluster (`map --serial --threads 1`; "
+        "the cluster's speed-ups are over it).",
         "",
         "| mode | p | ms per reading | speed-up | speed-up / probe |",
         "|---|---|---|---|---|",
@@ -306,6 +321,17 @@ def main() -> None:
         *["| " + " | ".join(f"{v:.1f}" if isinstance(v, float) else str(v) for v in r) + " |" for r in split],
         f"| serial | 1 | {local.serial_ms:.1f} | | | | | | {local.serial_evaluations[0]:.1f} | {local.serial_evaluations[1]:.1f} | | |",
         "",
+        *(["Where the CPU goes in local mode, per reading, while the tasks compute (TopologyBenchmark's "
+           "`CpuSplit`: the ScanMatcher tasks' threads against all the rest of the JVM — the other bolts, "
+           "Storm, the embedded broker and ZooKeeper, the test gateway, the JIT, the GC):",
+           "",
+           "| p | ms per reading | tasks' CPU ms | the rest's CPU ms | of it the JIT's compiling ms | cores busy (CPU ÷ median ms) |",
+           "|---|---|---|---|---|---|",
+           *[f"| {r[0]} | {r[1]:.1f} | {r[2]:.1f} | {r[3]:.1f} | {r[4]:.1f} | {r[5]:.2f} |" for r in cpu_rows],
+           "",
+           f"The serial core: {local.serial_cpu[0]:.1f} ms of its thread's CPU per reading, "
+           f"{local.serial_cpu[1]:.1f} ms of the rest's.",
+           ""] if cpu_rows else []),
         "Paper: a nearly constant I/O overhead per reading against p (5a), GC negligible on average; the "
         "imbalance overhead about constant while the total falls with p (5b); the step count's standard "
         "deviation is large, single particles take 2–3× the mean (5c).",
@@ -336,7 +362,8 @@ def main() -> None:
         "",
         f"Fitted here: c = {model.c:.2f} ms per particle, σ = {model.sigma:.2f} ms, io(p) = {model.io_a:.2f} "
         f"{'+' if model.io_b >= 0 else '−'} {abs(model.io_b):.2f}·p ms, φ = {model.phi:.2f} resamplings per step, β = {model.beta:.0f} bytes per moved "
-        f"particle; cores = the probe ({local.probe:.2f}).",
+        f"particle, r(p) = {model.rest_a:.1f} {'+' if model.rest_b >= 0 else '−'} {abs(model.rest_b):.1f}·p ms; "
+        f"cores = the probe ({local.probe:.2f}).",
         "",
         "Check against this machine:",
         "",

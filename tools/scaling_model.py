@@ -25,6 +25,11 @@ class Run:
     bytes_per_resampling: float
     evaluations_mean: float
     evaluations_sd: float
+    # CPU per reading of the tasks' threads and of the rest of the JVM, and the JIT's part of the
+    # rest (local mode; NaN where not measured: the cluster's runs, older CSVs)
+    task_cpu_ms: float = math.nan
+    other_cpu_ms: float = math.nan
+    jit_ms: float = math.nan
 
 
 @dataclass
@@ -33,21 +38,27 @@ class LocalBench:
     serial_evaluations: tuple[float, float]
     probe: float
     runs: dict[int, Run]
+    # the serial core's thread and the rest of the JVM meanwhile, CPU ms per reading
+    serial_cpu: tuple[float, float] = (math.nan, math.nan)
 
 
 @dataclass
 class ScalingModel:
     """Time per reading against the number of ScanMatcher tasks p:
 
-        T(p) = c·N / min(p, cores) + σ·sqrt(2·(N/p)·ln p) + io(p) + φ·B(p) / W
+        T(p) = max(c·N / p, (c·N + r(p)) / cores) + σ·sqrt(2·(N/p)·ln p) + io(p) + φ·B(p) / W
 
-    c: compute per particle and reading (the p = 1 run's task compute / N); cores: the cores the
-    tasks really get (here the two-thread probe, on the paper's cluster one per task); the
-    second term is the expected lead of the slowest of p tasks, each the sum of N/p particle
-    costs of standard deviation σ (fitted to the measured imbalance); io(p) = a + b·p (fitted
-    to the measured I/O per step); φ: resamplings per step; B(p) = β·N·(1 − 1/p): bytes of maps
-    moved per resampling (a particle's copy lands on another task with probability 1 − 1/p;
-    β fitted); W: bandwidth.
+    c: compute per particle and reading (the p = 1 run's task compute / N); cores: the cores
+    there are (here the two-thread probe, on the paper's cluster one per task); r(p) = r_a +
+    r_b·p: the CPU per reading beyond the particles' own — the other bolts, Storm's, the
+    broker's and ZooKeeper's threads, the JIT, the GC, the tasks' tuple handling — which shares
+    the cores with the tasks (fitted to the measured task and other CPU less c·N); so a task is
+    never faster than its own particles' compute, and all the work of a reading must fit into
+    the cores. The second term is the expected lead of the slowest of p tasks, each the sum of
+    N/p particle costs of standard deviation σ (fitted to the measured imbalance); io(p) = a +
+    b·p (fitted to the measured I/O per step); φ: resamplings per step; B(p) = β·N·(1 − 1/p):
+    bytes of maps moved per resampling (a particle's copy lands on another task with probability
+    1 − 1/p; β fitted); W: bandwidth.
     """
 
     c: float
@@ -56,6 +67,8 @@ class ScalingModel:
     io_b: float
     phi: float
     beta: float
+    rest_a: float = 0.0
+    rest_b: float = 0.0
 
     def predict(self, p: int, n: int, cores: float, bandwidth: float, c: float | None = None) -> float:
         c = self.c if c is None else c
@@ -63,7 +76,9 @@ class ScalingModel:
         sigma = self.sigma * c / self.c if self.c > 0 else self.sigma
         lead = sigma * math.sqrt(2 * (n / p) * math.log(p)) if p > 1 else 0.0
         transfer = self.phi * self.beta * n * (1 - 1 / p) / bandwidth
-        return c * n / min(p, cores) + lead + self.io_a + self.io_b * p + transfer
+        rest = max(0.0, self.rest_a + self.rest_b * p)  # a fitted line may cross zero
+        compute = max(c * n / p, (c * n + rest) / cores)
+        return compute + lead + self.io_a + self.io_b * p + transfer
 
     @staticmethod
     def fit(bench: LocalBench, n: int, transfers: LocalBench | None = None) -> "ScalingModel":
@@ -81,7 +96,10 @@ class ScalingModel:
         moved = [(n * (1 - 1 / r.p), r.bytes_per_resampling)
                  for r in (transfers or bench).runs.values() if r.p > 1 and r.resamplings]
         beta = sum(x * y for x, y in moved) / sum(x * x for x, _ in moved) if moved else 0.0
-        return ScalingModel(c, sigma, io_a, io_b, phi, beta)
+        measured = [r for r in runs if not math.isnan(r.task_cpu_ms + r.other_cpu_ms)]
+        rest_a, rest_b = line_fit([r.p for r in measured],
+                                  [r.task_cpu_ms + r.other_cpu_ms - c * n for r in measured])
+        return ScalingModel(c, sigma, io_a, io_b, phi, beta, rest_a, rest_b)
 
 
 def line_fit(xs: list[float], ys: list[float]) -> tuple[float, float]:

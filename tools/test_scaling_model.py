@@ -5,9 +5,10 @@ import math
 from scaling_model import LocalBench, Run, ScalingModel
 
 
-def run(p, median, compute, imbalance, io, resamplings=0, bytes_per_resampling=0.0, steps=10):
+def run(p, median, compute, imbalance, io, resamplings=0, bytes_per_resampling=0.0, steps=10,
+        task_cpu=math.nan, other_cpu=math.nan):
     return Run(p, steps, median, compute + imbalance, compute, io, imbalance, 0.0, resamplings,
-               bytes_per_resampling, 0.0, 0.0)
+               bytes_per_resampling, 0.0, 0.0, task_cpu, other_cpu)
 
 
 def test_one_task_is_the_serial_compute_plus_the_io_of_one_task():
@@ -20,6 +21,16 @@ def test_tasks_beyond_the_cores_do_not_divide_the_compute_further():
     assert model.predict(2, 100, cores=2, bandwidth=1.0) == 100.0
     assert model.predict(8, 100, cores=2, bandwidth=1.0) == 100.0
     assert model.predict(8, 100, cores=8, bandwidth=1.0) == 25.0
+
+
+def test_the_rest_of_a_readings_work_shares_the_cores_with_the_tasks():
+    model = ScalingModel(c=1.0, sigma=0.0, io_a=0.0, io_b=0.0, phi=0.0, beta=0.0, rest_a=20.0, rest_b=5.0)
+    # one task: the second core takes the rest, the task is its particles' compute
+    assert model.predict(1, 100, cores=2, bandwidth=1.0) == 100.0
+    # two tasks on two cores: the particles' 100 ms and the rest's 30 ms spread over both
+    assert model.predict(2, 100, cores=2, bandwidth=1.0) == 65.0
+    # oversubscribed: the rest grows with the tasks, the cores stay two
+    assert model.predict(8, 100, cores=2, bandwidth=1.0) == 80.0
 
 
 def test_the_slowest_task_leads_by_sigma_times_the_spread_of_its_particle_count():
@@ -38,15 +49,24 @@ def test_map_transfer_grows_with_the_share_of_particles_that_change_task():
 
 
 def test_the_fit_recovers_the_parameters_of_measurements_made_by_the_model():
-    truth = ScalingModel(c=3.0, sigma=0.8, io_a=2.0, io_b=0.25, phi=0.5, beta=4000.0)
+    truth = ScalingModel(c=3.0, sigma=0.8, io_a=2.0, io_b=0.25, phi=0.5, beta=4000.0, rest_a=6.0, rest_b=1.5)
     n = 60
     runs = {}
     for p in (1, 2, 3, 4):
         lead = truth.sigma * math.sqrt(2 * (n / p) * math.log(p)) if p > 1 else 0.0
         moved = truth.beta * n * (1 - 1 / p)
+        rest = truth.rest_a + truth.rest_b * p
+        # the tasks' threads take a third of the rest (their tuple handling), the others the remainder
         runs[p] = run(p, truth.predict(p, n, cores=p, bandwidth=1e9), truth.c * n / p, lead,
-                      truth.io_a + truth.io_b * p, resamplings=5, bytes_per_resampling=moved)
+                      truth.io_a + truth.io_b * p, resamplings=5, bytes_per_resampling=moved,
+                      task_cpu=truth.c * n + rest / 3, other_cpu=2 * rest / 3)
     # the serial core measured at a worse moment: c comes from the p = 1 run of the same series
     fitted = ScalingModel.fit(LocalBench(serial_ms=2 * truth.c * n, serial_evaluations=(0, 0), probe=2.0, runs=runs), n)
-    for name in ("c", "sigma", "io_a", "io_b", "phi", "beta"):
+    for name in ("c", "sigma", "io_a", "io_b", "phi", "beta", "rest_a", "rest_b"):
         assert math.isclose(getattr(fitted, name), getattr(truth, name), rel_tol=1e-9, abs_tol=1e-9), name
+
+
+def test_without_measured_cpu_the_rest_is_left_out():
+    runs = {p: run(p, 100.0 / p, 100.0 / p, 0.0, 1.0) for p in (1, 2)}
+    fitted = ScalingModel.fit(LocalBench(serial_ms=100.0, serial_evaluations=(0, 0), probe=2.0, runs=runs), 50)
+    assert (fitted.rest_a, fitted.rest_b) == (0.0, 0.0)

@@ -28,6 +28,7 @@ import org.stormslam.core.map.PatchIds;
 import org.stormslam.core.sensor.LaserReading;
 import org.stormslam.core.wire.PoseReply.Timing;
 import org.stormslam.core.wire.PoseReply;
+import org.stormslam.topology.bench.CpuSplit.Share;
 import org.stormslam.topology.local.LocalStack;
 import org.stormslam.topology.settings.TopologySettings;
 import org.stormslam.topology.testing.WireGateway.Replies;
@@ -40,7 +41,9 @@ import org.stormslam.topology.testing.WireGateway;
  * the median and mean time per processed reading, the speed-up over the serial core, the
  * median I/O overhead (total − max task compute − resampling compute), the median imbalance,
  * the map bytes moved per resampling, the median GC time and the score evaluations per particle
- * and reading (mean and standard deviation over the steps: the paper's "step count").
+ * and reading (mean and standard deviation over the steps: the paper's "step count"), and the
+ * CPU per reading of the ScanMatcher tasks' threads and of all the rest of the JVM while they
+ * compute ({@link CpuSplit}; for the serial row, its thread against the rest).
  *
  * <p>Arguments: {@code DATA_FILE CONFIG_YAML PARTICLES READINGS [rounds=R] [KEY=VALUE...] P...}:
  * the KEY=VALUE pairs override the file's parameters (as {@code --set} does); with R rounds
@@ -87,32 +90,43 @@ public final class TopologyBenchmark {
     }
     List<Double> serialMs = new ArrayList<>();
     List<Double> serialEvaluations = new ArrayList<>();
-    serialPass(config, readings, serialMs, serialEvaluations);
+    Share serialCpu = CpuSplit.onThisThread(() -> {
+      serialPass(config, readings, serialMs, serialEvaluations);
+      return serialMs.size();
+    });
     double serialMedian = median(serialMs);
     // columns after bytes_per_resampling were added later: readers of the older ones keep working
     System.out.println("run,steps,median_ms,mean_ms,speedup_median,compute_max_median_ms,"
         + "compute_mean_median_ms,io_median_ms,imbalance_median_ms,transfer_median_ms,"
-        + "resamplings,bytes_per_resampling,gc_median_ms,evaluations_mean,evaluations_sd");
-    System.out.printf(Locale.ROOT, "serial,%d,%.1f,%.1f,1.00,%.1f,%.1f,0,0,0,,,,%.1f,%.1f%n",
+        + "resamplings,bytes_per_resampling,gc_median_ms,evaluations_mean,evaluations_sd,"
+        + "task_cpu_ms,other_cpu_ms,jit_ms");
+    System.out.printf(Locale.ROOT,
+        "serial,%d,%.1f,%.1f,1.00,%.1f,%.1f,0,0,0,,,,%.1f,%.1f,%.1f,%.1f,%.1f%n",
         serialMs.size(), serialMedian, mean(serialMs), serialMedian, serialMedian,
-        mean(serialEvaluations), sd(serialEvaluations));
+        mean(serialEvaluations), sd(serialEvaluations), serialCpu.taskPerStep(),
+        serialCpu.otherPerStep(), serialCpu.jitPerStep());
     // the machine's own ceiling: the particle updates alone, split over plain threads
     double oneThread = updateOnly(config, readings, 1);
     for (int threads : new int[] {1, 2}) {
       double ms = threads == 1 ? oneThread : updateOnly(config, readings, threads);
-      System.out.printf(Locale.ROOT, "updates-only-%d-threads,,%.1f,,%.2f,,,,,,,,,,%n", threads,
-          ms, oneThread / ms);
+      System.out.printf(Locale.ROOT, "updates-only-%d-threads,,%.1f,,%.2f,,,,,,,,,,,,,%n",
+          threads, ms, oneThread / ms);
     }
     double probe = CpuProbe.twoThreadSpeedUp();
-    System.out.printf(Locale.ROOT, "cpu-probe-2-threads,,,,%.2f,,,,,,,,,,%n", probe);
+    System.out.printf(Locale.ROOT, "cpu-probe-2-threads,,,,%.2f,,,,,,,,,,,,,%n", probe);
     try (LocalStack stack = LocalStack.start(null, null);
         CuratorFramework zk = CuratorFrameworkFactory.newClient(stack.zkConnect(),
             new RetryNTimes(3, 200))) {
       zk.start();
-      // like the serial core's, the topology's code is warmed up by one unmeasured run first
+      // like the serial core's, the topology's code is warmed up by one unmeasured run first.
+      // More do not make the JIT quiet: each topology's start and end, and Storm's, the broker's
+      // and ZooKeeper's periodic work, keep it compiling for 5–12% of a run's time over five
+      // warm-up runs (-XX:+PrintCompilation: Storm, Qpid and ZooKeeper code; the particle
+      // updates' methods stay compiled); the jit_ms column shows what it takes
       run(stack, zk, config, readings, ps[0], "bench-warmup");
       Map<Integer, List<PoseReply>> replies = new LinkedHashMap<>();
       Map<Integer, List<Double>> speedUps = new LinkedHashMap<>();
+      Map<Integer, Share> cpu = new LinkedHashMap<>();
       for (int round = 0; round < rounds; round++) {
         // each further round first runs the serial core again: its p's speed-ups are over that
         // run (this VM's speed drifts over minutes), and a p's figure is their median
@@ -123,14 +137,18 @@ public final class TopologyBenchmark {
           serialOfRound = median(again);
         }
         for (int p : ps) {
-          List<PoseReply> ofRound = new ArrayList<>(run(stack, zk, config, readings, p,
-              "bench-p" + p + "-r" + round).poses().values());
-          ofRound.removeIf(r -> r.timings().isEmpty()); // gated readings
+          CpuSplit split = CpuSplit.start();
+          List<PoseReply> ofRound = processed(run(stack, zk, config, readings, p,
+              "bench-p" + p + "-r" + round));
+          Share share = split.share(ofRound.size());
+          cpu.merge(p, share, Share::plus);
           replies.computeIfAbsent(p, k -> new ArrayList<>()).addAll(ofRound);
           double m = median(timings(ofRound, "total_ms"));
           speedUps.computeIfAbsent(p, k -> new ArrayList<>()).add(serialOfRound / m);
-          System.out.printf(Locale.ROOT, "# round %d: serial %.1f ms, p=%d %.1f ms (%.2f)%n",
-              round + 1, serialOfRound, p, m, serialOfRound / m);
+          System.out.printf(Locale.ROOT, "# round %d: serial %.1f ms, p=%d %.1f ms (%.2f);"
+              + " CPU per reading: tasks %.1f ms, the rest %.1f ms (the JIT %.1f)%n", round + 1,
+              serialOfRound, p, m, serialOfRound / m, share.taskPerStep(), share.otherPerStep(),
+              share.jitPerStep());
         }
       }
       for (int p : ps) {
@@ -147,16 +165,25 @@ public final class TopologyBenchmark {
         List<Double> evaluations = timings(steps, "score_evaluations");
         evaluations.replaceAll(e -> e / config.particles());
         System.out.printf(Locale.ROOT,
-            "p=%d,%d,%.1f,%.1f,%.2f,%.1f,%.1f,%.2f,%.2f,%.2f,%d,%.0f,%.1f,%.1f,%.1f%n",
+            "p=%d,%d,%.1f,%.1f,%.2f,%.1f,%.1f,%.2f,%.2f,%.2f,%d,%.0f,%.1f,%.1f,%.1f"
+                + ",%.1f,%.1f,%.1f%n",
             p, total.size() / rounds, median(total), mean(total), median(speedUps.get(p)),
             median(timings(steps, "compute_max_ms")), median(timings(steps, "compute_mean_ms")),
             median(timings(steps, "io_ms")), median(timings(steps, "imbalance_ms")),
             median(timings(steps, "transfer_ms")), resamplings / rounds,
             resamplings == 0 ? 0 : bytes / resamplings, median(timings(steps, "gc_ms")),
-            mean(evaluations), sd(evaluations));
+            mean(evaluations), sd(evaluations), cpu.get(p).taskPerStep(),
+            cpu.get(p).otherPerStep(), cpu.get(p).jitPerStep());
       }
     }
     System.exit(0);
+  }
+
+  /** The replies of the processed readings (the gated ones carry no timings). */
+  private static List<PoseReply> processed(Replies replies) {
+    List<PoseReply> steps = new ArrayList<>(replies.poses().values());
+    steps.removeIf(r -> r.timings().isEmpty());
+    return steps;
   }
 
   /** One lossless replay of the readings through a fresh topology with p ScanMatcher tasks. */
