@@ -55,10 +55,10 @@ class ScalingModel:
     the cores with the tasks (fitted to the measured task and other CPU less c·N); so a task is
     never faster than its own particles' compute, and all the work of a reading must fit into
     the cores. The second term is the expected lead of the slowest of p tasks, each the sum of
-    N/p particle costs of standard deviation σ (fitted to the measured imbalance); io(p) = a +
-    b·p (fitted to the measured I/O per step); φ: resamplings per step; B(p) = β·N·(1 − 1/p):
-    bytes of maps moved per resampling (a particle's copy lands on another task with probability
-    1 − 1/p; β fitted); W: bandwidth.
+    N/p particle costs of standard deviation σ (fitted to the imbalance measured with no more
+    tasks than cores); io(p) = a + b·p (fitted to the measured I/O per step); φ: resamplings per
+    step; B(p) = β·N·(1 − 1/p): bytes of maps moved per resampling (a particle's copy lands on
+    another task with probability 1 − 1/p; β fitted); W: bandwidth.
     """
 
     c: float
@@ -87,8 +87,11 @@ class ScalingModel:
         runs = sorted(bench.runs.values(), key=lambda r: r.p)
         # the compute of one task holding every particle: measured in the same run as the others
         c = (bench.runs[1].compute_mean_ms if 1 in bench.runs else bench.serial_ms) / n
-        # σ: least squares of imbalance = σ·sqrt(2 (N/p) ln p) over p > 1
-        xs = [(math.sqrt(2 * (n / r.p) * math.log(r.p)), r.imbalance_ms) for r in runs if r.p > 1]
+        # σ: least squares of imbalance = σ·sqrt(2 (N/p) ln p) over the runs with 1 < p ≤ the
+        # cores (beyond, the imbalance is the scheduler's time-slicing of the tasks, not the spread
+        # of the particles' costs); over all p > 1 when there is none
+        spread = [r for r in runs if 1 < r.p <= math.ceil(bench.probe)] or [r for r in runs if r.p > 1]
+        xs = [(math.sqrt(2 * (n / r.p) * math.log(r.p)), r.imbalance_ms) for r in spread]
         sigma = sum(x * y for x, y in xs) / sum(x * x for x, _ in xs) if xs else 0.0
         io_a, io_b = line_fit([r.p for r in runs], [r.io_ms for r in runs])
         steps = sum(r.steps for r in runs)

@@ -70,3 +70,13 @@ def test_without_measured_cpu_the_rest_is_left_out():
     runs = {p: run(p, 100.0 / p, 100.0 / p, 0.0, 1.0) for p in (1, 2)}
     fitted = ScalingModel.fit(LocalBench(serial_ms=100.0, serial_evaluations=(0, 0), probe=2.0, runs=runs), 50)
     assert (fitted.rest_a, fitted.rest_b) == (0.0, 0.0)
+
+
+def test_the_spread_of_particle_costs_is_fitted_where_each_task_has_a_core():
+    n = 60
+    lead2 = 0.5 * math.sqrt(2 * (n / 2) * math.log(2))
+    runs = {1: run(1, 60.0, 60.0, 0.0, 1.0), 2: run(2, 30.0 + lead2, 30.0, lead2, 1.0),
+            # four tasks on two cores: a descheduled task lags far more than its particles explain
+            4: run(4, 40.0, 15.0, 25.0, 1.0)}
+    fitted = ScalingModel.fit(LocalBench(serial_ms=60.0, serial_evaluations=(0, 0), probe=1.9, runs=runs), n)
+    assert math.isclose(fitted.sigma, 0.5)

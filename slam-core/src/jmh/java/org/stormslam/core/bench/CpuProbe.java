@@ -1,5 +1,6 @@
 package org.stormslam.core.bench;
 
+import java.util.Arrays;
 import java.util.concurrent.ExecutorService;
 import java.util.concurrent.Executors;
 import java.util.concurrent.Future;
@@ -13,26 +14,38 @@ import java.util.concurrent.Future;
 public final class CpuProbe {
 
   private static final long ITERATIONS = 100_000_000L;
+  /**
+   * Pairs of one-thread and two-thread runs whose ratios are taken the median of: one pair
+   * (~0.3 s) read anywhere from 1.65 to 1.98 on this VM minutes apart.
+   */
+  private static final int PAIRS = 5;
 
   private CpuProbe() {}
 
-  /** One thread's time over two threads' time for twice the work (2.0 = two free cores). */
+  /**
+   * One thread's time over two threads' time for twice the work (2.0 = two free cores), the
+   * median over {@link #PAIRS} pairs measured back to back.
+   */
   public static double twoThreadSpeedUp() throws Exception {
     ExecutorService pool = Executors.newFixedThreadPool(2);
     try {
       for (int k = 0; k < 3; k++) { // until the JIT has compiled the loop
         pool.submit(() -> arithmetic(ITERATIONS)).get();
       }
-      long t0 = System.nanoTime();
-      pool.submit(() -> arithmetic(ITERATIONS)).get();
-      long one = System.nanoTime() - t0;
-      t0 = System.nanoTime();
-      Future<Double> a = pool.submit(() -> arithmetic(ITERATIONS));
-      Future<Double> b = pool.submit(() -> arithmetic(ITERATIONS));
-      a.get();
-      b.get();
-      long two = System.nanoTime() - t0;
-      return 2.0 * one / two;
+      double[] ratios = new double[PAIRS];
+      for (int pair = 0; pair < PAIRS; pair++) {
+        long t0 = System.nanoTime();
+        pool.submit(() -> arithmetic(ITERATIONS)).get();
+        long one = System.nanoTime() - t0;
+        t0 = System.nanoTime();
+        Future<Double> a = pool.submit(() -> arithmetic(ITERATIONS));
+        Future<Double> b = pool.submit(() -> arithmetic(ITERATIONS));
+        a.get();
+        b.get();
+        ratios[pair] = 2.0 * one / (System.nanoTime() - t0);
+      }
+      Arrays.sort(ratios);
+      return ratios[PAIRS / 2];
     } finally {
       pool.shutdown();
     }

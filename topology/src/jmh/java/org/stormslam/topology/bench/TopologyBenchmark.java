@@ -112,8 +112,8 @@ public final class TopologyBenchmark {
       System.out.printf(Locale.ROOT, "updates-only-%d-threads,,%.1f,,%.2f,,,,,,,,,,,,,%n",
           threads, ms, oneThread / ms);
     }
-    double probe = CpuProbe.twoThreadSpeedUp();
-    System.out.printf(Locale.ROOT, "cpu-probe-2-threads,,,,%.2f,,,,,,,,,,,,,%n", probe);
+    // the ceiling again in each round beside its serial run: its row is their median
+    List<Double> probes = new ArrayList<>(List.of(CpuProbe.twoThreadSpeedUp()));
     try (LocalStack stack = LocalStack.start(null, null);
         CuratorFramework zk = CuratorFrameworkFactory.newClient(stack.zkConnect(),
             new RetryNTimes(3, 200))) {
@@ -135,7 +135,9 @@ public final class TopologyBenchmark {
           List<Double> again = new ArrayList<>();
           serialPass(config, readings, again, new ArrayList<>());
           serialOfRound = median(again);
+          probes.add(CpuProbe.twoThreadSpeedUp());
         }
+        double probe = probes.get(round);
         for (int p : ps) {
           CpuSplit split = CpuSplit.start();
           List<PoseReply> ofRound = processed(run(stack, zk, config, readings, p,
@@ -145,12 +147,15 @@ public final class TopologyBenchmark {
           replies.computeIfAbsent(p, k -> new ArrayList<>()).addAll(ofRound);
           double m = median(timings(ofRound, "total_ms"));
           speedUps.computeIfAbsent(p, k -> new ArrayList<>()).add(serialOfRound / m);
-          System.out.printf(Locale.ROOT, "# round %d: serial %.1f ms, p=%d %.1f ms (%.2f);"
-              + " CPU per reading: tasks %.1f ms, the rest %.1f ms (the JIT %.1f)%n", round + 1,
-              serialOfRound, p, m, serialOfRound / m, share.taskPerStep(), share.otherPerStep(),
+          System.out.printf(Locale.ROOT, "# round %d: serial %.1f ms, p=%d %.1f ms (%.2f, %.2f of"
+              + " the round's probe %.2f); CPU per reading: tasks %.1f ms, the rest %.1f ms"
+              + " (the JIT %.1f)%n", round + 1, serialOfRound, p, m, serialOfRound / m,
+              serialOfRound / m / probe, probe, share.taskPerStep(), share.otherPerStep(),
               share.jitPerStep());
         }
       }
+      System.out.printf(Locale.ROOT, "cpu-probe-2-threads,,,,%.2f,,,,,,,,,,,,,%n",
+          median(probes));
       for (int p : ps) {
         List<PoseReply> steps = replies.get(p);
         double bytes = 0;
