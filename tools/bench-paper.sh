@@ -84,9 +84,11 @@ trap 'if ((started)); then tools/cluster.sh down >"$RAW/cluster-down.log" 2>&1; 
 # daemons idle), not over the local series' serial pass: this VM drifts ±10% over minutes; with
 # the workers' collector (tools/cluster.sh's worker.childopts), not the launcher's serial default
 say "cluster: the serial core beside it ($(date -u +%H:%M:%S))"
-STORMSLAM_JAVA_OPTS="-Xmx1536m -XX:+UseParallelGC" ./stormslam map "$RAW/simbad-$READINGS.txt" --serial --threads 1 --config config/paper-simbad.yaml \
-  --particles "$PARTICLES" --set maxScoreEvaluations=0 --set linearUpdate=0 --set angularUpdate=0 \
-  --no-progress --out "$RAW/cluster-serial" >"$RAW/cluster-serial.log" 2>&1 || { tail -5 "$RAW/cluster-serial.log" >&2; exit 1; }
+STORMSLAM_JAVA_OPTS="-Xmx1536m -XX:+UseParallelGC" ./stormslam map "$RAW/simbad-$READINGS.txt" \
+  --serial --threads 1 --config config/paper-simbad.yaml --particles "$PARTICLES" \
+  --set maxScoreEvaluations=0 --set linearUpdate=0 --set angularUpdate=0 --no-progress \
+  --out "$RAW/cluster-serial" >"$RAW/cluster-serial.log" 2>&1 ||
+  { tail -5 "$RAW/cluster-serial.log" >&2; exit 1; }
 for p in $CLUSTER_PS; do
   say "cluster: p = $p ($(date -u +%H:%M:%S))"
   ./stormslam map "$RAW/simbad-$READINGS.txt" --cluster --parallelism "$p" --workers "$((p < 4 ? p : 4))" \
