@@ -12,6 +12,7 @@ import org.stormslam.topology.bolts.ResamplingBolt;
 import org.stormslam.topology.bolts.ScanMatcherBolt;
 import org.stormslam.topology.idle.DoorbellHook;
 import org.stormslam.topology.idle.DoorbellWait;
+import org.stormslam.topology.idle.RingingTupleSerializer;
 import org.stormslam.topology.ids.Components;
 import org.stormslam.topology.ids.Streams;
 import org.stormslam.topology.kryo.SlamKryo;
@@ -90,16 +91,16 @@ public final class SlamTopology {
     conf.setNumAckers(0);
     conf.setNumWorkers(1);
     // Each step leaves most bolts idle for a whole scan match, and on a small machine their
-    // wake-ups take CPU from the ScanMatchers: a bolt fed from its own worker only waits on a
-    // doorbell that the hook rings when a tuple is sent to it (DoorbellWait; the spout's is rung
-    // by its broker consumer). One fed from another worker parks for ~5 ms (100 × parkNanos)
-    // after its last tuple, not for Storm's default ~50 ms (1000 ×), before Storm's 1 ms sleeps:
-    // 5 ms still covers the one short idle gap on the step's path (a task's ready → its next
-    // reading).
+    // wake-ups take CPU from the ScanMatchers: a bolt only waits on a doorbell, rung by the hook
+    // when a task of its worker sends it a tuple, and by the tuple serializer when one comes
+    // from another worker (DoorbellWait; the spout's is rung by its broker consumer). Before its
+    // first tuple a bolt parks for ~5 ms (100 × parkNanos) after each look, not for Storm's
+    // default ~50 ms (1000 ×), before Storm's 1 ms sleeps.
     conf.put(Config.TOPOLOGY_BOLT_WAIT_PROGRESSIVE_LEVEL2_COUNT, 100);
     conf.put(Config.TOPOLOGY_BOLT_WAIT_STRATEGY, DoorbellWait.class.getName());
     conf.put(Config.TOPOLOGY_SPOUT_WAIT_STRATEGY, DoorbellWait.class.getName());
     conf.put(Config.TOPOLOGY_AUTO_TASK_HOOKS, List.of(DoorbellHook.class.getName()));
+    conf.put(Config.TOPOLOGY_TUPLE_SERIALIZER, RingingTupleSerializer.class.getName());
     return conf;
   }
 }

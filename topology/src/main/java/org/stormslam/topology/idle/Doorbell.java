@@ -64,6 +64,13 @@ public final class Doorbell {
     }
   }
 
+  /** Wakes the thread of each task of the topology in this JVM that has hung its bell. */
+  static void ringAll(Map<Integer, Doorbell> bells) {
+    for (Doorbell bell : bells.values()) {
+      bell.ring();
+    }
+  }
+
   /** Wakes this bell's thread (or makes its next wait return at once). */
   public void ring() {
     rung = true;

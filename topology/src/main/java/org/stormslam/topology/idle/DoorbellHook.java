@@ -1,16 +1,12 @@
 package org.stormslam.topology.idle;
 
 import java.util.Arrays;
-import java.util.HashSet;
 import java.util.Map;
-import java.util.Set;
 import java.util.concurrent.TimeUnit;
-import org.apache.storm.generated.GlobalStreamId;
 import org.apache.storm.hooks.BaseTaskHook;
 import org.apache.storm.hooks.info.BoltExecuteInfo;
 import org.apache.storm.hooks.info.EmitInfo;
 import org.apache.storm.task.TopologyContext;
-import org.apache.storm.utils.Utils;
 
 /**
  * Rings the bells of the tasks a bolt or spout emits to, and hangs a bolt task's own bell on its
@@ -21,11 +17,11 @@ import org.apache.storm.utils.Utils;
  * tuple it emitted is queued), and a rung thread polls briefly before it parks again
  * ({@link DoorbellWait}).
  *
- * <p>Only a bolt task whose every source task runs in the same worker is rung for each tuple,
- * so only it hangs a bell: it waits up to {@link #LONGEST_RUNG} between looks at its queue
- * (its tick tuples come that late at most). A ring cannot cross workers: a task fed from
- * another worker keeps Storm's progressive wait. A spout's input is the broker, not tuples: the
- * spout hangs its own bell and its broker consumer rings it ({@code LaserScanSpout}).
+ * <p>Every bolt task hangs a bell after its first tuple and waits up to {@link #LONGEST_RUNG}
+ * between looks at its queue (its tick tuples come that late at most). A ring from this hook
+ * cannot cross workers: a tuple from another worker rings the bells of the receiving worker's
+ * tasks as Storm reads it ({@link RingingTupleSerializer}). A spout's input is the broker, not
+ * tuples: the spout hangs its own bell and its broker consumer rings it ({@code LaserScanSpout}).
  */
 public final class DoorbellHook extends BaseTaskHook {
 
@@ -50,16 +46,7 @@ public final class DoorbellHook extends BaseTaskHook {
     String component = context.getThisComponentId();
     // not Storm's own tasks (__system, ackers): they are not in the topology as submitted
     isBolt = context.getRawTopology().get_bolts().containsKey(component);
-    if (!isBolt) {
-      return;
-    }
-    Set<Integer> here = new HashSet<>(context.getThisWorkerTasks());
-    boolean sourcesHere = true;
-    for (GlobalStreamId source : context.getThisSources().keySet()) {
-      sourcesHere &= Utils.isSystemId(source.get_componentId())
-          || here.containsAll(context.getComponentTasks(source.get_componentId()));
-    }
-    toHang = sourcesHere;
+    toHang = isBolt;
   }
 
   @Override
