@@ -28,11 +28,14 @@ export STORMSLAM_BROKER_URL="${STORMSLAM_BROKER_URL:-amqp://guest:guest@127.0.0.
 
 # the paper's Simbad runs (640 beams, every reading processed, 100 particles), without the
 # cut-off for Figures 4 and 5 (the paper's cut-off comes in with Figure 6)
+# ROUNDS: the serial core and each p of Figures 4 and 5 run that many times, interleaved (local
+# mode and on the cluster), their medians taken: this VM's speed drifts ±10% over minutes, and a
+# single run per p decided the speed-up targets and the model's check by that drift
 if ((quick)); then
-  PARTICLES=30 READINGS=60 LOCAL_PS="1 2 3 4 6 8" SHORT_PS="2 4" CLUSTER_PS="1 2 4"
+  PARTICLES=30 READINGS=60 LOCAL_PS="1 2 3 4 6 8" SHORT_PS="2 4" CLUSTER_PS="1 2 4" ROUNDS=1
   JMH=(-f 1 -wi 1 -w 2s -i 1 -r 3s)
 else
-  PARTICLES=100 READINGS=100 LOCAL_PS="1 2 3 4 5 6 7 8" SHORT_PS="1 2 3 4" CLUSTER_PS="1 2 3 4"
+  PARTICLES=100 READINGS=100 LOCAL_PS="1 2 3 4 5 6 7 8" SHORT_PS="1 2 3 4" CLUSTER_PS="1 2 3 4" ROUNDS=3
   JMH=()
 fi
 RAW="$OUT/raw"
@@ -40,8 +43,8 @@ mkdir -p "$RAW"
 say() { printf 'bench paper: %s\n' "$*" >&2; }
 t0=$SECONDS
 every_reading=(linearUpdate=0 angularUpdate=0)
-printf 'quick=%d particles=%d readings=%d local_ps="%s" short_ps="%s" cluster_ps="%s"\n' \
-  "$quick" "$PARTICLES" "$READINGS" "$LOCAL_PS" "$SHORT_PS" "$CLUSTER_PS" >"$RAW/settings.txt"
+printf 'quick=%d particles=%d readings=%d local_ps="%s" short_ps="%s" cluster_ps="%s" rounds=%d\n' \
+  "$quick" "$PARTICLES" "$READINGS" "$LOCAL_PS" "$SHORT_PS" "$CLUSTER_PS" "$ROUNDS" >"$RAW/settings.txt"
 
 say "building slam-core and the topology with their benchmarks"
 mvn -q -B -pl slam-core,topology -am -DskipTests install >"$RAW/build.log" 2>&1 ||
@@ -64,7 +67,7 @@ topology() { # NAME KEY=VALUE... P...
     { tail -20 "$RAW/$name.log" >&2; exit 1; }
 }
 # shellcheck disable=SC2086
-topology local maxScoreEvaluations=0 $LOCAL_PS           # Figures 4, 5a, 5b, 5c
+topology local rounds=$ROUNDS maxScoreEvaluations=0 $LOCAL_PS  # Figures 4, 5a, 5b, 5c
 # shellcheck disable=SC2086
 topology local-cutoff maxScoreEvaluations=140 $SHORT_PS  # Figures 6, 7
 # shellcheck disable=SC2086
@@ -81,20 +84,26 @@ if ! tools/cluster.sh status 2>&1 | grep -q "nimbus running"; then
 fi
 trap 'if ((started)); then tools/cluster.sh down >"$RAW/cluster-down.log" 2>&1; fi' EXIT
 # the cluster's speed-ups are over the serial core run here and now, beside the cluster (its
-# daemons idle), not over the local series' serial pass: this VM drifts ±10% over minutes; with
-# the workers' collector (tools/cluster.sh's worker.childopts), not the launcher's serial default
-say "cluster: the serial core beside it ($(date -u +%H:%M:%S))"
-STORMSLAM_JAVA_OPTS="-Xmx1536m -XX:+UseParallelGC" ./stormslam map "$RAW/simbad-$READINGS.txt" \
-  --serial --threads 1 --config config/paper-simbad.yaml --particles "$PARTICLES" \
-  --set maxScoreEvaluations=0 --set linearUpdate=0 --set angularUpdate=0 --no-progress \
-  --out "$RAW/cluster-serial" >"$RAW/cluster-serial.log" 2>&1 ||
-  { tail -5 "$RAW/cluster-serial.log" >&2; exit 1; }
-for p in $CLUSTER_PS; do
-  say "cluster: p = $p ($(date -u +%H:%M:%S))"
-  ./stormslam map "$RAW/simbad-$READINGS.txt" --cluster --parallelism "$p" --workers "$((p < 4 ? p : 4))" \
-    --config config/paper-simbad.yaml --particles "$PARTICLES" --set maxScoreEvaluations=0 \
-    --set linearUpdate=0 --set angularUpdate=0 --step-timeout 60 --no-progress \
-    --out "$RAW/cluster-p$p" >"$RAW/cluster-p$p.log" 2>&1 || { tail -5 "$RAW/cluster-p$p.log" >&2; exit 1; }
+# daemons idle), not over the local series' serial pass; each round runs the two-thread probe,
+# the serial core (with the workers' collector, tools/cluster.sh's worker.childopts, not the
+# launcher's serial default) and each p in turn. Every run warms up first (--warm-up), as
+# TopologyBenchmark does in local mode: each topology gets fresh worker JVMs, whose JIT would
+# otherwise compile on the cores the ScanMatchers need, where the serial core's has a free one
+cluster_map() { # NAME MAP-FLAGS...
+  local name="$1"
+  shift
+  ./stormslam map "$RAW/simbad-$READINGS.txt" "$@" --warm-up --config config/paper-simbad.yaml \
+    --particles "$PARTICLES" --set maxScoreEvaluations=0 --set linearUpdate=0 --set angularUpdate=0 \
+    --no-progress --out "$RAW/$name" >"$RAW/$name.log" 2>&1 || { tail -5 "$RAW/$name.log" >&2; exit 1; }
+}
+for ((round = 1; round <= ROUNDS; round++)); do
+  say "cluster: round $round of $ROUNDS: the probe and the serial core beside it ($(date -u +%H:%M:%S))"
+  tools/bench-core.sh --main CpuProbe >"$RAW/cluster-r$round-probe.csv"
+  STORMSLAM_JAVA_OPTS="-Xmx1536m -XX:+UseParallelGC" cluster_map "cluster-r$round-serial" --serial --threads 1
+  for p in $CLUSTER_PS; do
+    say "cluster: round $round: p = $p ($(date -u +%H:%M:%S))"
+    cluster_map "cluster-r$round-p$p" --cluster --parallelism "$p" --workers "$((p < 4 ? p : 4))" --step-timeout 60
+  done
 done
 grep -o 'nimbus [0-9.]*.*bridge[^,]*' "$RAW/cluster-up.log" 2>/dev/null >"$RAW/cluster-hosts.txt" || true
 

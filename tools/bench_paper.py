@@ -14,6 +14,7 @@ import argparse
 import csv
 import math
 import statistics
+from dataclasses import dataclass
 from pathlib import Path
 
 import matplotlib
@@ -53,24 +54,66 @@ def read_local(path: Path) -> LocalBench:
                       number(r["imbalance_median_ms"]), number(r["gc_median_ms"]), int(r["resamplings"]),
                       number(r["bytes_per_resampling"]), number(r["evaluations_mean"]),
                       number(r["evaluations_sd"]), number(r.get("task_cpu_ms")),
-                      number(r.get("other_cpu_ms")), number(r.get("jit_ms")))
+                      number(r.get("other_cpu_ms")), number(r.get("jit_ms")), number(r["speedup_median"]))
     return LocalBench(number(serial["median_ms"]),
                       (number(serial["evaluations_mean"]), number(serial["evaluations_sd"])),
                       number(by_run["cpu-probe-2-threads"]["speedup_median"]), runs,
                       (number(serial.get("task_cpu_ms")), number(serial.get("other_cpu_ms"))))
 
 
-def read_cluster(path: Path, p: int, particles: int) -> Run:
-    """The per-reading timings.csv of a `map --cluster` run, summarised as TopologyBenchmark does."""
-    rows = [r for r in csv.DictReader(path.open()) if r["total_ms"] not in ("", None)]
+def read_cluster(paths: list[Path], p: int, particles: int) -> Run:
+    """The per-reading timings.csv of `map --cluster` runs (one per round), their readings pooled
+    and summarised as TopologyBenchmark does."""
+    rows = [r for path in paths for r in csv.DictReader(path.open()) if r["total_ms"] not in ("", None)]
     col = lambda name: [float(r[name]) for r in rows]  # noqa: E731
     resampled = [r for r in rows if float(r["resampled"]) == 1]
     evaluations = [e / particles for e in col("score_evaluations")]
-    return Run(p, len(rows), statistics.median(col("total_ms")), statistics.median(col("compute_max_ms")),
+    return Run(p, len(rows) // len(paths), statistics.median(col("total_ms")),
+               statistics.median(col("compute_max_ms")),
                statistics.median(col("compute_mean_ms")), statistics.median(col("io_ms")),
-               statistics.median(col("imbalance_ms")), statistics.median(col("gc_ms")), len(resampled),
+               statistics.median(col("imbalance_ms")), statistics.median(col("gc_ms")),
+               len(resampled) // len(paths),
                statistics.mean(float(r["bytes_moved"]) for r in resampled) if resampled else 0.0,
                statistics.mean(evaluations), statistics.stdev(evaluations) if len(evaluations) > 1 else 0.0)
+
+
+def median_ms(timings: Path) -> float:
+    return statistics.median(float(r["total_ms"]) for r in csv.DictReader(timings.open()))
+
+
+@dataclass
+class ClusterBench:
+    """The cluster's rounds: the serial core beside it, the runs per p (readings pooled over the
+    rounds) and each p's speed-up, the median of its rounds' (each over its round's serial run);
+    probe: the median of the rounds' two-thread probes (NaN where none was taken)."""
+
+    serial_ms: float
+    probe: float
+    runs: dict[int, Run]
+    speedups: dict[int, float]
+
+
+def read_cluster_rounds(raw: Path, particles: int, local: LocalBench) -> ClusterBench:
+    rounds = sorted({int(d.name.split("-")[1][1:]) for d in raw.glob("cluster-r*-p*")})
+    if rounds:
+        named = [(f"cluster-r{k}-serial", f"cluster-r{k}-p", raw / f"cluster-r{k}-probe.csv") for k in rounds]
+    else:  # the older layout: one round, no probe of its own (and before that, no serial run either)
+        named = [("cluster-serial", "cluster-p", None)]
+    serials, probes, by_p, ratios = [], [], {}, {}
+    for serial_name, prefix, probe in named:
+        beside = raw / serial_name / "timings.csv"
+        serial = median_ms(beside) if beside.exists() else local.serial_ms
+        serials.append(serial)
+        if probe is not None and probe.exists():
+            probes.append(float(probe.read_text().strip().split(",")[1]))
+        for d in raw.glob(prefix + "*"):
+            if (d / "timings.csv").exists() and d.name[len(prefix):].isdigit():
+                p = int(d.name[len(prefix):])
+                by_p.setdefault(p, []).append(d / "timings.csv")
+                ratios.setdefault(p, []).append(serial / median_ms(d / "timings.csv"))
+    runs = {p: read_cluster(paths, p, particles) for p, paths in sorted(by_p.items())}
+    return ClusterBench(statistics.median(serials), statistics.median(probes) if probes else math.nan,
+                        runs, {p: statistics.median(v) for p, v in ratios.items()})
 
 
 def read_jmh(path: Path) -> list[dict]:
@@ -130,21 +173,21 @@ def main() -> None:
     local = read_local(raw / "local.csv")
     cutoff = read_local(raw / "local-cutoff.csv")
     resample = read_local(raw / "local-resample.csv")
-    # the serial core run beside the cluster (older runs have none: then the local series')
-    beside = raw / "cluster-serial" / "timings.csv"
-    cluster_serial_ms = (statistics.median(float(r["total_ms"]) for r in csv.DictReader(beside.open()))
-                         if beside.exists() else local.serial_ms)
-    cluster = {}
-    for d in sorted(raw.glob("cluster-p*")):
-        if (d / "timings.csv").exists():
-            p = int(d.name[len("cluster-p"):])
-            cluster[p] = read_cluster(d / "timings.csv", p, n)
+    clusters = read_cluster_rounds(raw, n, local)
+    cluster = clusters.runs
+    cluster_serial_ms = clusters.serial_ms
+    # the cluster's speed-ups over its own rounds' probe; the local series' where it took none
+    cluster_probe = local.probe if math.isnan(clusters.probe) else clusters.probe
 
     # Figure 4: time and speed-up against p, local and on the cluster
-    f4 = [["local", r.p, r.median_ms, local.serial_ms / r.median_ms] for r in sorted(local.runs.values(), key=lambda r: r.p)]
-    f4 += [["cluster", r.p, r.median_ms, cluster_serial_ms / r.median_ms] for r in cluster.values()]
-    write_csv(out / "fig4.csv", ["mode", "p", "median_ms", "speedup"],
-              [["serial", 1, local.serial_ms, 1.0], ["serial beside the cluster", 1, cluster_serial_ms, 1.0]] + f4)
+    # speed-ups: the median of the rounds' own (TopologyBenchmark's speedup_median)
+    f4 = [["local", r.p, r.median_ms, r.speedup, r.speedup / local.probe]
+          for r in sorted(local.runs.values(), key=lambda r: r.p)]
+    f4 += [["cluster", r.p, r.median_ms, clusters.speedups[r.p], clusters.speedups[r.p] / cluster_probe]
+           for r in cluster.values()]
+    write_csv(out / "fig4.csv", ["mode", "p", "median_ms", "speedup", "speedup_over_probe"],
+              [["serial", 1, local.serial_ms, 1.0, ""], ["serial beside the cluster", 1, cluster_serial_ms, 1.0, ""]]
+              + f4)
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
     for mode in ("local", "cluster"):
         rows = [r for r in f4 if r[0] == mode]
@@ -154,6 +197,8 @@ def main() -> None:
     a1.axhline(local.serial_ms, color="grey", ls=":", label="serial (local series)")
     a1.axhline(cluster_serial_ms, color="grey", ls="--", label="serial beside the cluster")
     a2.axhline(local.probe, color="grey", ls=":", label=f"2-thread probe {local.probe:.2f}")
+    if cluster_probe != local.probe:
+        a2.axhline(cluster_probe, color="grey", ls="--", label=f"probe beside the cluster {cluster_probe:.2f}")
     a1.set(xlabel="ScanMatcher tasks p", ylabel="ms per reading", title=f"Figure 4: Simbad 640 beams, {n} particles")
     a2.set(xlabel="ScanMatcher tasks p", ylabel="speed-up over serial", title="speed-up (2 cores: p > 2 oversubscribed)")
     a1.legend(fontsize=8)
@@ -256,7 +301,8 @@ def main() -> None:
     check = []
     for mode, runs in (("local", local.runs), ("cluster", cluster)):
         for r in sorted(runs.values(), key=lambda r: r.p):
-            predicted = model.predict(r.p, n, local.probe, PAPER_BANDWIDTH_BYTES_PER_MS)
+            there = local.probe if mode == "local" else cluster_probe
+            predicted = model.predict(r.p, n, there, PAPER_BANDWIDTH_BYTES_PER_MS)
             check.append([mode, r.p, r.median_ms, predicted, 100 * (predicted - r.median_ms) / r.median_ms])
     paper_c = PAPER_TABLE2[(640, 0)][100] / 100
     paper_rows = []
@@ -280,6 +326,12 @@ def main() -> None:
     save(fig, out / "model.png")
 
     within = [abs(r[4]) <= 10 for r in check if r[0] == "local" and r[1] <= 4]
+    probe_text = (f"{local.probe:.2f} (the cluster's runs took none of their own)" if math.isnan(clusters.probe)
+                  else f"{local.probe:.2f} in the local series, {cluster_probe:.2f} beside the cluster")
+    rounds = int(settings.get("rounds", "1"))
+    rounds_text = (f"Figures 4 and 5: {rounds} rounds of the serial core and each p in turn, in each mode; a "
+                   "time is the median over the rounds' readings, a speed-up the median of the rounds' own."
+                   if rounds > 1 else "Figures 4 and 5: one run of the serial core and each p, in each mode.")
     report += [
         "# The paper's evaluation, reproduced on this machine",
         "",
@@ -289,7 +341,7 @@ def main() -> None:
         "local mode = one LocalCluster with the embedded broker (TopologyBenchmark); cluster = "
         "`./stormslam map --cluster` on 2 simulated hosts (network namespaces), RabbitMQ. Times are medians "
         "per processed reading. The machine: "
-        f"{cpu_name()}, {cores()} cores; two-thread probe in this run {local.probe:.2f}. The paper's "
+        f"{cpu_name()}, {cores()} cores; two-thread probe {probe_text}. {rounds_text} The paper's "
         f"numbers come from {args.paper.name if args.paper else 'paper.md'}: only Table 2 is given as "
         "numbers; its Figures 4–8 are plots, so we set their text's statements beside ours.",
         "",
@@ -308,7 +360,7 @@ def main() -> None:
         "",
         "| mode | p | ms per reading | speed-up | speed-up / probe |",
         "|---|---|---|---|---|",
-        *[f"| {r[0]} | {r[1]} | {r[2]:.1f} | {r[3]:.2f} | {r[3] / local.probe:.2f} |" for r in f4],
+        *[f"| {r[0]} | {r[1]} | {r[2]:.1f} | {r[3]:.2f} | {r[4]:.2f} |" for r in f4],
         "",
         "Paper: speed-up grows with the tasks up to 20 (5 nodes × 4 cores), less than ideal; for ACES "
         "(180 beams) it flattens after 12 tasks. Here 2 cores bound every speed-up by the probe; p > 2 "
@@ -363,7 +415,7 @@ def main() -> None:
         f"Fitted here: c = {model.c:.2f} ms per particle, σ = {model.sigma:.2f} ms, io(p) = {model.io_a:.2f} "
         f"{'+' if model.io_b >= 0 else '−'} {abs(model.io_b):.2f}·p ms, φ = {model.phi:.2f} resamplings per step, β = {model.beta:.0f} bytes per moved "
         f"particle, r(p) = {model.rest_a:.1f} {'+' if model.rest_b >= 0 else '−'} {abs(model.rest_b):.1f}·p ms; "
-        f"cores = the probe ({local.probe:.2f}).",
+        f"cores = the probe ({local.probe:.2f} for local mode, {cluster_probe:.2f} for the cluster).",
         "",
         "Check against this machine:",
         "",

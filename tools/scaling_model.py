@@ -30,6 +30,8 @@ class Run:
     task_cpu_ms: float = math.nan
     other_cpu_ms: float = math.nan
     jit_ms: float = math.nan
+    # the speed-up over the serial core (local mode: the median of the rounds')
+    speedup: float = math.nan
 
 
 @dataclass

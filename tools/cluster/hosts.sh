@@ -111,9 +111,11 @@ net_reach() { # NAME HOST:PORT
   fi
   command -v socat >/dev/null || die "socat is needed to reach 127.0.0.1:$port from the namespaces"
   if ! alive_pid "forward-$name" >/dev/null; then
-    # the log file under HOME_DIR on the command line marks the process as ours (alive_pid)
-    nohup socat -lf "$LOGS/forward-$name.log" "TCP-LISTEN:$port,bind=$NET_GATEWAY,reuseaddr,fork" \
-      "TCP:127.0.0.1:$port" >/dev/null 2>&1 </dev/null &
+    # the log file under HOME_DIR on the command line marks the process as ours (alive_pid);
+    # nodelay on both legs, as the AMQP client and RabbitMQ set it on theirs: a step's small
+    # frames (an assignment, an ack) must not wait behind Nagle for the other side's delayed ack
+    nohup socat -lf "$LOGS/forward-$name.log" "TCP-LISTEN:$port,bind=$NET_GATEWAY,reuseaddr,fork,nodelay" \
+      "TCP:127.0.0.1:$port,nodelay" >/dev/null 2>&1 </dev/null &
     echo $! >"$RUN/forward-$name.pid"
     wait_for "(exec 3<>/dev/tcp/$NET_GATEWAY/$port) 2>/dev/null" 10 ||
       die "the forwarder $NET_GATEWAY:$port -> 127.0.0.1:$port did not start; see $LOGS/forward-$name.log"

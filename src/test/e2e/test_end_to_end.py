@@ -177,3 +177,22 @@ def test_a_run_with_refused_readings_maps_the_others_as_the_serial_core_maps_the
     assert serial.returncode == 0, serial.stdout + serial.stderr
     for name in ("trajectory.tum", "map.pgm"):
         assert (out / name).read_bytes() == (tmp_path / "serial" / name).read_bytes(), name
+
+
+@pytest.mark.parametrize("mode", [["--serial"], ["--parallelism", "2"]], ids=["serial", "local"])
+def test_a_warm_up_maps_the_input_once_first_and_leaves_the_run_as_it_was(mode, tmp_path):
+    # --warm-up (benchmarks): the first mapping is a run of its own, dropped; what is written is
+    # the second's alone, equal to a run without one
+    runs = {}
+    for name, extra in (("cold", []), ("warm", ["--warm-up"])):
+        r = run("map", "data/aces_300.clf", *mode, *extra, "--particles", "10", "--no-progress",
+                "--out", str(tmp_path / name), timeout=300)
+        assert r.returncode == 0, r.stdout + r.stderr
+        runs[name] = r
+    assert "warming up" in runs["warm"].stderr and "warming up" not in runs["cold"].stderr
+    for name in ("trajectory.tum", "map.pgm", "map.yaml", "config.yaml"):
+        assert (tmp_path / "warm" / name).read_bytes() == (tmp_path / "cold" / name).read_bytes(), name
+    # the same rows (per reading, or per processed one), each once: the warm-up's are not among them
+    readings = [[row.split(",")[0] for row in (tmp_path / r / "timings.csv").read_text().splitlines()[1:]]
+                for r in ("cold", "warm")]
+    assert readings[0] == readings[1] and len(set(readings[1])) == len(readings[1]) > 20

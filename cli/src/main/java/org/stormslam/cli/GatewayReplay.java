@@ -2,16 +2,19 @@ package org.stormslam.cli;
 
 import java.io.IOException;
 import java.io.PrintWriter;
+import java.nio.file.Files;
 import java.nio.file.Path;
 import java.security.SecureRandom;
 import java.time.ZoneOffset;
 import java.time.ZonedDateTime;
 import java.time.format.DateTimeFormatter;
 import java.util.ArrayList;
+import java.util.Comparator;
 import java.util.HexFormat;
 import java.util.List;
 import java.util.Map;
 import java.util.concurrent.TimeUnit;
+import java.util.stream.Stream;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.input.TrajectoryReader;
 import org.stormslam.core.sensor.LaserReading;
@@ -65,10 +68,34 @@ public final class GatewayReplay {
    */
   public int replay(String brokerUrl, String zk, int stepTimeoutSeconds)
       throws IOException, InterruptedException {
+    return replay(session, files.out(), brokerUrl, zk, stepTimeoutSeconds);
+  }
+
+  /**
+   * Replays the input as a session of its own before this one ({@link WarmUpOption}), into a
+   * temporary directory removed afterwards. Returns the gateway's exit code.
+   */
+  public int warmUp(String brokerUrl, String zk, int stepTimeoutSeconds)
+      throws IOException, InterruptedException {
+    Path out = Files.createTempDirectory("stormslam-warm-up");
+    try {
+      err.println("stormslam: warming up: the input once as a session of its own");
+      return replay(sessionId(files.input()), out, brokerUrl, zk, stepTimeoutSeconds);
+    } finally {
+      try (Stream<Path> paths = Files.walk(out)) {
+        for (Path f : paths.sorted(Comparator.reverseOrder()).toList()) {
+          Files.delete(f);
+        }
+      }
+    }
+  }
+
+  private int replay(String replayed, Path out, String brokerUrl, String zk,
+      int stepTimeoutSeconds) throws IOException, InterruptedException {
     List<String> command = new ArrayList<>(List.of(InputFile.gatewayPython().toString(), "-m",
         "stormslam_gateway", "replay", input.file().toString(), "--zk", zk, "--session",
-        session, "--rate", options.rate(), "--window", Integer.toString(options.window()),
-        "--out", files.out().toString(), "--timeout",
+        replayed, "--rate", options.rate(), "--window", Integer.toString(options.window()),
+        "--out", out.toString(), "--timeout",
         Integer.toString(Math.max(30, 4 * stepTimeoutSeconds))));
     if (!files.progress()) {
       command.add("--no-progress");

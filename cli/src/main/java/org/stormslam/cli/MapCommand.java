@@ -38,6 +38,8 @@ final class MapCommand implements Callable<Integer> {
 
   @Mixin ConfigOptions configOptions;
 
+  @Mixin WarmUpOption warmUp;
+
   @Option(names = "--threads", paramLabel = "T",
       description = "threads for the particle updates (default: all available cores, here "
           + "${DEFAULT-VALUE}); the output is the same for any T")
@@ -60,6 +62,12 @@ final class MapCommand implements Callable<Integer> {
     List<LaserReading> readings =
         InputFile.open(input, out, null, spec.commandLine().getErr()).readings();
     RunOutputs outputs = new RunOutputs(out, readings);
+    if (warmUp.asked()) {
+      spec.commandLine().getErr().println("stormslam: warming up: the input mapped once");
+      try (SlamProcessor warm = new SlamProcessor(cfg, threads)) {
+        readings.forEach(warm::process);
+      }
+    }
     long t0 = System.nanoTime();
     try (SlamProcessor processor = new SlamProcessor(cfg, threads);
         ProgressBar bar = progressBar(readings.size())) {

@@ -11,6 +11,7 @@ import org.stormslam.cli.ReplayOptions;
 import org.stormslam.cli.RunFiles;
 import org.stormslam.cli.TopologyOptions;
 import org.stormslam.cli.UsageException;
+import org.stormslam.cli.WarmUpOption;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.topology.settings.TopologySettings;
 import picocli.CommandLine.Command;
@@ -43,6 +44,8 @@ public final class ClusterMapCommand implements Callable<Integer> {
   @Mixin TopologyOptions topologyOptions;
 
   @Mixin ReplayOptions replayOptions;
+
+  @Mixin WarmUpOption warmUp;
 
   @Option(names = "--cluster", description = "(the launcher's switch to this command)")
   boolean cluster;
@@ -92,8 +95,12 @@ public final class ClusterMapCommand implements Callable<Integer> {
       err.printf(Locale.ROOT, "stormslam: topology %s with %d ScanMatcher tasks on %d workers,"
           + " %d particles; replaying %s (%s)%n", name, settings.scanMatchers(), workers,
           config.particles(), files.input(), replayOptions.rate());
-      code = gateway.replay(System.getenv(SubmitTopology.BROKER_URL_ENV), zk,
-          topologyOptions.stepTimeoutSeconds());
+      String broker = System.getenv(SubmitTopology.BROKER_URL_ENV);
+      int stepTimeout = topologyOptions.stepTimeoutSeconds();
+      code = warmUp.asked() ? gateway.warmUp(broker, zk, stepTimeout) : 0;
+      if (code == 0) {
+        code = gateway.replay(broker, zk, stepTimeout);
+      }
     } finally {
       ClusterControl.run("kill", name, "--wait", "0", "--timeout", "30");
       topologyOptions.removeSession(gateway.session(),

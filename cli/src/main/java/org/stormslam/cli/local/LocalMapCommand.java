@@ -10,6 +10,7 @@ import org.stormslam.cli.GatewayReplay;
 import org.stormslam.cli.ReplayOptions;
 import org.stormslam.cli.RunFiles;
 import org.stormslam.cli.TopologyOptions;
+import org.stormslam.cli.WarmUpOption;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.topology.local.LocalStack;
 import org.stormslam.topology.settings.TopologySettings;
@@ -35,6 +36,8 @@ public final class LocalMapCommand implements Callable<Integer> {
 
   @Mixin ReplayOptions replayOptions;
 
+  @Mixin WarmUpOption warmUp;
+
   @Override
   public Integer call() throws Exception {
     PrintWriter err = new PrintWriter(System.err, true);
@@ -59,8 +62,12 @@ public final class LocalMapCommand implements Callable<Integer> {
       err.printf(Locale.ROOT, "stormslam: topology %s with %d ScanMatcher tasks, %d particles;"
           + " replaying %s (%s)%n", topology, parallelism, config.particles(), files.input(),
           replayOptions.rate());
-      int code = gateway.replay(stack.amqpUrl(), stack.zkConnect(),
-          topologyOptions.stepTimeoutSeconds());
+      int stepTimeout = topologyOptions.stepTimeoutSeconds();
+      int code = warmUp.asked() ? gateway.warmUp(stack.amqpUrl(), stack.zkConnect(), stepTimeout)
+          : 0;
+      if (code == 0) {
+        code = gateway.replay(stack.amqpUrl(), stack.zkConnect(), stepTimeout);
+      }
       stack.kill(topology);
       topologyOptions.removeSession(gateway.session(), stack.amqpUrl(), false, err);
       if (code != 0) {

@@ -1,6 +1,7 @@
 package org.stormslam.core.bench;
 
 import java.util.Arrays;
+import java.util.Locale;
 import java.util.concurrent.ExecutorService;
 import java.util.concurrent.Executors;
 import java.util.concurrent.Future;
@@ -21,6 +22,14 @@ public final class CpuProbe {
   private static final int PAIRS = 5;
 
   private CpuProbe() {}
+
+  /**
+   * Prints the probe as {@code cpu-probe-2-threads,RATIO}, for a benchmark outside a JVM of
+   * ours ({@code tools/bench-core.sh --main CpuProbe}: beside the cluster's workers).
+   */
+  public static void main(String[] args) throws Exception {
+    System.out.printf(Locale.ROOT, "cpu-probe-2-threads,%.2f%n", twoThreadSpeedUp());
+  }
 
   /**
    * One thread's time over two threads' time for twice the work (2.0 = two free cores), the
