@@ -55,10 +55,12 @@ def read_local(path: Path) -> LocalBench:
                       number(r["bytes_per_resampling"]), number(r["evaluations_mean"]),
                       number(r["evaluations_sd"]), number(r.get("task_cpu_ms")),
                       number(r.get("other_cpu_ms")), number(r.get("jit_ms")), number(r["speedup_median"]))
+    header = path.read_text().splitlines()[0]
+    cpus = int(header.rsplit(";", 1)[1].split()[0]) if header.startswith("#") and header.endswith(" cores") else 0
     return LocalBench(number(serial["median_ms"]),
                       (number(serial["evaluations_mean"]), number(serial["evaluations_sd"])),
                       number(by_run["cpu-probe-2-threads"]["speedup_median"]), runs,
-                      (number(serial.get("task_cpu_ms")), number(serial.get("other_cpu_ms"))))
+                      (number(serial.get("task_cpu_ms")), number(serial.get("other_cpu_ms"))), cpus)
 
 
 def read_cluster(paths: list[Path], p: int, particles: int) -> Run:
@@ -78,7 +80,8 @@ def read_cluster(paths: list[Path], p: int, particles: int) -> Run:
 
 
 def median_ms(timings: Path) -> float:
-    return statistics.median(float(r["total_ms"]) for r in csv.DictReader(timings.open()))
+    """The median time of a run's processed readings (a gated reading's row has no total_ms)."""
+    return statistics.median(float(r["total_ms"]) for r in csv.DictReader(timings.open()) if r["total_ms"])
 
 
 @dataclass
@@ -297,12 +300,13 @@ def main() -> None:
     save(fig, out / "fig8.png")
 
     # the scaling model: fitted here, checked here, predicted for the paper's cluster
-    model = ScalingModel.fit(local, n, transfers=resample)
+    # the CPUs the local series ran on (its CSV's first line), both modes' machine
+    cpus = local.cpus or cores()
+    model = ScalingModel.fit(local, n, cpus, transfers=resample)
     check = []
     for mode, runs in (("local", local.runs), ("cluster", cluster)):
         for r in sorted(runs.values(), key=lambda r: r.p):
-            there = local.probe if mode == "local" else cluster_probe
-            predicted = model.predict(r.p, n, there, PAPER_BANDWIDTH_BYTES_PER_MS)
+            predicted = model.predict(r.p, n, cpus, PAPER_BANDWIDTH_BYTES_PER_MS)
             check.append([mode, r.p, r.median_ms, predicted, 100 * (predicted - r.median_ms) / r.median_ms])
     paper_c = PAPER_TABLE2[(640, 0)][100] / 100
     paper_rows = []
@@ -326,6 +330,9 @@ def main() -> None:
     save(fig, out / "model.png")
 
     within = [abs(r[4]) <= 10 for r in check if r[0] == "local" and r[1] <= 4]
+    busy = [(r.task_cpu_ms + r.other_cpu_ms) / r.median_ms for r in local.runs.values()
+            if r.p >= 2 and not math.isnan(r.task_cpu_ms + r.other_cpu_ms)]
+    busy_text = f"{min(busy):.2f}–{max(busy):.2f}" if busy else "not measured"
     probe_text = (f"{local.probe:.2f} (the cluster's runs took none of their own)" if math.isnan(clusters.probe)
                   else f"{local.probe:.2f} in the local series, {cluster_probe:.2f} beside the cluster")
     rounds = int(settings.get("rounds", "1"))
@@ -415,7 +422,8 @@ def main() -> None:
         f"Fitted here: c = {model.c:.2f} ms per particle, σ = {model.sigma:.2f} ms, io(p) = {model.io_a:.2f} "
         f"{'+' if model.io_b >= 0 else '−'} {abs(model.io_b):.2f}·p ms, φ = {model.phi:.2f} resamplings per step, β = {model.beta:.0f} bytes per moved "
         f"particle, r(p) = {model.rest_a:.1f} {'+' if model.rest_b >= 0 else '−'} {abs(model.rest_b):.1f}·p ms; "
-        f"cores = the probe ({local.probe:.2f} for local mode, {cluster_probe:.2f} for the cluster).",
+        f"cores = this machine's {cpus} CPUs (the probe read {local.probe:.2f}; the p ≥ 2 runs' CPU ÷ time "
+        f"{busy_text}).",
         "",
         "Check against this machine:",
         "",

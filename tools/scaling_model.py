@@ -42,6 +42,8 @@ class LocalBench:
     runs: dict[int, Run]
     # the serial core's thread and the rest of the JVM meanwhile, CPU ms per reading
     serial_cpu: tuple[float, float] = (math.nan, math.nan)
+    # the CPUs it ran on (0: not recorded)
+    cpus: int = 0
 
 
 @dataclass
@@ -50,8 +52,10 @@ class ScalingModel:
 
         T(p) = max(c·N / p, (c·N + r(p)) / cores) + σ·sqrt(2·(N/p)·ln p) + io(p) + φ·B(p) / W
 
-    c: compute per particle and reading (the p = 1 run's task compute / N); cores: the cores
-    there are (here the two-thread probe, on the paper's cluster one per task); r(p) = r_a +
+    c: compute per particle and reading (the p = 1 run's task compute / N); cores: the CPUs
+    there are (here the machine's two, on the paper's cluster one per task: c·N and r(p) are
+    CPU time, and the runs' CPU ÷ time shows both CPUs busy where the two-thread probe, a pure
+    arithmetic loop whose two threads slow each other down, reads 1.8–1.9); r(p) = r_a +
     r_b·p: the CPU per reading beyond the particles' own — the other bolts, Storm's, the
     broker's and ZooKeeper's threads, the JIT, the GC, the tasks' tuple handling — which shares
     the cores with the tasks (fitted to the measured task and other CPU less c·N); so a task is
@@ -83,16 +87,16 @@ class ScalingModel:
         return compute + lead + self.io_a + self.io_b * p + transfer
 
     @staticmethod
-    def fit(bench: LocalBench, n: int, transfers: LocalBench | None = None) -> "ScalingModel":
-        """Fitted to `bench`; β to the resamplings of `transfers` (e.g. a run that resamples at
-        every step) when given, since a short run may not resample at all."""
+    def fit(bench: LocalBench, n: int, cores: int, transfers: LocalBench | None = None) -> "ScalingModel":
+        """Fitted to `bench`, measured on `cores` CPUs; β to the resamplings of `transfers` (e.g. a
+        run that resamples at every step) when given, since a short run may not resample at all."""
         runs = sorted(bench.runs.values(), key=lambda r: r.p)
         # the compute of one task holding every particle: measured in the same run as the others
         c = (bench.runs[1].compute_mean_ms if 1 in bench.runs else bench.serial_ms) / n
         # σ: least squares of imbalance = σ·sqrt(2 (N/p) ln p) over the runs with 1 < p ≤ the
         # cores (beyond, the imbalance is the scheduler's time-slicing of the tasks, not the spread
         # of the particles' costs); over all p > 1 when there is none
-        spread = [r for r in runs if 1 < r.p <= math.ceil(bench.probe)] or [r for r in runs if r.p > 1]
+        spread = [r for r in runs if 1 < r.p <= cores] or [r for r in runs if r.p > 1]
         xs = [(math.sqrt(2 * (n / r.p) * math.log(r.p)), r.imbalance_ms) for r in spread]
         sigma = sum(x * y for x, y in xs) / sum(x * x for x, _ in xs) if xs else 0.0
         io_a, io_b = line_fit([r.p for r in runs], [r.io_ms for r in runs])

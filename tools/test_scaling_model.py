@@ -61,14 +61,14 @@ def test_the_fit_recovers_the_parameters_of_measurements_made_by_the_model():
                       truth.io_a + truth.io_b * p, resamplings=5, bytes_per_resampling=moved,
                       task_cpu=truth.c * n + rest / 3, other_cpu=2 * rest / 3)
     # the serial core measured at a worse moment: c comes from the p = 1 run of the same series
-    fitted = ScalingModel.fit(LocalBench(serial_ms=2 * truth.c * n, serial_evaluations=(0, 0), probe=2.0, runs=runs), n)
+    fitted = ScalingModel.fit(LocalBench(serial_ms=2 * truth.c * n, serial_evaluations=(0, 0), probe=2.0, runs=runs), n, cores=4)
     for name in ("c", "sigma", "io_a", "io_b", "phi", "beta", "rest_a", "rest_b"):
         assert math.isclose(getattr(fitted, name), getattr(truth, name), rel_tol=1e-9, abs_tol=1e-9), name
 
 
 def test_without_measured_cpu_the_rest_is_left_out():
     runs = {p: run(p, 100.0 / p, 100.0 / p, 0.0, 1.0) for p in (1, 2)}
-    fitted = ScalingModel.fit(LocalBench(serial_ms=100.0, serial_evaluations=(0, 0), probe=2.0, runs=runs), 50)
+    fitted = ScalingModel.fit(LocalBench(serial_ms=100.0, serial_evaluations=(0, 0), probe=2.0, runs=runs), 50, cores=2)
     assert (fitted.rest_a, fitted.rest_b) == (0.0, 0.0)
 
 
@@ -78,5 +78,5 @@ def test_the_spread_of_particle_costs_is_fitted_where_each_task_has_a_core():
     runs = {1: run(1, 60.0, 60.0, 0.0, 1.0), 2: run(2, 30.0 + lead2, 30.0, lead2, 1.0),
             # four tasks on two cores: a descheduled task lags far more than its particles explain
             4: run(4, 40.0, 15.0, 25.0, 1.0)}
-    fitted = ScalingModel.fit(LocalBench(serial_ms=60.0, serial_evaluations=(0, 0), probe=1.9, runs=runs), n)
+    fitted = ScalingModel.fit(LocalBench(serial_ms=60.0, serial_evaluations=(0, 0), probe=1.9, runs=runs), n, cores=2)
     assert math.isclose(fitted.sigma, 0.5)

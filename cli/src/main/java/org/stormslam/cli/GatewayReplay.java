@@ -32,6 +32,8 @@ public final class GatewayReplay {
   private final PrintWriter err;
   private final String session;
   private final InputFile input;
+  /** The session of the warm-up replay, once there was one. */
+  private String warmUpSession;
 
   private GatewayReplay(RunFiles files, ReplayOptions options, PrintWriter err, String session,
       InputFile input) {
@@ -57,6 +59,11 @@ public final class GatewayReplay {
     return session;
   }
 
+  /** The sessions replayed: the warm-up's (if there was one) and this one's, for the clean-up. */
+  public List<String> sessions() {
+    return warmUpSession == null ? List.of(session) : List.of(warmUpSession, session);
+  }
+
   public List<LaserReading> readings() {
     return input.readings();
   }
@@ -80,7 +87,8 @@ public final class GatewayReplay {
     Path out = Files.createTempDirectory("stormslam-warm-up");
     try {
       err.println("stormslam: warming up: the input once as a session of its own");
-      return replay(sessionId(files.input()), out, brokerUrl, zk, stepTimeoutSeconds);
+      warmUpSession = sessionId(files.input());
+      return replay(warmUpSession, out, brokerUrl, zk, stepTimeoutSeconds);
     } finally {
       try (Stream<Path> paths = Files.walk(out)) {
         for (Path f : paths.sorted(Comparator.reverseOrder()).toList()) {

@@ -103,8 +103,10 @@ public final class ClusterMapCommand implements Callable<Integer> {
       }
     } finally {
       ClusterControl.run("kill", name, "--wait", "0", "--timeout", "30");
-      topologyOptions.removeSession(gateway.session(),
-          System.getenv(SubmitTopology.BROKER_URL_ENV), true, err);
+      for (String session : gateway.sessions()) {
+        topologyOptions.removeSession(session, System.getenv(SubmitTopology.BROKER_URL_ENV), true,
+            err);
+      }
     }
     if (code != 0) {
       err.println("stormslam: the gateway replay failed (exit " + code + ")");

@@ -69,7 +69,9 @@ public final class LocalMapCommand implements Callable<Integer> {
         code = gateway.replay(stack.amqpUrl(), stack.zkConnect(), stepTimeout);
       }
       stack.kill(topology);
-      topologyOptions.removeSession(gateway.session(), stack.amqpUrl(), false, err);
+      for (String session : gateway.sessions()) {
+        topologyOptions.removeSession(session, stack.amqpUrl(), false, err);
+      }
       if (code != 0) {
         err.println("stormslam: the gateway replay failed (exit " + code + ")");
         return code;

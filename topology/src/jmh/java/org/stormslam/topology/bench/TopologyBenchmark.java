@@ -48,8 +48,8 @@ import org.stormslam.topology.testing.WireGateway;
  * <p>Arguments: {@code DATA_FILE CONFIG_YAML PARTICLES READINGS [rounds=R] [KEY=VALUE...] P...}:
  * the KEY=VALUE pairs override the file's parameters (as {@code --set} does); with R rounds
  * (default 1) the p runs are repeated R times, each round after a serial run of its own, and a
- * p's speed-up is the median of its rounds' (its other columns pool the rounds' steps); see
- * tools/bench-topology.sh and tools/bench-paper.sh.
+ * p's speed-up is the median of its rounds' (its other columns, and the serial row's, pool the
+ * rounds' steps); see tools/bench-topology.sh and tools/bench-paper.sh.
  */
 public final class TopologyBenchmark {
 
@@ -88,23 +88,15 @@ public final class TopologyBenchmark {
     for (int pass = 0; pass < warmups; pass++) {
       serialPass(config, readings, new ArrayList<>(), new ArrayList<>());
     }
+    // the serial core's steps and CPU, pooled over the rounds (each round runs it once)
     List<Double> serialMs = new ArrayList<>();
     List<Double> serialEvaluations = new ArrayList<>();
-    Share serialCpu = CpuSplit.onThisThread(() -> {
-      serialPass(config, readings, serialMs, serialEvaluations);
-      return serialMs.size();
-    });
-    double serialMedian = median(serialMs);
+    Share serialCpu = serialRound(config, readings, serialMs, serialEvaluations);
     // columns after bytes_per_resampling were added later: readers of the older ones keep working
     System.out.println("run,steps,median_ms,mean_ms,speedup_median,compute_max_median_ms,"
         + "compute_mean_median_ms,io_median_ms,imbalance_median_ms,transfer_median_ms,"
         + "resamplings,bytes_per_resampling,gc_median_ms,evaluations_mean,evaluations_sd,"
         + "task_cpu_ms,other_cpu_ms,jit_ms");
-    System.out.printf(Locale.ROOT,
-        "serial,%d,%.1f,%.1f,1.00,%.1f,%.1f,0,0,0,,,,%.1f,%.1f,%.1f,%.1f,%.1f%n",
-        serialMs.size(), serialMedian, mean(serialMs), serialMedian, serialMedian,
-        mean(serialEvaluations), sd(serialEvaluations), serialCpu.taskPerStep(),
-        serialCpu.otherPerStep(), serialCpu.jitPerStep());
     // the machine's own ceiling: the particle updates alone, split over plain threads
     double oneThread = updateOnly(config, readings, 1);
     for (int threads : new int[] {1, 2}) {
@@ -130,11 +122,12 @@ public final class TopologyBenchmark {
       for (int round = 0; round < rounds; round++) {
         // each further round first runs the serial core again: its p's speed-ups are over that
         // run (this VM's speed drifts over minutes), and a p's figure is their median
-        double serialOfRound = serialMedian;
+        double serialOfRound = median(serialMs);
         if (round > 0) {
           List<Double> again = new ArrayList<>();
-          serialPass(config, readings, again, new ArrayList<>());
+          serialCpu = serialCpu.plus(serialRound(config, readings, again, new ArrayList<>()));
           serialOfRound = median(again);
+          serialMs.addAll(again);
           probes.add(CpuProbe.twoThreadSpeedUp());
         }
         double probe = probes.get(round);
@@ -154,6 +147,12 @@ public final class TopologyBenchmark {
               share.jitPerStep());
         }
       }
+      double serialMedian = median(serialMs);
+      System.out.printf(Locale.ROOT,
+          "serial,%d,%.1f,%.1f,1.00,%.1f,%.1f,0,0,0,,,,%.1f,%.1f,%.1f,%.1f,%.1f%n",
+          serialMs.size() / rounds, serialMedian, mean(serialMs), serialMedian, serialMedian,
+          mean(serialEvaluations), sd(serialEvaluations), serialCpu.taskPerStep(),
+          serialCpu.otherPerStep(), serialCpu.jitPerStep());
       System.out.printf(Locale.ROOT, "cpu-probe-2-threads,,,,%.2f,,,,,,,,,,,,,%n",
           median(probes));
       for (int p : ps) {
@@ -256,6 +255,15 @@ public final class TopologyBenchmark {
   }
 
   /** One pass of the serial core: its ms and score evaluations per particle, by processed reading. */
+  /** One measured pass of the serial core, with its thread's CPU and the rest's meanwhile. */
+  private static Share serialRound(SlamConfig config, List<LaserReading> readings,
+      List<Double> ms, List<Double> evaluations) {
+    return CpuSplit.onThisThread(() -> {
+      serialPass(config, readings, ms, evaluations);
+      return ms.size();
+    });
+  }
+
   private static void serialPass(SlamConfig config, List<LaserReading> readings, List<Double> ms,
       List<Double> evaluations) {
     SlamProcessor serial = new SlamProcessor(config);
