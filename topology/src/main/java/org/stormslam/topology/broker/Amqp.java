@@ -1,5 +1,6 @@
 package org.stormslam.topology.broker;
 
+import com.rabbitmq.client.AMQP;
 import com.rabbitmq.client.Channel;
 import com.rabbitmq.client.Connection;
 import com.rabbitmq.client.ConnectionFactory;
@@ -93,6 +94,34 @@ public final class Amqp {
       m = e.getCause().toString();
     }
     return e.getClass().getSimpleName() + (m == null ? "" : ": " + m);
+  }
+
+  /** A delete on a channel of its own. */
+  @FunctionalInterface
+  public interface Delete {
+    void on(Channel channel) throws IOException;
+  }
+
+  /**
+   * Runs {@code delete} on a channel of its own on {@code connection}: a "not found" (404, which
+   * closes the channel) means what it deletes is gone already, and is no error.
+   */
+  public static void deleteIfThere(Connection connection, Delete delete)
+      throws IOException, TimeoutException {
+    Channel channel = connection.createChannel();
+    try {
+      delete.on(channel);
+    } catch (IOException e) {
+      if (!(e.getCause() instanceof ShutdownSignalException s
+          && s.getReason() instanceof AMQP.Channel.Close close
+          && close.getReplyCode() == AMQP.NOT_FOUND)) {
+        throw e;
+      }
+    } finally {
+      if (channel.isOpen()) {
+        channel.close();
+      }
+    }
   }
 
   /** A connection of its own and the channel consuming on it. */

@@ -154,7 +154,9 @@ public final class AmqpParticleTransport implements ParticleTransport {
 
   /**
    * Deletes what a session of {@code taskCount} tasks left on the broker at {@code amqpUrl}
-   * (its topology was killed before the session's end), without declaring anything first.
+   * (its topology was killed before the session's end), without declaring anything first. What
+   * is gone already (the session ended in time) is no error: a broker that answers "not found"
+   * to a delete (Qpid does, RabbitMQ does not) closes the channel, so each delete has its own.
    */
   public static void deleteLeftovers(String amqpUrl, String session, int taskCount,
       Duration timeout) throws TransportException {
@@ -162,7 +164,11 @@ public final class AmqpParticleTransport implements ParticleTransport {
     Connection connection = null;
     try {
       connection = Amqp.connect(factory, "stormslam-cleanup-" + session);
-      delete(connection.createChannel(), session, taskCount);
+      for (int t = 0; t < taskCount; t++) {
+        String queue = taskQueue(session, t);
+        Amqp.deleteIfThere(connection, channel -> channel.queueDelete(queue));
+      }
+      Amqp.deleteIfThere(connection, channel -> channel.exchangeDelete(assignExchange(session)));
     } catch (Exception e) {
       throw new TransportException("cannot delete the queues of session " + session + " at "
           + factory.getHost() + ":" + factory.getPort() + ": " + Amqp.describe(e), e);

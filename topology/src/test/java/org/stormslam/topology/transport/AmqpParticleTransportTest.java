@@ -10,6 +10,7 @@ import static org.stormslam.topology.testing.Sinks.bytes;
 import com.rabbitmq.client.Channel;
 import com.rabbitmq.client.Connection;
 import com.rabbitmq.client.ConnectionFactory;
+import java.io.IOException;
 import java.time.Duration;
 import java.util.ArrayList;
 import java.util.List;
@@ -145,6 +146,25 @@ class AmqpParticleTransportTest {
     }
     TransportException e = assertThrows(TransportException.class, () -> t.sendToTask(1, bytes("x")));
     assertTrue(e.getMessage().contains("not routed"), e.getMessage());
+  }
+
+  @Test
+  void leftoversAreDeletedAndWhatIsGoneAlreadyIsNoError(TestInfo info) throws Exception {
+    String session = session(info);
+    open(session, 2);
+    AmqpParticleTransport.deleteLeftovers(broker.amqpUrl(), session, 2, TIMEOUT);
+    ConnectionFactory f = new ConnectionFactory();
+    f.setUri(broker.amqpUrl());
+    try (Connection c = f.newConnection()) {
+      for (int t = 0; t < 2; t++) {
+        String queue = AmqpParticleTransport.taskQueue(session, t);
+        Channel ch = c.createChannel();
+        // the broker answers a passive declare of a queue that is not there with a 404
+        assertThrows(IOException.class, () -> ch.queueDeclarePassive(queue), queue);
+      }
+    }
+    // the session ended in time and deleted them itself: nothing left, and no error
+    AmqpParticleTransport.deleteLeftovers(broker.amqpUrl(), session, 2, TIMEOUT);
   }
 
   @Test
