@@ -330,8 +330,7 @@ def main() -> None:
     save(fig, out / "model.png")
 
     within = [abs(r[4]) <= 10 for r in check if r[0] == "local" and r[1] <= 4]
-    busy = [(r.task_cpu_ms + r.other_cpu_ms) / r.median_ms for r in local.runs.values()
-            if r.p >= 2 and not math.isnan(r.task_cpu_ms + r.other_cpu_ms)]
+    busy = [r[5] for r in cpu_rows if r[0] >= 2]
     busy_text = f"{min(busy):.2f}–{max(busy):.2f}" if busy else "not measured"
     probe_text = (f"{local.probe:.2f} (the cluster's runs took none of their own)" if math.isnan(clusters.probe)
                   else f"{local.probe:.2f} in the local series, {cluster_probe:.2f} beside the cluster")

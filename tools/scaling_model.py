@@ -55,7 +55,7 @@ class ScalingModel:
     c: compute per particle and reading (the p = 1 run's task compute / N); cores: the CPUs
     there are (here the machine's two, on the paper's cluster one per task: c·N and r(p) are
     CPU time, and the runs' CPU ÷ time shows both CPUs busy where the two-thread probe, a pure
-    arithmetic loop whose two threads slow each other down, reads 1.8–1.9); r(p) = r_a +
+    arithmetic loop whose two threads slow each other down, reads 1.5–1.9); r(p) = r_a +
     r_b·p: the CPU per reading beyond the particles' own — the other bolts, Storm's, the
     broker's and ZooKeeper's threads, the JIT, the GC, the tasks' tuple handling — which shares
     the cores with the tasks (fitted to the measured task and other CPU less c·N); so a task is

@@ -122,8 +122,10 @@ public final class TopologyBenchmark {
       for (int round = 0; round < rounds; round++) {
         // each further round first runs the serial core again: its p's speed-ups are over that
         // run (this VM's speed drifts over minutes), and a p's figure is their median
-        double serialOfRound = median(serialMs);
-        if (round > 0) {
+        double serialOfRound;
+        if (round == 0) {
+          serialOfRound = median(serialMs);
+        } else {
           List<Double> again = new ArrayList<>();
           serialCpu = serialCpu.plus(serialRound(config, readings, again, new ArrayList<>()));
           serialOfRound = median(again);
@@ -254,7 +256,6 @@ public final class TopologyBenchmark {
     return median(ms);
   }
 
-  /** One pass of the serial core: its ms and score evaluations per particle, by processed reading. */
   /** One measured pass of the serial core, with its thread's CPU and the rest's meanwhile. */
   private static Share serialRound(SlamConfig config, List<LaserReading> readings,
       List<Double> ms, List<Double> evaluations) {
@@ -264,6 +265,7 @@ public final class TopologyBenchmark {
     });
   }
 
+  /** One pass of the serial core: its ms and score evaluations per particle, by processed reading. */
   private static void serialPass(SlamConfig config, List<LaserReading> readings, List<Double> ms,
       List<Double> evaluations) {
     SlamProcessor serial = new SlamProcessor(config);

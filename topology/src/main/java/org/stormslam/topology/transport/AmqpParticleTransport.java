@@ -8,6 +8,7 @@ import com.rabbitmq.client.ConnectionFactory;
 import java.io.IOException;
 import java.time.Duration;
 import java.util.concurrent.BlockingQueue;
+import java.util.concurrent.TimeoutException;
 import org.stormslam.topology.broker.Amqp;
 import org.stormslam.topology.broker.ConfirmedPublisher;
 import org.stormslam.topology.broker.TransportException;
@@ -146,17 +147,16 @@ public final class AmqpParticleTransport implements ParticleTransport {
   @Override
   public void deleteSession() {
     try {
-      delete(publisher.channel(), session, taskCount);
-    } catch (IOException | RuntimeException e) {
+      delete(connection, session, taskCount);
+    } catch (IOException | TimeoutException | RuntimeException e) {
       // nothing left to clean up with
     }
   }
 
   /**
    * Deletes what a session of {@code taskCount} tasks left on the broker at {@code amqpUrl}
-   * (its topology was killed before the session's end), without declaring anything first. What
-   * is gone already (the session ended in time) is no error: a broker that answers "not found"
-   * to a delete (Qpid does, RabbitMQ does not) closes the channel, so each delete has its own.
+   * (its topology was killed before the session's end), without declaring anything first; what
+   * the session deleted itself (it ended in time) is no error.
    */
   public static void deleteLeftovers(String amqpUrl, String session, int taskCount,
       Duration timeout) throws TransportException {
@@ -164,11 +164,7 @@ public final class AmqpParticleTransport implements ParticleTransport {
     Connection connection = null;
     try {
       connection = Amqp.connect(factory, "stormslam-cleanup-" + session);
-      for (int t = 0; t < taskCount; t++) {
-        String queue = taskQueue(session, t);
-        Amqp.deleteIfThere(connection, channel -> channel.queueDelete(queue));
-      }
-      Amqp.deleteIfThere(connection, channel -> channel.exchangeDelete(assignExchange(session)));
+      delete(connection, session, taskCount);
     } catch (Exception e) {
       throw new TransportException("cannot delete the queues of session " + session + " at "
           + factory.getHost() + ":" + factory.getPort() + ": " + Amqp.describe(e), e);
@@ -179,12 +175,18 @@ public final class AmqpParticleTransport implements ParticleTransport {
     }
   }
 
-  private static void delete(Channel channel, String session, int taskCount)
-      throws IOException {
+  /**
+   * The session's task queues and exchange, each deleted on a channel of its own: what is gone
+   * already is no error (a broker that answers "not found" — Qpid does, RabbitMQ does not —
+   * closes the channel).
+   */
+  private static void delete(Connection connection, String session, int taskCount)
+      throws IOException, TimeoutException {
     for (int t = 0; t < taskCount; t++) {
-      channel.queueDelete(taskQueue(session, t));
+      String queue = taskQueue(session, t);
+      Amqp.deleteIfThere(connection, channel -> channel.queueDelete(queue));
     }
-    channel.exchangeDelete(assignExchange(session));
+    Amqp.deleteIfThere(connection, channel -> channel.exchangeDelete(assignExchange(session)));
   }
 
   private void checkTask(int taskId) {
