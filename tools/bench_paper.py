@@ -303,10 +303,15 @@ def main() -> None:
     # the CPUs the local series ran on (its CSV's first line), both modes' machine
     cpus = local.cpus or cores()
     model = ScalingModel.fit(local, n, cpus, transfers=resample)
+    # the cluster's check takes what was measured there: its I/O per step (its tuples cross the
+    # hosts' links, local mode's stay in one JVM) and the compute per particle of its minutes (this
+    # VM's speed drifts: c scaled by the serial core run beside it over the local series' serial)
+    cluster_model = model.with_io(cluster.values()) if cluster else model
+    cluster_c = model.c * cluster_serial_ms / local.serial_ms
     check = []
-    for mode, runs in (("local", local.runs), ("cluster", cluster)):
+    for mode, runs, m, c in (("local", local.runs, model, model.c), ("cluster", cluster, cluster_model, cluster_c)):
         for r in sorted(runs.values(), key=lambda r: r.p):
-            predicted = model.predict(r.p, n, cpus, PAPER_BANDWIDTH_BYTES_PER_MS)
+            predicted = m.predict(r.p, n, cpus, PAPER_BANDWIDTH_BYTES_PER_MS, c=c)
             check.append([mode, r.p, r.median_ms, predicted, 100 * (predicted - r.median_ms) / r.median_ms])
     paper_c = PAPER_TABLE2[(640, 0)][100] / 100
     paper_rows = []
@@ -424,7 +429,10 @@ def main() -> None:
         f"cores = this machine's {cpus} CPUs (the probe read {local.probe:.2f}; the p ≥ 2 runs' CPU ÷ time "
         f"{busy_text}).",
         "",
-        "Check against this machine:",
+        "Check against this machine; the cluster's rows with the I/O measured there, "
+        f"io(p) = {cluster_model.io_a:.2f} {'+' if cluster_model.io_b >= 0 else '−'} {abs(cluster_model.io_b):.2f}·p ms, "
+        f"and c = {cluster_c:.2f} ms (the serial core beside the cluster took {cluster_serial_ms:.1f} ms, "
+        f"the local series' {local.serial_ms:.1f}):",
         "",
         "| mode | p | measured ms | model ms | error |",
         "|---|---|---|---|---|",

@@ -2,7 +2,7 @@
 
 import math
 
-from scaling_model import LocalBench, Run, ScalingModel
+from scaling_model import LocalBench, Run, ScalingModel, normal_order_statistic
 
 
 def run(p, median, compute, imbalance, io, resamplings=0, bytes_per_resampling=0.0, steps=10,
@@ -33,10 +33,29 @@ def test_the_rest_of_a_readings_work_shares_the_cores_with_the_tasks():
     assert model.predict(8, 100, cores=2, bandwidth=1.0) == 80.0
 
 
-def test_the_slowest_task_leads_by_sigma_times_the_spread_of_its_particle_count():
+def test_the_expected_order_statistics_of_normals_are_the_known_ones():
+    assert math.isclose(normal_order_statistic(1, 2), 1 / math.sqrt(math.pi), rel_tol=1e-9)
+    assert math.isclose(normal_order_statistic(1, 3), 3 / (2 * math.sqrt(math.pi)), rel_tol=1e-9)
+    assert abs(normal_order_statistic(2, 3)) < 1e-9
+    assert math.isclose(normal_order_statistic(4, 4), -normal_order_statistic(1, 4), rel_tol=1e-9)
+    assert normal_order_statistic(1, 1) == 0.0
+
+
+def test_with_a_core_each_the_slowest_task_leads_by_the_expected_largest_of_their_costs():
     model = ScalingModel(c=1.0, sigma=0.5, io_a=0.0, io_b=0.0, phi=0.0, beta=0.0)
     lead = model.predict(4, 100, cores=4, bandwidth=1.0) - 25.0
-    assert math.isclose(lead, 0.5 * math.sqrt(2 * 25 * math.log(4)))
+    assert math.isclose(lead, 0.5 * math.sqrt(25) * normal_order_statistic(1, 4))
+
+
+def test_with_more_tasks_than_cores_a_core_idles_only_once_fewer_tasks_are_left():
+    model = ScalingModel(c=1.0, sigma=0.5, io_a=0.0, io_b=0.0, phi=0.0, beta=0.0)
+    # two cores shared by four tasks: the second core idles while the costliest task finishes
+    # what it has beyond the second costliest; the step's extra is half that
+    gap = normal_order_statistic(1, 4) - normal_order_statistic(2, 4)
+    assert math.isclose(model.predict(4, 100, cores=2, bandwidth=1.0) - 50.0, 0.5 * math.sqrt(25) * gap / 2)
+    assert model.predict(4, 100, cores=2, bandwidth=1.0) < model.predict(2, 100, cores=2, bandwidth=1.0)
+    # one core: it never idles, whatever the spread
+    assert model.predict(4, 100, cores=1, bandwidth=1.0) == 100.0
 
 
 def test_map_transfer_grows_with_the_share_of_particles_that_change_task():
@@ -53,7 +72,7 @@ def test_the_fit_recovers_the_parameters_of_measurements_made_by_the_model():
     n = 60
     runs = {}
     for p in (1, 2, 3, 4):
-        lead = truth.sigma * math.sqrt(2 * (n / p) * math.log(p)) if p > 1 else 0.0
+        lead = truth.lead(p, n, cores=p)
         moved = truth.beta * n * (1 - 1 / p)
         rest = truth.rest_a + truth.rest_b * p
         # the tasks' threads take a third of the rest (their tuple handling), the others the remainder
@@ -74,9 +93,18 @@ def test_without_measured_cpu_the_rest_is_left_out():
 
 def test_the_spread_of_particle_costs_is_fitted_where_each_task_has_a_core():
     n = 60
-    lead2 = 0.5 * math.sqrt(2 * (n / 2) * math.log(2))
+    lead2 = 0.5 * math.sqrt(n / 2) * normal_order_statistic(1, 2)
     runs = {1: run(1, 60.0, 60.0, 0.0, 1.0), 2: run(2, 30.0 + lead2, 30.0, lead2, 1.0),
             # four tasks on two cores: a descheduled task lags far more than its particles explain
             4: run(4, 40.0, 15.0, 25.0, 1.0)}
     fitted = ScalingModel.fit(LocalBench(serial_ms=60.0, serial_evaluations=(0, 0), probe=1.9, runs=runs), n, cores=2)
     assert math.isclose(fitted.sigma, 0.5)
+
+
+def test_the_io_of_other_runs_replaces_the_fitted_line_and_nothing_else():
+    model = ScalingModel(c=1.0, sigma=0.5, io_a=1.0, io_b=0.5, phi=0.0, beta=0.0, rest_a=3.0)
+    cluster = [run(p, 0.0, 0.0, 0.0, 2.0 + 4.0 * p) for p in (1, 2, 3)]
+    there = model.with_io(cluster)
+    assert (there.io_a, there.io_b) == (2.0, 4.0)
+    assert math.isclose(there.predict(2, 100, cores=2, bandwidth=1.0) - model.predict(2, 100, cores=2, bandwidth=1.0),
+                        (2.0 + 4.0 * 2) - (1.0 + 0.5 * 2))

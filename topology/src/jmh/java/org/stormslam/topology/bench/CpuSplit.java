@@ -5,6 +5,7 @@ import java.lang.management.ManagementFactory;
 import java.lang.management.ThreadInfo;
 import java.lang.management.ThreadMXBean;
 import java.util.ArrayList;
+import java.util.Comparator;
 import java.util.HashMap;
 import java.util.List;
 import java.util.Map;
@@ -27,9 +28,11 @@ final class CpuSplit {
   /** CPU ms of the tasks, of the rest and of the JIT (part of the rest) over some readings. */
   record Share(double taskCpuMs, double otherCpuMs, double jitMs, int steps) {
 
-    Share plus(Share o) {
-      return new Share(taskCpuMs + o.taskCpuMs, otherCpuMs + o.otherCpuMs, jitMs + o.jitMs,
-          steps + o.steps);
+    /** The median of some rounds' shares by their CPU per reading, tasks and rest together. */
+    static Share medianOf(List<Share> rounds) {
+      List<Share> sorted = new ArrayList<>(rounds);
+      sorted.sort(Comparator.comparingDouble(s -> s.taskPerStep() + s.otherPerStep()));
+      return sorted.get(sorted.size() / 2);
     }
 
     double taskPerStep() {

@@ -37,7 +37,7 @@ import org.stormslam.topology.testing.WireGateway;
 /**
  * The paper's speed-up experiment in local mode: the serial core and then the topology at
  * p = 1 … 4 ScanMatcher tasks on the same readings, in one JVM, every reading processed (the
- * paper's Simbad setting by default), both after an unmeasured warm-up run. Prints, per run,
+ * paper's Simbad setting by default), both after unmeasured warm-up runs. Prints, per run,
  * the median and mean time per processed reading, the speed-up over the serial core, the
  * median I/O overhead (total − max task compute − resampling compute), the median imbalance,
  * the map bytes moved per resampling, the median GC time and the score evaluations per particle
@@ -49,7 +49,9 @@ import org.stormslam.topology.testing.WireGateway;
  * the KEY=VALUE pairs override the file's parameters (as {@code --set} does); with R rounds
  * (default 1) the p runs are repeated R times, each round after a serial run of its own, and a
  * p's speed-up is the median of its rounds' (its other columns, and the serial row's, pool the
- * rounds' steps); see tools/bench-topology.sh and tools/bench-paper.sh.
+ * rounds' steps, but for the CPU per reading: the median round's, as a round on a slow minute of
+ * this VM takes more CPU for the same work, and its mean would not go with a median time); see
+ * tools/bench-topology.sh and tools/bench-paper.sh.
  */
 public final class TopologyBenchmark {
 
@@ -91,7 +93,8 @@ public final class TopologyBenchmark {
     // the serial core's steps and CPU, pooled over the rounds (each round runs it once)
     List<Double> serialMs = new ArrayList<>();
     List<Double> serialEvaluations = new ArrayList<>();
-    Share serialCpu = serialRound(config, readings, serialMs, serialEvaluations);
+    List<Share> serialCpu = new ArrayList<>(List.of(serialRound(config, readings, serialMs,
+        serialEvaluations)));
     // columns after bytes_per_resampling were added later: readers of the older ones keep working
     System.out.println("run,steps,median_ms,mean_ms,speedup_median,compute_max_median_ms,"
         + "compute_mean_median_ms,io_median_ms,imbalance_median_ms,transfer_median_ms,"
@@ -110,15 +113,21 @@ public final class TopologyBenchmark {
         CuratorFramework zk = CuratorFrameworkFactory.newClient(stack.zkConnect(),
             new RetryNTimes(3, 200))) {
       zk.start();
-      // like the serial core's, the topology's code is warmed up by one unmeasured run first.
-      // More do not make the JIT quiet: each topology's start and end, and Storm's, the broker's
-      // and ZooKeeper's periodic work, keep it compiling for 5–12% of a run's time over five
-      // warm-up runs (-XX:+PrintCompilation: Storm, Qpid and ZooKeeper code; the particle
-      // updates' methods stay compiled); the jit_ms column shows what it takes
-      run(stack, zk, config, readings, ps[0], "bench-warmup");
+      // like the serial core's, the topology's code is warmed up by unmeasured runs first: one
+      // at each p, since the code a step runs once per task and reading (a tuple's handling, the
+      // maps moved between tasks, which p = 1 never does) is far from compiled after one run of
+      // 100 readings (one warm-up at p = 1 left round 1 of every p taking 20–50 ms of JIT and
+      // up to a third more task CPU per reading than rounds 2 and 3). More do not make the JIT
+      // quiet: each topology's start and end, and Storm's, the broker's and ZooKeeper's periodic
+      // work, keep it compiling for 5–12% of a run's time over five warm-up runs
+      // (-XX:+PrintCompilation: Storm, Qpid and ZooKeeper code; the particle updates' methods
+      // stay compiled); the jit_ms column shows what it takes
+      for (int p : ps) {
+        run(stack, zk, config, readings, p, "bench-warmup-p" + p);
+      }
       Map<Integer, List<PoseReply>> replies = new LinkedHashMap<>();
       Map<Integer, List<Double>> speedUps = new LinkedHashMap<>();
-      Map<Integer, Share> cpu = new LinkedHashMap<>();
+      Map<Integer, List<Share>> cpu = new LinkedHashMap<>();
       for (int round = 0; round < rounds; round++) {
         // each further round first runs the serial core again: its p's speed-ups are over that
         // run (this VM's speed drifts over minutes), and a p's figure is their median
@@ -127,7 +136,7 @@ public final class TopologyBenchmark {
           serialOfRound = median(serialMs);
         } else {
           List<Double> again = new ArrayList<>();
-          serialCpu = serialCpu.plus(serialRound(config, readings, again, new ArrayList<>()));
+          serialCpu.add(serialRound(config, readings, again, new ArrayList<>()));
           serialOfRound = median(again);
           serialMs.addAll(again);
           probes.add(CpuProbe.twoThreadSpeedUp());
@@ -138,7 +147,7 @@ public final class TopologyBenchmark {
           List<PoseReply> ofRound = processed(run(stack, zk, config, readings, p,
               "bench-p" + p + "-r" + round));
           Share share = split.share(ofRound.size());
-          cpu.merge(p, share, Share::plus);
+          cpu.computeIfAbsent(p, k -> new ArrayList<>()).add(share);
           replies.computeIfAbsent(p, k -> new ArrayList<>()).addAll(ofRound);
           double m = median(timings(ofRound, "total_ms"));
           speedUps.computeIfAbsent(p, k -> new ArrayList<>()).add(serialOfRound / m);
@@ -150,11 +159,12 @@ public final class TopologyBenchmark {
         }
       }
       double serialMedian = median(serialMs);
+      Share serialShare = Share.medianOf(serialCpu);
       System.out.printf(Locale.ROOT,
           "serial,%d,%.1f,%.1f,1.00,%.1f,%.1f,0,0,0,,,,%.1f,%.1f,%.1f,%.1f,%.1f%n",
           serialMs.size() / rounds, serialMedian, mean(serialMs), serialMedian, serialMedian,
-          mean(serialEvaluations), sd(serialEvaluations), serialCpu.taskPerStep(),
-          serialCpu.otherPerStep(), serialCpu.jitPerStep());
+          mean(serialEvaluations), sd(serialEvaluations), serialShare.taskPerStep(),
+          serialShare.otherPerStep(), serialShare.jitPerStep());
       System.out.printf(Locale.ROOT, "cpu-probe-2-threads,,,,%.2f,,,,,,,,,,,,,%n",
           median(probes));
       for (int p : ps) {
@@ -169,6 +179,7 @@ public final class TopologyBenchmark {
         }
         List<Double> total = timings(steps, "total_ms");
         List<Double> evaluations = timings(steps, "score_evaluations");
+        Share share = Share.medianOf(cpu.get(p));
         evaluations.replaceAll(e -> e / config.particles());
         System.out.printf(Locale.ROOT,
             "p=%d,%d,%.1f,%.1f,%.2f,%.1f,%.1f,%.2f,%.2f,%.2f,%d,%.0f,%.1f,%.1f,%.1f"
@@ -178,8 +189,8 @@ public final class TopologyBenchmark {
             median(timings(steps, "io_ms")), median(timings(steps, "imbalance_ms")),
             median(timings(steps, "transfer_ms")), resamplings / rounds,
             resamplings == 0 ? 0 : bytes / resamplings, median(timings(steps, "gc_ms")),
-            mean(evaluations), sd(evaluations), cpu.get(p).taskPerStep(),
-            cpu.get(p).otherPerStep(), cpu.get(p).jitPerStep());
+            mean(evaluations), sd(evaluations), share.taskPerStep(), share.otherPerStep(),
+            share.jitPerStep());
       }
     }
     System.exit(0);
