@@ -90,7 +90,8 @@ public final class TopologyBenchmark {
     for (int pass = 0; pass < warmups; pass++) {
       serialPass(config, readings, new ArrayList<>(), new ArrayList<>());
     }
-    // the serial core's steps and CPU, pooled over the rounds (each round runs it once)
+    // the serial core's steps, pooled over the rounds, and its CPU per round (each round runs it
+    // once)
     List<Double> serialMs = new ArrayList<>();
     List<Double> serialEvaluations = new ArrayList<>();
     List<Share> serialCpu = new ArrayList<>(List.of(serialRound(config, readings, serialMs,
