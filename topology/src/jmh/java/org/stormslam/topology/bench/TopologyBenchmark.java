@@ -114,17 +114,22 @@ public final class TopologyBenchmark {
         CuratorFramework zk = CuratorFrameworkFactory.newClient(stack.zkConnect(),
             new RetryNTimes(3, 200))) {
       zk.start();
-      // like the serial core's, the topology's code is warmed up by unmeasured runs first: one
-      // at each p, since the code a step runs once per task and reading (a tuple's handling, the
-      // maps moved between tasks, which p = 1 never does) is far from compiled after one run of
-      // 100 readings (one warm-up at p = 1 left round 1 of every p taking 20–50 ms of JIT and
-      // up to a third more task CPU per reading than rounds 2 and 3). More do not make the JIT
+      // like the serial core's, the topology's code is warmed up by unmeasured runs first: at the
+      // fewest tasks and at the most, since the code a step runs once per task and reading (a
+      // tuple's handling, the maps moved between tasks, which p = 1 never does) is far from
+      // compiled after one run of 100 readings at p = 1 (that warm-up left round 1 of every p
+      // taking 20–50 ms of JIT and up to a third more task CPU per reading than rounds 2 and 3),
+      // and runs most often with the most tasks (one at every p, as tried, made round 1 like the
+      // others but cost --quick two minutes of its ten). More do not make the JIT
       // quiet: each topology's start and end, and Storm's, the broker's and ZooKeeper's periodic
       // work, keep it compiling for 5–12% of a run's time over five warm-up runs
       // (-XX:+PrintCompilation: Storm, Qpid and ZooKeeper code; the particle updates' methods
       // stay compiled); the jit_ms column shows what it takes
-      for (int p : ps) {
-        run(stack, zk, config, readings, p, "bench-warmup-p" + p);
+      int fewest = Arrays.stream(ps).min().orElseThrow();
+      int most = Arrays.stream(ps).max().orElseThrow();
+      run(stack, zk, config, readings, fewest, "bench-warmup-p" + fewest);
+      if (most != fewest) {
+        run(stack, zk, config, readings, most, "bench-warmup-p" + most);
       }
       Map<Integer, List<PoseReply>> replies = new LinkedHashMap<>();
       Map<Integer, List<Double>> speedUps = new LinkedHashMap<>();
