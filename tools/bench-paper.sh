@@ -76,13 +76,14 @@ topology local-resample maxScoreEvaluations=0 resampleThreshold=1 $SHORT_PS # Fi
 say "cluster: 2 simulated hosts ($(date -u +%H:%M:%S))"
 head -n "$READINGS" "$SIMBAD" >"$RAW/simbad-$READINGS.txt"
 started=0
+# set before the up: a cluster that came only partly up is taken down too
+trap 'if ((started)); then tools/cluster.sh down >"$RAW/cluster-down.log" 2>&1; fi' EXIT
 if ! tools/cluster.sh status 2>&1 | grep -q "nimbus running"; then
   tools/ci-services.sh >"$RAW/services.log" 2>&1
+  started=1
   # the paper's network: 1 Gbit per host
   tools/cluster.sh up --supervisors 2 --bandwidth 1gbit >"$RAW/cluster-up.log" 2>&1 || { tail -5 "$RAW/cluster-up.log" >&2; exit 1; }
-  started=1
 fi
-trap 'if ((started)); then tools/cluster.sh down >"$RAW/cluster-down.log" 2>&1; fi' EXIT
 # the cluster's speed-ups are over the serial core run here and now, beside the cluster (its
 # daemons idle), not over the local series' serial pass; each round runs the two-thread probe,
 # the serial core (with the workers' collector, tools/cluster.sh's worker.childopts, not the

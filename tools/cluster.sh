@@ -239,8 +239,13 @@ start_daemon() { # NAME HOST STORM_HOME LOG_DIR HEAP MAIN [ARGS...]
 
 await_port() { # NAME ADDRESS PORT SECONDS LOG
   local t0=$SECONDS
-  wait_for "port_open $2 $3 || exited $1" "$4" && ! exited "$1" && port_open "$2" "$3" ||
-    die "$1 is not listening on $2:$3 after $4 s$(exited "$1" && echo ' (it exited)'); see $5"
+  wait_for "port_open $2 $3 || exited $1" "$4"
+  if ! port_open "$2" "$3"; then
+    # the time it really waited, and whether the daemon is gone now: a bench run once stopped
+    # here within a second of the start, "after 60 s", with Nimbus alive and soon listening
+    die "$1 is not listening on $2:$3 after $((SECONDS - t0)) s (of $4)$(exited "$1" &&
+      echo ", its pid $(cat "$RUN/$1.pid" 2>/dev/null) is gone" || echo ", though it runs"); see $5"
+  fi
   say "$1 ready on $2:$3 ($((SECONDS - t0)) s)"
 }
 
