@@ -69,7 +69,7 @@ public final class RunOutputs {
     } else {
       Files.deleteIfExists(clf); // an earlier run's would not belong to these outputs
     }
-    return notFlaser;
+    return notFlaser.map(why -> why + "; trajectory.tum has the corrected poses");
   }
 
   /** {@code config.yaml}: the parameters a run used. */

@@ -6,6 +6,7 @@ import java.nio.charset.StandardCharsets;
 import java.nio.file.Files;
 import java.nio.file.Path;
 import java.util.List;
+import java.util.Locale;
 import java.util.Optional;
 import org.stormslam.core.geometry.Pose2D;
 import org.stormslam.core.geometry.StampedPose;
@@ -91,9 +92,16 @@ public final class CarmenLogWriter {
         CarmenLogReader.flaserGeometry(laser.beamCount(), laser.rangeMax(), laser.mounting());
     if (Math.abs(laser.angleMin() - implied.angleMin()) > ANGLE_TOLERANCE
         || Math.abs(laser.angleIncrement() - implied.angleIncrement()) > ANGLE_TOLERANCE) {
-      return "FLASER implies angleMin " + implied.angleMin() + " and increment "
-          + implied.angleIncrement() + " for " + laser.beamCount() + " beams; this laser has "
-          + laser.angleMin() + " and " + laser.angleIncrement();
+      // in degrees and beams: the usual mismatch is Simbad's beams on the edges of their
+      // sectors, half a beam from where a reader would put them
+      return String.format(Locale.ROOT,
+          "a FLASER line has no beam angles, and a reader would spread %d beams from %.3f° every"
+              + " %.4f°, but this laser's start at %.3f° every %.4f° (its first beam %+.2f beams"
+              + " off)",
+          laser.beamCount(), Math.toDegrees(implied.angleMin()),
+          Math.toDegrees(implied.angleIncrement()), Math.toDegrees(laser.angleMin()),
+          Math.toDegrees(laser.angleIncrement()),
+          (laser.angleMin() - implied.angleMin()) / laser.angleIncrement());
     }
     if (laser.mounting().y() != 0 || laser.mounting().theta() != 0) {
       return "FLASER can only express a laser mounted straight ahead, (d, 0, 0), not "

@@ -88,6 +88,9 @@ class CarmenLogWriterTest {
     LaserReading r = new LaserReading(0, Pose2D.ZERO, simbadLike, new float[4]);
     String msg = assertThrows(IllegalArgumentException.class, () -> CarmenLogWriter.writeCorrected(
         List.of(r), List.of(new StampedPose(0, Pose2D.ZERO)), dir.resolve("x.clf"))).getMessage();
-    assertTrue(msg.contains("FLASER implies angleMin"), msg);
+    // FLASER puts 4 beams at -67.5°, -22.5°, 22.5°, 67.5°; these are half a beam clockwise
+    assertTrue(msg.contains("4 beams from -67.500° every 45.0000°"), msg);
+    assertTrue(msg.contains("start at -90.000° every 45.0000° (its first beam -0.50 beams off)"),
+        msg);
   }
 }
