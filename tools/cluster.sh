@@ -239,7 +239,7 @@ start_daemon() { # NAME HOST STORM_HOME LOG_DIR HEAP MAIN [ARGS...]
 
 await_port() { # NAME ADDRESS PORT SECONDS LOG
   local t0=$SECONDS
-  wait_for "port_open $2 $3 || exited $1" "$4"
+  wait_for "port_open $2 $3 || exited $1" "$4" || true
   if ! port_open "$2" "$3"; then
     # the time it really waited, and whether the daemon is gone now: a bench run once stopped
     # here within a second of the start, "after 60 s", with Nimbus alive and soon listening
