@@ -120,7 +120,7 @@ public final class TopologyBenchmark {
       // compiled after one run of 100 readings at p = 1 (that warm-up left round 1 of every p
       // taking 20–50 ms of JIT and up to a third more task CPU per reading than rounds 2 and 3),
       // and runs most often with the most tasks (one at every p, as tried, made round 1 like the
-      // others but cost --quick two minutes of its ten). More do not make the JIT quiet: each
+      // others but took --quick to 595 s of its 600). More do not make the JIT quiet: each
       // topology's start and end, and Storm's, the broker's and ZooKeeper's periodic work, keep
       // it compiling for 5–12% of a run's time over five warm-up runs (-XX:+PrintCompilation:
       // Storm, Qpid and ZooKeeper code; the particle updates' methods stay compiled); the jit_ms
