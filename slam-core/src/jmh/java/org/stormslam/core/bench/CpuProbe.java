@@ -1,6 +1,7 @@
 package org.stormslam.core.bench;
 
-import java.util.Arrays;
+import java.util.ArrayList;
+import java.util.List;
 import java.util.Locale;
 import java.util.concurrent.ExecutorService;
 import java.util.concurrent.Executors;
@@ -41,7 +42,7 @@ public final class CpuProbe {
       for (int k = 0; k < 3; k++) { // until the JIT has compiled the loop
         pool.submit(() -> arithmetic(ITERATIONS)).get();
       }
-      double[] ratios = new double[PAIRS];
+      List<Double> ratios = new ArrayList<>();
       for (int pair = 0; pair < PAIRS; pair++) {
         long t0 = System.nanoTime();
         pool.submit(() -> arithmetic(ITERATIONS)).get();
@@ -51,10 +52,9 @@ public final class CpuProbe {
         Future<Double> b = pool.submit(() -> arithmetic(ITERATIONS));
         a.get();
         b.get();
-        ratios[pair] = 2.0 * one / (System.nanoTime() - t0);
+        ratios.add(2.0 * one / (System.nanoTime() - t0));
       }
-      Arrays.sort(ratios);
-      return ratios[PAIRS / 2];
+      return Median.of(ratios);
     } finally {
       pool.shutdown();
     }

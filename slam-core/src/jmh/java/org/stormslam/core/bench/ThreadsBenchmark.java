@@ -59,8 +59,9 @@ public final class ThreadsBenchmark {
           r, ms[0][r], ms[1][r], speedUp, probe, speedUp / probe);
     }
     System.out.printf(Locale.ROOT, "median,%.1f,%.1f,%.2f,%.2f,%.2f%n",
-        median(Arrays.stream(ms[0]).boxed().toList()), median(Arrays.stream(ms[1]).boxed().toList()),
-        median(speedUps), median(probes), median(ratios));
+        Median.of(Arrays.stream(ms[0]).boxed().toList()),
+        Median.of(Arrays.stream(ms[1]).boxed().toList()),
+        Median.of(speedUps), Median.of(probes), Median.of(ratios));
   }
 
   /** Median ms per processed reading of one pass on {@code threads} threads. */
@@ -71,11 +72,6 @@ public final class ThreadsBenchmark {
         p.process(r).ifPresent(s -> ms.add(s.report().totalMs()));
       }
     }
-    return median(ms);
-  }
-
-  private static double median(List<Double> xs) {
-    double[] a = xs.stream().mapToDouble(Double::doubleValue).sorted().toArray();
-    return a.length == 0 ? Double.NaN : a[a.length / 2];
+    return Median.of(ms);
   }
 }

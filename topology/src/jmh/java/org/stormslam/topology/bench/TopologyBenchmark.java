@@ -15,6 +15,7 @@ import org.apache.curator.framework.CuratorFramework;
 import org.apache.curator.framework.CuratorFrameworkFactory;
 import org.apache.curator.retry.RetryNTimes;
 import org.stormslam.core.bench.CpuProbe;
+import org.stormslam.core.bench.Median;
 import org.stormslam.core.config.Parameter;
 import org.stormslam.core.config.SlamConfig;
 import org.stormslam.core.config.SlamConfigLoader;
@@ -139,11 +140,11 @@ public final class TopologyBenchmark {
         // run (this VM's speed drifts over minutes), and a p's figure is their median
         double serialOfRound;
         if (round == 0) {
-          serialOfRound = median(serialMs);
+          serialOfRound = Median.of(serialMs);
         } else {
           List<Double> again = new ArrayList<>();
           serialCpu.add(serialRound(config, readings, again, new ArrayList<>()));
-          serialOfRound = median(again);
+          serialOfRound = Median.of(again);
           serialMs.addAll(again);
           probes.add(CpuProbe.twoThreadSpeedUp());
         }
@@ -155,7 +156,7 @@ public final class TopologyBenchmark {
           Share share = split.share(ofRound.size());
           cpu.computeIfAbsent(p, k -> new ArrayList<>()).add(share);
           replies.computeIfAbsent(p, k -> new ArrayList<>()).addAll(ofRound);
-          double m = median(timings(ofRound, "total_ms"));
+          double m = Median.of(timings(ofRound, "total_ms"));
           speedUps.computeIfAbsent(p, k -> new ArrayList<>()).add(serialOfRound / m);
           System.out.printf(Locale.ROOT, "# round %d: serial %.1f ms, p=%d %.1f ms (%.2f, %.2f of"
               + " the round's probe %.2f); CPU per reading: tasks %.1f ms, the rest %.1f ms"
@@ -164,7 +165,7 @@ public final class TopologyBenchmark {
               share.jitPerStep());
         }
       }
-      double serialMedian = median(serialMs);
+      double serialMedian = Median.of(serialMs);
       Share serialShare = Share.medianOf(serialCpu);
       System.out.printf(Locale.ROOT,
           "serial,%d,%.1f,%.1f,1.00,%.1f,%.1f,0,0,0,,,,%.1f,%.1f,%.1f,%.1f,%.1f%n",
@@ -172,7 +173,7 @@ public final class TopologyBenchmark {
           mean(serialEvaluations), sd(serialEvaluations), serialShare.taskPerStep(),
           serialShare.otherPerStep(), serialShare.jitPerStep());
       System.out.printf(Locale.ROOT, "cpu-probe-2-threads,,,,%.2f,,,,,,,,,,,,,%n",
-          median(probes));
+          Median.of(probes));
       for (int p : ps) {
         List<PoseReply> steps = replies.get(p);
         double bytes = 0;
@@ -190,11 +191,12 @@ public final class TopologyBenchmark {
         System.out.printf(Locale.ROOT,
             "p=%d,%d,%.1f,%.1f,%.2f,%.1f,%.1f,%.2f,%.2f,%.2f,%d,%.0f,%.1f,%.1f,%.1f"
                 + ",%.1f,%.1f,%.1f%n",
-            p, total.size() / rounds, median(total), mean(total), median(speedUps.get(p)),
-            median(timings(steps, "compute_max_ms")), median(timings(steps, "compute_mean_ms")),
-            median(timings(steps, "io_ms")), median(timings(steps, "imbalance_ms")),
-            median(timings(steps, "transfer_ms")), resamplings / rounds,
-            resamplings == 0 ? 0 : bytes / resamplings, median(timings(steps, "gc_ms")),
+            p, total.size() / rounds, Median.of(total), mean(total), Median.of(speedUps.get(p)),
+            Median.of(timings(steps, "compute_max_ms")),
+            Median.of(timings(steps, "compute_mean_ms")),
+            Median.of(timings(steps, "io_ms")), Median.of(timings(steps, "imbalance_ms")),
+            Median.of(timings(steps, "transfer_ms")), resamplings / rounds,
+            resamplings == 0 ? 0 : bytes / resamplings, Median.of(timings(steps, "gc_ms")),
             mean(evaluations), sd(evaluations), share.taskPerStep(), share.otherPerStep(),
             share.jitPerStep());
       }
@@ -270,7 +272,7 @@ public final class TopologyBenchmark {
       step++;
     }
     pool.shutdown();
-    return median(ms);
+    return Median.of(ms);
   }
 
   /** One measured pass of the serial core, with its thread's CPU and the rest's meanwhile. */
@@ -309,11 +311,6 @@ public final class TopologyBenchmark {
       }
     }
     return Double.NaN;
-  }
-
-  private static double median(List<Double> xs) {
-    double[] a = xs.stream().mapToDouble(Double::doubleValue).sorted().toArray();
-    return a.length == 0 ? Double.NaN : a[a.length / 2];
   }
 
   private static double mean(List<Double> xs) {
