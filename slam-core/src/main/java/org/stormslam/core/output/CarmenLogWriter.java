@@ -96,8 +96,8 @@ public final class CarmenLogWriter {
       // sectors, half a beam from where a reader would put them
       return String.format(Locale.ROOT,
           "a FLASER line has no beam angles, and a reader would spread %d beams from %.3f° every"
-              + " %.4f°, but this laser's start at %.3f° every %.4f° (its first beam %+.2f beams"
-              + " off)",
+              + " %.4f°, but this laser's beams start at %.3f° every %.4f° (its first beam"
+              + " %+.2f beams off)",
           laser.beamCount(), Math.toDegrees(implied.angleMin()),
           Math.toDegrees(implied.angleIncrement()), Math.toDegrees(laser.angleMin()),
           Math.toDegrees(laser.angleIncrement()),
